@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.25)
+project(wire VERSION 0.1.0 DESCRIPTION "Warehouse Incident Response Engine" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(WIRE_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(WIRE_BUILD_BENCH "Build the Google Benchmark targets" ON)
+set(WIRE_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
+
+include(cmake/WireOptions.cmake)
+include(cmake/WireDependencies.cmake)
+
+add_subdirectory(engine)
+add_subdirectory(learning)
+add_subdirectory(render)
+add_subdirectory(tools)
+
+if(WIRE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(WIRE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

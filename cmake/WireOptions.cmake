@@ -1,0 +1,21 @@
+# Compiler settings shared by every wire target.
+
+find_program(WIRE_CCACHE ccache)
+if(WIRE_CCACHE)
+  set(CMAKE_C_COMPILER_LAUNCHER "${WIRE_CCACHE}")
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${WIRE_CCACHE}")
+endif()
+
+add_library(wire_options INTERFACE)
+# -ffp-contract=off: no fused multiply-add, so results do not depend on how the
+# compiler schedules arithmetic (determinism across builds and thread counts).
+target_compile_options(wire_options INTERFACE -Wall -Wextra -ffp-contract=off)
+target_compile_definitions(wire_options INTERFACE
+  WIRE_VERSION="${PROJECT_VERSION}"
+  WIRE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(wire_options INTERFACE ${PROJECT_SOURCE_DIR})
+
+if(WIRE_SANITIZE)
+  target_compile_options(wire_options INTERFACE -fsanitize=${WIRE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(wire_options INTERFACE -fsanitize=${WIRE_SANITIZE})
+endif()

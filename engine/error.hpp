@@ -1,0 +1,35 @@
+// Errors about user input: every one names where in which file it comes from.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace wire::engine {
+
+// A place in a user's file. Lines and columns are 1-based; 0 means unknown.
+struct SourceLoc {
+  std::string file;
+  int line = 0;
+  int column = 0;
+};
+
+// Renders "file:line:col" (omitting what is unknown).
+std::string to_string(const SourceLoc& loc);
+
+// Bad user input: a scenario, mesh or log that cannot be used. Caught at the CLI
+// boundary and printed as "file:line:col: key: message".
+class InputError : public std::runtime_error {
+ public:
+  InputError(SourceLoc loc, std::string key, std::string message);
+
+  const SourceLoc& loc() const { return loc_; }
+  const std::string& key() const { return key_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  SourceLoc loc_;
+  std::string key_;
+  std::string message_;
+};
+
+}  // namespace wire::engine

@@ -1,0 +1,60 @@
+// Small 2D/3D geometry on the floor plane: vectors, oriented boxes, convex polygons.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <vector>
+
+namespace wire::engine {
+
+struct Vec2 {
+  double x = 0, y = 0;
+  friend Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
+  friend Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
+  friend Vec2 operator*(double s, Vec2 a) { return {s * a.x, s * a.y}; }
+  friend bool operator==(Vec2 a, Vec2 b) = default;
+};
+
+struct Vec3 {
+  double x = 0, y = 0, z = 0;
+  friend bool operator==(Vec3 a, Vec3 b) = default;
+};
+
+inline double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
+inline double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
+inline double norm(Vec2 a) { return std::sqrt(dot(a, a)); }
+inline double distance(Vec2 a, Vec2 b) { return norm(a - b); }
+inline Vec2 rotate(Vec2 v, double yaw_rad) {
+  const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
+  return {c * v.x - s * v.y, s * v.x + c * v.y};
+}
+inline double deg_to_rad(double deg) { return deg * (M_PI / 180.0); }
+
+struct Aabb2 {
+  Vec2 min{1e300, 1e300}, max{-1e300, -1e300};
+  void add(Vec2 p);
+  bool overlaps(const Aabb2& o) const;
+};
+
+// Counter-clockwise convex polygon in floor coordinates.
+struct ConvexPolygon {
+  std::vector<Vec2> points;
+  Aabb2 bounds() const;
+  bool contains(Vec2 p, double eps = 1e-9) const;
+};
+
+// The footprint of a box of extent `size` centred at `centre`, turned by `yaw_rad`.
+ConvexPolygon oriented_rect(Vec2 centre, Vec2 size, double yaw_rad);
+
+// Convex hull (Andrew's monotone chain); collinear points dropped, CCW order.
+ConvexPolygon convex_hull(std::vector<Vec2> points);
+
+// Separating-axis penetration depth of two convex polygons: > 0 when their
+// interiors overlap by that much along the best separating axis, <= 0 when they
+// are apart or only touch.
+double penetration(const ConvexPolygon& a, const ConvexPolygon& b);
+
+// Same test for a triangle against an axis-aligned square (for rasterising).
+bool triangle_overlaps_box(const std::array<Vec2, 3>& tri, const Aabb2& box, double eps);
+
+}  // namespace wire::engine

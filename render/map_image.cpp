@@ -1,0 +1,81 @@
+#include "render/map_image.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace wire::render {
+
+using engine::Vec2;
+
+Rgb map_colours::station(engine::StationKind kind) {
+  switch (kind) {
+    case engine::StationKind::inbound: return {60, 170, 70};
+    case engine::StationKind::outbound: return {60, 110, 220};
+    case engine::StationKind::depot: return {150, 70, 180};
+    case engine::StationKind::charger: return {230, 190, 40};
+    case engine::StationKind::drop_zone: return {220, 70, 60};
+  }
+  return {0, 0, 0};
+}
+
+double map_scale(const engine::Scenario& s, const MapOptions& opt) {
+  const double side = std::max(s.floor.size.x, s.floor.size.y);
+  return std::clamp((opt.max_side_px - 2 * kMapMargin) / side, 2.0, 60.0);
+}
+
+Image draw_layout_map(const engine::Scenario& s, const engine::Layout& L, const MapOptions& opt) {
+  constexpr int kSuper = 2;  // supersampling for smooth edges
+  const double ppm = map_scale(s, opt);
+  const int w = static_cast<int>(std::ceil(s.floor.size.x * ppm)) + 2 * kMapMargin;
+  const int h = static_cast<int>(std::ceil(s.floor.size.y * ppm)) + 2 * kMapMargin;
+  Image big(w * kSuper, h * kSuper, map_colours::background);
+  Canvas c(big, ppm * kSuper, kMapMargin * kSuper, s.floor.size.y);
+  const Vec2 fs = s.floor.size;
+  c.fill_polygon({{0, 0}, {fs.x, 0}, {fs.x, fs.y}, {0, fs.y}}, map_colours::floor);
+
+  // Where AGV centres may go, cell by cell.
+  const engine::Grid& g = L.raster.grid;
+  for (size_t i = 0; i < L.agv_free.size(); ++i) {
+    if (!L.agv_free[i]) continue;
+    const double x = g.cx(i) * g.cell, y = g.cy(i) * g.cell;
+    c.fill_polygon({{x, y}, {x + g.cell, y}, {x + g.cell, y + g.cell}, {x, y + g.cell}}, map_colours::agv_floor);
+  }
+  for (const engine::Station& st : s.stations) {
+    const auto fp = engine::station_footprint(st).points;
+    c.fill_polygon(fp, map_colours::station(st.kind), 0.35);
+    c.outline(fp, 0.06, map_colours::station(st.kind));
+  }
+  for (const engine::Solid& solid : L.solids) {
+    const Rgb col = solid.kind == engine::SolidKind::shelf ? map_colours::shelf : map_colours::obstacle;
+    if (solid.triangles.empty()) {
+      c.fill_polygon(solid.hull.points, col);
+    } else {
+      for (const auto& t : solid.triangles) c.fill_polygon({t[0], t[1], t[2]}, col);
+    }
+    const Rgb dark{static_cast<uint8_t>(col[0] * 0.6), static_cast<uint8_t>(col[1] * 0.6), static_cast<uint8_t>(col[2] * 0.6)};
+    c.outline(solid.hull.points, 0.04, dark);
+  }
+  if (opt.draw_graph) {
+    for (const engine::ShelfAccess& a : L.gp.access) {
+      const engine::Shelf& sh = s.shelves[a.shelf];
+      const engine::Vec3 size = s.type_of(sh).size;
+      const Vec2 n = a.face == 0 ? Vec2{1, 0} : a.face == 1 ? Vec2{0, 1} : a.face == 2 ? Vec2{-1, 0} : Vec2{0, -1};
+      const Vec2 fc = sh.pos + engine::rotate(Vec2{n.x * size.x * 0.5, n.y * size.y * 0.5}, engine::deg_to_rad(sh.yaw));
+      c.line(fc, L.gp.nodes[a.node].pos, 0.03, map_colours::access, 0.6);
+    }
+    for (const engine::OpEdge& e : L.gp.edges) c.polyline(e.path, 0.09, map_colours::edge);
+    for (const engine::OpNode& n : L.gp.nodes) {
+      if (n.roles & engine::kStation) {
+        c.disc(n.pos, 0.28, map_colours::station(s.stations[n.station].kind));
+        c.disc(n.pos, 0.12, {255, 255, 255});
+      } else if (n.roles & engine::kAccess) {
+        c.disc(n.pos, 0.15, map_colours::access);
+      } else {
+        c.disc(n.pos, 0.17, map_colours::junction);
+      }
+    }
+  }
+  return downsample(big, kSuper);
+}
+
+}  // namespace wire::render

@@ -1,0 +1,9 @@
+# The `wire` command line: one subcommand per user job.
+add_executable(wire
+  cli_graph.cpp
+  cli_validate.cpp
+  guarded.cpp
+  main.cpp
+  version.cpp
+)
+target_link_libraries(wire PRIVATE wire_options wire_engine wire_learning wire_render CLI11::CLI11 yaml-cpp assimp::assimp)

@@ -1,0 +1,58 @@
+// wire graph FILE --out DIR: G' as JSON and DOT, and a map of the layout.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "engine/graph_io.hpp"
+#include "engine/layout.hpp"
+#include "engine/output_file.hpp"
+#include "engine/scenario.hpp"
+#include "render/map_image.hpp"
+#include "render/png_io.hpp"
+#include "tools/commands.hpp"
+
+namespace wire::tools {
+
+namespace {
+struct GraphArgs {
+  std::string file;
+  std::string out = ".";
+  int size = 1600;
+  bool no_graph = false;
+};
+}  // namespace
+
+void add_graph(CLI::App& app, Action& action) {
+  auto a = std::make_shared<GraphArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "graph",
+      "Derive the operation graph G' of a scenario and write it to DIR as graph.json (nodes, edges with\n"
+      "their paths, shelf access points, and G), graph.dot (GraphViz; draw with neato -n) and map.png\n"
+      "(a top-down map of the layout with G' drawn over it).");
+  cmd->add_option("FILE", a->file, "Scenario YAML file")->required();
+  cmd->add_option("-o,--out", a->out, "Output folder (created if missing)")->capture_default_str();
+  cmd->add_option("--size", a->size, "Longer side of map.png in pixels")->check(CLI::Range(200, 8000))->capture_default_str();
+  cmd->add_flag("--no-graph", a->no_graph, "Draw the layout without G' on map.png");
+  cmd->callback([&action, a] {
+    action = [a] {
+      const engine::Scenario s = engine::load_scenario(a->file);
+      for (const std::string& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+      const engine::Layout L = engine::derive_layout(s);
+      engine::make_output_dir(a->out);
+      const std::filesystem::path dir(a->out);
+      engine::write_file_atomic((dir / "graph.json").string(), engine::graph_json(s, L));
+      engine::write_file_atomic((dir / "graph.dot").string(), engine::graph_dot(s, L));
+      render::MapOptions opt;
+      opt.max_side_px = a->size;
+      opt.draw_graph = !a->no_graph;
+      render::write_png((dir / "map.png").string(), render::draw_layout_map(s, L, opt));
+      const engine::LayoutSummary m = engine::summarise(s, L);
+      std::printf("%s: G' |V'|=%d |E'|=%d -> %s/{graph.json, graph.dot, map.png}\n", s.name.c_str(), m.gp_nodes,
+                  m.gp_edges, a->out.c_str());
+      return int(kOk);
+    };
+  });
+}
+
+}  // namespace wire::tools

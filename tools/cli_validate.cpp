@@ -1,0 +1,40 @@
+// wire validate FILE...: check scenarios, print the sizes of G and G'.
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/graph_io.hpp"
+#include "engine/layout.hpp"
+#include "engine/scenario.hpp"
+#include "tools/commands.hpp"
+
+namespace wire::tools {
+
+void add_validate(CLI::App& app, Action& action) {
+  auto files = std::make_shared<std::vector<std::string>>();
+  auto quiet = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand(
+      "validate",
+      "Check scenario files: syntax, keys, values, geometry and reachability. Prints one line per file\n"
+      "(shelves, goods, |V| |E| of G, |V'| |E'| of G') and stops with a located error (file:line:col: key)\n"
+      "and a non-zero exit at the first invalid file.");
+  cmd->add_option("FILE", *files, "Scenario YAML files")->required();
+  cmd->add_flag("-q,--quiet", *quiet, "Print nothing for valid files");
+  cmd->callback([&action, files, quiet] {
+    action = [files, quiet] {
+      for (const std::string& f : *files) {
+        const engine::Scenario s = engine::load_scenario(f);
+        const engine::Layout L = engine::derive_layout(s);
+        for (const std::string& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+        const engine::LayoutSummary m = engine::summarise(s, L);
+        if (!*quiet)
+          std::printf("ok %s (%s): %d shelves, %d goods, G |V|=%d |E|=%d, G' |V'|=%d |E'|=%d\n", f.c_str(),
+                      s.name.c_str(), m.shelves, m.goods, m.g_nodes, m.g_edges, m.gp_nodes, m.gp_edges);
+      }
+      return int(kOk);
+    };
+  });
+}
+
+}  // namespace wire::tools

@@ -1,0 +1,27 @@
+// The `wire` subcommands: each registers itself on the app and runs one user job.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+namespace wire::tools {
+
+// Exit statuses shared by every subcommand.
+enum Exit : int { kOk = 0, kBadInput = 1, kUsage = 2, kOutputFailed = 3, kInternal = 4, kInterrupted = 130 };
+
+// A subcommand's work; returns an exit status. Errors thrown out of it are
+// turned into messages and statuses by run_guarded().
+using Action = std::function<int()>;
+
+void add_validate(CLI::App& app, Action& action);
+void add_graph(CLI::App& app, Action& action);
+
+// Runs an action, printing InputError / OutputError / other failures as one
+// clean message each.
+int run_guarded(const Action& action);
+
+std::string version_text();
+
+}  // namespace wire::tools

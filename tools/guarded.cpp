@@ -1,0 +1,29 @@
+#include <cstdio>
+#include <exception>
+
+#include "engine/error.hpp"
+#include "engine/output_file.hpp"
+#include "tools/commands.hpp"
+
+namespace wire::tools {
+
+int run_guarded(const Action& action) {
+  try {
+    return action();
+  } catch (const engine::InputError& e) {
+    std::fprintf(stderr, "%s: error: %s%s\n", engine::to_string(e.loc()).c_str(),
+                 e.key().empty() ? "" : (e.key() + ": ").c_str(), e.message().c_str());
+    return kBadInput;
+  } catch (const engine::OutputError& e) {
+    std::fprintf(stderr, "wire: error: %s\n", e.what());
+    return kOutputFailed;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "wire: error: out of memory\n");
+    return kInternal;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wire: internal error: %s\n", e.what());
+    return kInternal;
+  }
+}
+
+}  // namespace wire::tools

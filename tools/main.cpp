@@ -1,0 +1,31 @@
+// wire — Warehouse Incident Response Engine: the command line.
+#include <cstdio>
+
+#include "tools/commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace wire::tools;
+  CLI::App app{"wire — Warehouse Incident Response Engine: simulate unmanned-warehouse operations and\n"
+               "incidents under Bullet physics, derive operation graphs, and train response agents.\n"
+               "Scenario format: docs/scenario-format.md.",
+               "wire"};
+  app.set_version_flag("--version", version_text, "Print version, libraries and the BLAS in use");
+  app.require_subcommand(1);
+  app.fallthrough();
+  Action action;
+  add_validate(app, action);
+  add_graph(app, action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kUsage;
+  }
+  return run_guarded(action);
+}
