@@ -1,1 +1,5 @@
+# Google Benchmark targets: each figure beside the bare library doing the same work.
+find_package(benchmark REQUIRED)
 
+add_executable(scenario_bench scenario_bench.cpp)
+target_link_libraries(scenario_bench PRIVATE wire_options wire_engine benchmark::benchmark yaml-cpp)

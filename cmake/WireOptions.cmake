@@ -10,6 +10,11 @@ add_library(wire_options INTERFACE)
 # -ffp-contract=off: no fused multiply-add, so results do not depend on how the
 # compiler schedules arithmetic (determinism across builds and thread counts).
 target_compile_options(wire_options INTERFACE -Wall -Wextra -ffp-contract=off)
+# GCC 12 warns -Wrestrict on std::string concatenation at -O2 and above, a
+# false positive (GCC bug 105329, fixed in GCC 13).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(wire_options INTERFACE -Wno-restrict)
+endif()
 target_compile_definitions(wire_options INTERFACE
   WIRE_VERSION="${PROJECT_VERSION}"
   WIRE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

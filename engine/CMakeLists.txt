@@ -15,6 +15,7 @@ add_library(wire_engine STATIC
   scenario_check.cpp
   scenario_parse.cpp
   skeleton.cpp
+  synthetic_layout.cpp
   yaml_guard.cpp
   yaml_reader.cpp
 )

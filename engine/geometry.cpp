@@ -103,13 +103,18 @@ double penetration(const ConvexPolygon& a, const ConvexPolygon& b) {
 bool triangle_overlaps_box(const std::array<Vec2, 3>& tri, const Aabb2& box, double eps) {
   const std::vector<Vec2> t(tri.begin(), tri.end());
   const std::vector<Vec2> sq = {box.min, {box.max.x, box.min.y}, box.max, {box.min.x, box.max.y}};
-  if (projected_overlap(t, sq, {1, 0}) <= eps || projected_overlap(t, sq, {0, 1}) <= eps) return false;
+  // A triangle with no area is a vertical face seen from above: a wall of no
+  // thickness. It blocks every cell it touches, even along a cell's edge.
+  const bool flat = std::abs(cross(tri[1] - tri[0], tri[2] - tri[0])) < 1e-12;
+  const auto apart = [&](Vec2 axis) {
+    const double o = projected_overlap(t, sq, axis);
+    return flat ? o < -eps : o <= eps;
+  };
+  if (apart({1, 0}) || apart({0, 1})) return false;
   for (int i = 0; i < 3; ++i) {
     const Vec2 e = tri[(i + 1) % 3] - tri[i];
     if (e.x == 0 && e.y == 0) continue;
-    // Only a strict gap separates here, so that a vertical face (a triangle that
-    // projects to a segment) still blocks the cells its segment crosses.
-    if (projected_overlap(t, sq, {-e.y, e.x}) < -eps) return false;
+    if (apart({-e.y, e.x})) return false;
   }
   return true;
 }

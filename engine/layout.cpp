@@ -96,7 +96,10 @@ PhysicalGraph build_physical_graph(const Scenario& s, const OperationGraph& gp) 
     G.edges.push_back({std::min(a, b), std::max(a, b), reach[a] + path + reach[b]});
   };
   // Key areas are neighbours when a G' path joins their nodes through nodes
-  // that hold no key area, or when they share a node.
+  // that hold no key area, or when they share a node. Each node keeps its
+  // nearest few such neighbours: a corridor lined with access spurs would
+  // otherwise join every pair along it.
+  constexpr int kMaxNeighbours = 6;
   std::vector<double> dist(gp.nodes.size(), std::numeric_limits<double>::infinity());
   std::vector<NodeId> touched;
   for (const auto& [src, areas] : at) {
@@ -109,14 +112,15 @@ PhysicalGraph build_physical_graph(const Scenario& s, const OperationGraph& gp) 
     dist[src] = 0;
     touched.push_back(src);
     q.push({0, src});
-    while (!q.empty()) {
+    int found = 0;
+    while (!q.empty() && found < kMaxNeighbours) {
       const auto [d, n] = q.top();
       q.pop();
       if (d > dist[n]) continue;
       if (n != src && at.count(n)) {
-        if (src < n)
-          for (int a : areas)
-            for (int b : at.at(n)) connect(a, b, d);
+        for (int a : areas)
+          for (int b : at.at(n)) connect(a, b, d);
+        ++found;
         continue;
       }
       for (auto l = gp.links_begin(n); l != gp.links_end(n); ++l) {

@@ -247,7 +247,7 @@ class Builder {
         if (approach == SIZE_MAX) continue;
         // On along the normal to the corridor's centre line.
         size_t attach = SIZE_MAX;
-        for (double u = t; u <= t + 3.0; u += step) {
+        for (double u = t; u <= t + 40.0; u += step) {
           int x, y;
           if (!g_.cell_of(centre + u * n, x, y) || !main_[g_.index(x, y)]) break;
           const Vec2 p = centre + u * n;

@@ -82,8 +82,15 @@ class Parser {
   }
 
   std::optional<MeshRef> mesh(const Field& f) {
+    if (f.node.IsNull()) return std::nullopt;
     MeshRef ref;
     ref.given = yaml::string(f);
+    // SCENARIO_FORMAT's example writes `mesh: optional` for "may be left out".
+    if (ref.given == "optional" || ref.given == "none") {
+      s_.warnings.push_back(to_string(f.loc()) + ": " + f.path + ": 'mesh: " + ref.given +
+                            "' means no mesh (a box of `size`); leave the key out instead");
+      return std::nullopt;
+    }
     ref.loc = f.loc();
     if (ref.given.empty()) f.fail("a mesh path must not be empty");
     const std::filesystem::path p = std::filesystem::path(ref.given).is_absolute() ? std::filesystem::path(ref.given)

@@ -7,3 +7,5 @@ add_executable(wire
   version.cpp
 )
 target_link_libraries(wire PRIVATE wire_options wire_engine wire_learning wire_render CLI11::CLI11 yaml-cpp assimp::assimp)
+# build/wire, so the README's commands stay short.
+set_target_properties(wire PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

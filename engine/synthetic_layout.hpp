@@ -1,0 +1,23 @@
+// Large generated warehouses (scenario text) for benchmarks and scale tests.
+#pragma once
+
+#include <string>
+
+namespace wire::engine {
+
+// Blocks of back-to-back double rows of shelves with aisles between the pairs
+// and cross-aisles between the blocks, stations on the west and east walls.
+struct SyntheticWarehouseDef {
+  double size_x = 120, size_y = 80;  // m
+  int blocks = 4;                    // along x, split by cross-aisles
+  int cols_per_block = 25;           // shelves per row in a block (1 m pitch)
+  int row_pairs = 15;                // double rows along y (4.4 m pitch)
+  double cross_aisle = 3.0;          // m
+  double raster = 0.25;
+};
+
+// A valid SCENARIO_FORMAT v1 document; blocks x pairs x 2 x cols shelves
+// (3,000 with the defaults).
+std::string synthetic_warehouse_yaml(const SyntheticWarehouseDef& def = {});
+
+}  // namespace wire::engine

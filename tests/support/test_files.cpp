@@ -1,0 +1,72 @@
+#include "support/test_files.hpp"
+
+#include <fstream>
+#include <random>
+
+namespace wire::test {
+
+std::string source_dir() { return WIRE_SOURCE_DIR; }
+std::string repo_path(const std::string& relative) { return (std::filesystem::path(WIRE_SOURCE_DIR) / relative).string(); }
+
+ScratchDir::ScratchDir() {
+  static std::mt19937_64 rng(std::random_device{}());
+  path_ = std::filesystem::temp_directory_path() / ("wire-test-" + std::to_string(rng()));
+  std::filesystem::create_directories(path_);
+}
+
+ScratchDir::~ScratchDir() {
+  std::error_code ec;
+  std::filesystem::permissions(path_, std::filesystem::perms::owner_all, std::filesystem::perm_options::add, ec);
+  std::filesystem::remove_all(path_, ec);
+}
+
+std::string ScratchDir::write(const std::string& name, const std::string& content) const {
+  const auto p = path_ / name;
+  std::filesystem::create_directories(p.parent_path());
+  std::ofstream(p, std::ios::binary) << content;
+  return p.string();
+}
+
+std::string scenario_with(const std::string& body) { return "version: 1\nname: test\n" + body; }
+
+std::string minimal_scenario(const std::string& extra) {
+  return scenario_with(R"(floor:
+  size: [20, 12]
+racks:
+  - id: R
+    origin: [5, 4]
+    rows: 2
+    cols: 5
+    spacing: [1.3, 3.5]
+    shelf: {size: [1.2, 1.0, 2.4]}
+stations:
+  - {id: in-1, kind: inbound, pos: [1.5, 10.5]}
+  - {id: out-1, kind: outbound, pos: [18.5, 1.5]}
+  - {id: depot, kind: depot, pos: [1.5, 1.5]}
+)" + extra);
+}
+
+engine::Scenario parse(const std::string& text, const std::string& file) {
+  return engine::parse_scenario(text, file);
+}
+
+engine::InputError expect_input_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const engine::InputError& e) {
+    return e;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "expected an InputError, got: " << e.what();
+    return engine::InputError({}, "", "");
+  }
+  ADD_FAILURE() << "expected an InputError, nothing was thrown";
+  return engine::InputError({}, "", "");
+}
+
+int line_of(const std::string& text, const std::string& needle) {
+  const size_t pos = text.find(needle);
+  if (pos == std::string::npos) return -1;
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
+}
+
+}  // namespace wire::test

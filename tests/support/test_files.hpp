@@ -1,0 +1,52 @@
+// Helpers for tests: scratch folders, scenario text, expecting located errors.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "engine/error.hpp"
+#include "engine/layout.hpp"
+#include "engine/scenario.hpp"
+
+namespace wire::test {
+
+// The repository's root and test data folders.
+std::string source_dir();
+std::string repo_path(const std::string& relative);
+
+// A fresh folder under the system temp dir, removed when the object dies.
+class ScratchDir {
+ public:
+  ScratchDir();
+  ~ScratchDir();
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  // Writes `content` to `name` inside the folder; returns the full path.
+  std::string write(const std::string& name, const std::string& content) const;
+
+ private:
+  std::filesystem::path path_;
+};
+
+// A small valid scenario: a 20 x 12 m floor, one rack of 2 x 5 shelves with an
+// aisle, and the three stations a scenario needs. `extra` is appended, so it
+// may add top-level keys (not repeat them).
+std::string minimal_scenario(const std::string& extra = "");
+
+// The same with `body` replacing everything after `name:` (to control every key).
+std::string scenario_with(const std::string& body);
+
+// Parses text as a scenario file inside a scratch folder (meshes resolve there).
+engine::Scenario parse(const std::string& text, const std::string& file = "test.yaml");
+
+// Runs f and returns the InputError it throws; fails the test when it throws
+// nothing or something else.
+engine::InputError expect_input_error(const std::function<void()>& f);
+
+// Line (1-based) of the first occurrence of `needle` in `text`.
+int line_of(const std::string& text, const std::string& needle);
+
+}  // namespace wire::test

@@ -1,0 +1,108 @@
+// The `wire` command as a user runs it: exit statuses, messages, outputs.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "support/test_files.hpp"
+
+namespace wire {
+namespace {
+
+struct CmdResult {
+  int status;
+  std::string out;  // stdout and stderr together
+};
+
+CmdResult run(const std::string& args) {
+  const std::string cmd = std::string(WIRE_BINARY) + " " + args + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  CmdResult r{-1, ""};
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = ::pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  return r;
+}
+
+TEST(Cli, HelpAndVersion) {
+  for (const char* a : {"--help", "validate --help", "graph --help"}) {
+    const CmdResult r = run(a);
+    EXPECT_EQ(r.status, 0) << a;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << a;
+  }
+  const CmdResult v = run("--version");
+  EXPECT_EQ(v.status, 0);
+  EXPECT_NE(v.out.find("wire "), std::string::npos);
+  EXPECT_NE(v.out.find("BLAS: "), std::string::npos);
+  const CmdResult none = run("");
+  EXPECT_NE(none.status, 0);
+  EXPECT_EQ(run("frobnicate").status, 2);
+}
+
+TEST(Cli, ValidatePrintsSizes) {
+  const CmdResult r = run(test::repo_path("scenarios/layout-a-3x6.yaml"));
+  EXPECT_NE(r.status, 0);  // no subcommand
+  const CmdResult v = run("validate " + test::repo_path("scenarios/layout-a-3x6.yaml") + " " +
+                    test::repo_path("scenarios/layout-b-2x4.yaml"));
+  EXPECT_EQ(v.status, 0) << v.out;
+  EXPECT_NE(v.out.find("layout-a-3x6): 176 shelves, 2112 goods, G |V|="), std::string::npos) << v.out;
+  EXPECT_NE(v.out.find("|V'|="), std::string::npos);
+  EXPECT_NE(v.out.find("layout-b-2x4"), std::string::npos);
+}
+
+TEST(Cli, ValidateStopsAtTheFirstBadFileWithItsLocation) {
+  test::ScratchDir dir;
+  std::string text = test::minimal_scenario();
+  text.replace(text.find("rows: 2"), 7, "rows: -1");
+  const std::string bad = dir.write("bad.yaml", text);
+  const CmdResult r = run("validate " + test::repo_path("scenarios/layout-a-2x4.yaml") + " " + bad + " " +
+                    test::repo_path("scenarios/layout-c-2x4.yaml"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find(bad + ":" + std::to_string(test::line_of(text, "rows: -1")) + ":11: error: racks[0].rows: "),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("layout-a-2x4"), std::string::npos);
+  EXPECT_EQ(r.out.find("layout-c-2x4"), std::string::npos);
+}
+
+TEST(Cli, HostileFilesNeverCrash) {
+  test::ScratchDir dir;
+  std::string junk;
+  for (int i = 0; i < 100000; ++i) junk.push_back(static_cast<char>((i * 2654435761u) >> 11));
+  const std::vector<std::string> files = {
+      dir.write("empty.yaml", ""), dir.write("junk.yaml", junk),
+      dir.write("deep.yaml", std::string(100000, '[')),
+      dir.write("dir.yaml/x", "") /* a folder named like a file */, dir.path().string() + "/missing.yaml"};
+  for (const std::string& f : files) {
+    const std::string arg = f.size() > 2 && f.substr(f.size() - 2) == "/x" ? f.substr(0, f.size() - 2) : f;
+    const CmdResult r = run("validate " + arg);
+    EXPECT_EQ(r.status, 1) << arg << "\n" << r.out;
+    EXPECT_NE(r.out.find("error: "), std::string::npos) << r.out;
+  }
+}
+
+TEST(Cli, GraphWritesJsonDotAndPng) {
+  test::ScratchDir dir;
+  const std::string out = (dir.path() / "g").string();
+  const CmdResult r = run("graph " + test::repo_path("scenarios/layout-a-2x4.yaml") + " --out " + out + " --size 400");
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const char* f : {"graph.json", "graph.dot", "map.png"}) EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+  std::ifstream in(out + "/graph.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_GT(j["operation_graph"]["nodes"].size(), 50u);
+  // Unwritable output: a clear error, exit 3.
+  const std::string file = dir.write("plain", "x");
+  const CmdResult bad = run("graph " + test::repo_path("scenarios/layout-a-2x4.yaml") + " --out " + file + "/sub");
+  EXPECT_EQ(bad.status, 3) << bad.out;
+  EXPECT_NE(bad.out.find("cannot create output folder"), std::string::npos) << bad.out;
+}
+
+}  // namespace
+}  // namespace wire
