@@ -49,7 +49,10 @@ std::vector<Solid> build_solids(const Scenario& s) {
   return solids;
 }
 
-ConvexPolygon station_footprint(const Station& st) { return oriented_rect(st.pos, st.size, 0); }
+ConvexPolygon station_footprint(const Station& st, const FleetDef& fleet) {
+  const double w = 2 * fleet.half_width();
+  return oriented_rect(st.pos, st.size.value_or(Vec2{w, w}), 0);
+}
 
 std::string describe_solid(const Scenario& s, const Solid& solid) {
   return solid.kind == SolidKind::shelf ? "shelf '" + s.shelves[solid.index].id + "'"

@@ -29,7 +29,8 @@ Vec3 place_mesh_point(const TriMesh& mesh, Vec3 local, Vec2 pos, double yaw_deg)
 // Every shelf, then every obstacle.
 std::vector<Solid> build_solids(const Scenario& s);
 
-ConvexPolygon station_footprint(const Station& st);
+// A station's footprint: its `size`, else a square as wide as an AGV.
+ConvexPolygon station_footprint(const Station& st, const FleetDef& fleet);
 
 // "shelf 'A-0-3'", "obstacle 'pillar-1'".
 std::string describe_solid(const Scenario& s, const Solid& solid);

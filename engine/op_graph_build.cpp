@@ -130,7 +130,7 @@ class Builder {
     const Station& st = s_.stations[si];
     int cx, cy;
     g_.cell_of(st.pos, cx, cy);
-    const Aabb2 fb = station_footprint(st).bounds();
+    const Aabb2 fb = station_footprint(st, s_.fleet).bounds();
     size_t best = SIZE_MAX;
     double best_d = 1e300;
     const int x0 = std::max(0, static_cast<int>(std::floor(fb.min.x / g_.cell)));

@@ -78,7 +78,9 @@ struct Station {
   std::string id;
   StationKind kind = StationKind::inbound;
   Vec2 pos;
-  Vec2 size{1.0, 1.0};  // extension: footprint that must stay clear of solids
+  // Extension: the footprint that must stay clear of solids. When not given it
+  // is a square as wide as an AGV: the place a docked AGV takes.
+  std::optional<Vec2> size;
   SourceLoc loc;
   std::string key;
 };

@@ -18,6 +18,7 @@ struct Item {
   std::string what;  // "shelf 'A-0-1'"
   std::string key;
   SourceLoc loc;
+  enum class Edge { whole, centre, some } on_floor = Edge::whole;  // how much must lie on the floor
 };
 
 std::string span(double lo, double hi) {
@@ -28,8 +29,23 @@ std::string span(double lo, double hi) {
 
 void check_on_floor(const Scenario& s, const Item& it) {
   const Aabb2 b = it.poly.bounds();
-  if (b.min.x < -kEdgeTolerance || b.min.y < -kEdgeTolerance || b.max.x > s.floor.size.x + kEdgeTolerance ||
-      b.max.y > s.floor.size.y + kEdgeTolerance)
+  const Vec2 fs = s.floor.size;
+  bool off = false;
+  switch (it.on_floor) {
+    case Item::Edge::whole:
+      off = b.min.x < -kEdgeTolerance || b.min.y < -kEdgeTolerance || b.max.x > fs.x + kEdgeTolerance ||
+            b.max.y > fs.y + kEdgeTolerance;
+      break;
+    case Item::Edge::centre: {
+      const Vec2 c = 0.5 * (b.min + b.max);
+      off = c.x <= 0 || c.y <= 0 || c.x >= fs.x || c.y >= fs.y;
+      break;
+    }
+    case Item::Edge::some:
+      off = b.max.x <= 0 || b.max.y <= 0 || b.min.x >= fs.x || b.min.y >= fs.y;
+      break;
+  }
+  if (off)
     throw InputError(it.loc, it.key,
                      it.what + " lies off the floor (it spans x " + span(b.min.x, b.max.x) + ", y " +
                          span(b.min.y, b.max.y) + "; the floor is x " + span(0, s.floor.size.x) + ", y " +
@@ -40,10 +56,15 @@ void check_on_floor(const Scenario& s, const Item& it) {
 
 void check_scenario_geometry(const Scenario& s) {
   std::vector<Item> items;
+  // Shelves lie wholly on the floor. Obstacles may reach past its edge (a
+  // wall along it); a station without an explicit size needs only its centre
+  // on the floor (whether an AGV fits there is a question of reachability).
   for (const Solid& solid : build_solids(s))
-    items.push_back({solid.hull, describe_solid(s, solid), solid_key(s, solid), solid_loc(s, solid)});
+    items.push_back({solid.hull, describe_solid(s, solid), solid_key(s, solid), solid_loc(s, solid),
+                     solid.kind == SolidKind::shelf ? Item::Edge::whole : Item::Edge::some});
   for (const Station& st : s.stations)
-    items.push_back({station_footprint(st), std::string("station '") + st.id + "'", st.key, st.loc});
+    items.push_back({station_footprint(st, s.fleet), std::string("station '") + st.id + "'", st.key, st.loc,
+                     st.size ? Item::Edge::whole : Item::Edge::centre});
   for (const Item& it : items) check_on_floor(s, it);
 
   // Candidate pairs from a bucket grid, exact test by separating axes.

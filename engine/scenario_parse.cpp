@@ -82,7 +82,6 @@ class Parser {
   }
 
   std::optional<MeshRef> mesh(const Field& f) {
-    if (f.node.IsNull()) return std::nullopt;
     MeshRef ref;
     ref.given = yaml::string(f);
     // SCENARIO_FORMAT's example writes `mesh: optional` for "may be left out".

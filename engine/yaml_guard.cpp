@@ -61,13 +61,14 @@ bool valid_text(const std::string& s, int& line, int& col, std::string& why) {
 
 class GuardError : public std::exception {
  public:
-  GuardError(YAML::Mark mark, std::string msg) : mark(mark), msg(std::move(msg)) {}
+  GuardError(YAML::Mark mark, std::string key, std::string msg) : mark(mark), key(std::move(key)), msg(std::move(msg)) {}
   YAML::Mark mark;
+  std::string key;
   std::string msg;
 };
 
-// Walks the parser's events: tracks depth, the size every alias expands to, and
-// the keys of each mapping.
+// Walks the parser's events: tracks depth, the key path of each node, the size
+// every alias expands to, and the keys of each mapping.
 class Guard : public YAML::EventHandler {
  public:
   explicit Guard(const YamlLimits& limits) : limits_(limits) {}
@@ -75,21 +76,21 @@ class Guard : public YAML::EventHandler {
   int documents = 0;
 
   void OnDocumentStart(const YAML::Mark& mark) override {
-    if (++documents > 1) throw GuardError(mark, "more than one YAML document; a scenario is one document");
+    if (++documents > 1) throw GuardError(mark, "", "more than one YAML document; a scenario is one document");
   }
   void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { leaf(mark, anchor, "~", true); }
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { leaf(mark, anchor, nullptr); }
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
     const auto it = anchor_sizes_.find(anchor);
     const size_t size = it == anchor_sizes_.end() ? 1 : it->second;
-    if (++aliases_ > 10'000) throw GuardError(mark, "more than 10,000 aliases");
-    add_nodes(mark, size);
-    key_or_value(mark, nullptr);
+    const std::string path = enter(mark, nullptr);
+    if (++aliases_ > 10'000) throw GuardError(mark, path, "more than 10,000 aliases");
+    add_nodes(mark, path, size);
     count_child(size);
   }
   void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
                 const std::string& value) override {
-    leaf(mark, anchor, value, true);
+    leaf(mark, anchor, &value);
   }
   void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
                        YAML::EmitterStyle::value) override {
@@ -104,49 +105,64 @@ class Guard : public YAML::EventHandler {
 
  private:
   struct Frame {
-    bool is_map;
+    bool is_map = false;
+    YAML::anchor_t anchor = 0;
+    std::string path;
     bool expect_key = true;
-    YAML::anchor_t anchor;
+    std::string key;   // the key whose value comes next (maps)
+    size_t index = 0;  // the next item's index (sequences)
     size_t nodes = 1;
     std::unordered_set<std::string> keys;
   };
 
-  void add_nodes(const YAML::Mark& mark, size_t n) {
-    total_ += n;
-    if (total_ > limits_.max_nodes)
-      throw GuardError(mark, "the document expands to more than " + std::to_string(limits_.max_nodes) +
-                                 " nodes (alias expansion bomb?)");
+  static std::string join(const std::string& base, const std::string& key) { return base.empty() ? key : base + "." + key; }
+
+  // Registers a node starting here with its parent and returns its key path;
+  // `scalar` is the node's text when it is a plain scalar.
+  std::string enter(const YAML::Mark& mark, const std::string* scalar) {
+    if (stack_.empty()) return "";
+    Frame& f = stack_.back();
+    if (!f.is_map) return f.path + "[" + std::to_string(f.index++) + "]";
+    if (f.expect_key) {
+      f.expect_key = false;
+      if (!scalar) throw GuardError(mark, f.path, "complex (non-scalar) mapping keys are not supported");
+      f.key = *scalar;
+      if (!f.keys.insert(*scalar).second) throw GuardError(mark, join(f.path, *scalar), "duplicate key '" + *scalar + "'");
+      return join(f.path, *scalar);
+    }
+    f.expect_key = true;
+    return join(f.path, f.key);
   }
 
-  // Registers a node in its parent mapping as key or value; `key` is null when
-  // the node is not a plain scalar.
-  void key_or_value(const YAML::Mark& mark, const std::string* key) {
-    if (stack_.empty() || !stack_.back().is_map) return;
-    Frame& f = stack_.back();
-    if (f.expect_key) {
-      if (!key) throw GuardError(mark, "complex (non-scalar) mapping keys are not supported");
-      if (!f.keys.insert(*key).second) throw GuardError(mark, "duplicate key '" + *key + "'");
-    }
-    f.expect_key = !f.expect_key;
+  void add_nodes(const YAML::Mark& mark, const std::string& path, size_t n) {
+    total_ += n;
+    if (total_ > limits_.max_nodes)
+      throw GuardError(mark, path,
+                       "the document expands to more than " + std::to_string(limits_.max_nodes) +
+                           " nodes (alias expansion bomb?)");
   }
 
   void count_child(size_t n) {
     if (!stack_.empty()) stack_.back().nodes += n;
   }
 
-  void leaf(const YAML::Mark& mark, YAML::anchor_t anchor, const std::string& value, bool scalar) {
-    add_nodes(mark, 1);
-    key_or_value(mark, scalar ? &value : nullptr);
+  void leaf(const YAML::Mark& mark, YAML::anchor_t anchor, const std::string* value) {
+    const std::string path = enter(mark, value ? value : &null_key_);
+    add_nodes(mark, path, 1);
     if (anchor) anchor_sizes_[anchor] = 1;
     count_child(1);
   }
 
   void open(const YAML::Mark& mark, YAML::anchor_t anchor, bool is_map) {
-    add_nodes(mark, 1);
-    key_or_value(mark, nullptr);
+    std::string path = enter(mark, nullptr);
+    add_nodes(mark, path, 1);
     if (static_cast<int>(stack_.size()) >= limits_.max_depth)
-      throw GuardError(mark, "nesting deeper than " + std::to_string(limits_.max_depth) + " levels");
-    stack_.push_back(Frame{is_map, true, anchor, 1, {}});
+      throw GuardError(mark, path, "nesting deeper than " + std::to_string(limits_.max_depth) + " levels");
+    Frame f;
+    f.is_map = is_map;
+    f.anchor = anchor;
+    f.path = std::move(path);
+    stack_.push_back(std::move(f));
   }
 
   void close() {
@@ -161,6 +177,7 @@ class Guard : public YAML::EventHandler {
   std::unordered_map<YAML::anchor_t, size_t> anchor_sizes_;
   size_t total_ = 0;
   size_t aliases_ = 0;
+  const std::string null_key_ = "~";
 };
 
 }  // namespace
@@ -182,7 +199,7 @@ void guard_yaml(const std::string& text, const std::string& file, const YamlLimi
     while (parser.HandleNextDocument(guard)) {
     }
   } catch (const GuardError& e) {
-    throw InputError(at(file, e.mark), "", e.msg);
+    throw InputError(at(file, e.mark), e.key, e.msg);
   } catch (const YAML::Exception& e) {
     throw InputError(at(file, e.mark), "", "YAML syntax error: " + e.msg);
   }

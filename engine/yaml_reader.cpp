@@ -82,23 +82,28 @@ Map::Map(const Field& f, std::initializer_list<const char*> allowed) : self_(f) 
       msg += " (allowed here: " + list + ")";
       throw InputError(kloc, kpath, msg);
     }
-    entries_.emplace_back(name, it->second);
+    entries_.push_back({name, key, it->second});
   }
 }
 
 bool Map::has(const std::string& key) const {
-  return std::any_of(entries_.begin(), entries_.end(), [&](const auto& e) { return e.first == key; });
+  return std::any_of(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.name == key && !e.value.IsNull(); });
 }
 
 std::optional<Field> Map::get(const std::string& key) const {
-  for (const auto& e : entries_)
-    if (e.first == key) return Field{e.second, self_.path.empty() ? key : self_.path + "." + key, self_.file};
+  // A key with no value (`shelves:` alone, or `~`) is as if it were absent.
+  for (const Entry& e : entries_)
+    if (e.name == key && !e.value.IsNull())
+      return Field{e.value, self_.path.empty() ? key : self_.path + "." + key, self_.file};
   return std::nullopt;
 }
 
 Field Map::require(const std::string& key) const {
   if (auto f = get(key)) return *f;
-  throw InputError(self_.loc(), self_.path.empty() ? key : self_.path + "." + key, "required key '" + key + "' is missing");
+  const std::string path = self_.path.empty() ? key : self_.path + "." + key;
+  for (const Entry& e : entries_)
+    if (e.name == key) throw InputError(Field{e.key, path, self_.file}.loc(), path, "required key '" + key + "' has no value");
+  throw InputError(self_.loc(), path, "required key '" + key + "' is missing");
 }
 
 std::string describe(Range r) {

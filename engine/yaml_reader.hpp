@@ -36,7 +36,8 @@ inline Range at_least(double lo) { return {lo, 1e300, false, false}; }
 inline Range above(double lo, double hi = 1e300) { return {lo, hi, true, false}; }
 inline Range between(double lo, double hi) { return {lo, hi, false, false}; }
 
-// A mapping whose keys have been checked against the allowed set.
+// A mapping whose keys have been checked against the allowed set. A key whose
+// value is null counts as absent (its default applies).
 class Map {
  public:
   Map(const Field& f, std::initializer_list<const char*> allowed);
@@ -47,7 +48,11 @@ class Map {
 
  private:
   Field self_;
-  std::vector<std::pair<std::string, YAML::Node>> entries_;  // in document order
+  struct Entry {
+    std::string name;
+    YAML::Node key, value;
+  };
+  std::vector<Entry> entries_;  // in document order
 };
 
 double number(const Field& f, Range r);

@@ -41,7 +41,7 @@ Image draw_layout_map(const engine::Scenario& s, const engine::Layout& L, const 
     c.fill_polygon({{x, y}, {x + g.cell, y}, {x + g.cell, y + g.cell}, {x, y + g.cell}}, map_colours::agv_floor);
   }
   for (const engine::Station& st : s.stations) {
-    const auto fp = engine::station_footprint(st).points;
+    const auto fp = engine::station_footprint(st, s.fleet).points;
     c.fill_polygon(fp, map_colours::station(st.kind), 0.35);
     c.outline(fp, 0.06, map_colours::station(st.kind));
   }

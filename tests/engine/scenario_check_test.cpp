@@ -55,8 +55,18 @@ TEST(ScenarioCheck, TurnedShelfOffTheFloor) {
 
 TEST(ScenarioCheck, StationOffTheFloor) {
   std::string text = minimal_scenario();
-  text.replace(text.find("pos: [1.5, 1.5]"), 15, "pos: [0.2, 1.5]");
+  text.replace(text.find("pos: [1.5, 1.5]"), 15, "pos: [-0.5, 1.5]");
   expect_geometry_error(text, "station 'depot' lies off the floor", "id: depot", "stations[2]");
+  // With an explicit footprint, all of it must be on the floor.
+  text = minimal_scenario();
+  text.replace(text.find("pos: [1.5, 1.5]}"), 16, "pos: [1.5, 1.5], size: [4, 1]}");
+  expect_geometry_error(text, "station 'depot' lies off the floor", "id: depot", "stations[2]");
+}
+
+TEST(ScenarioCheck, ObstaclesMayReachPastTheFloorsEdge) {
+  EXPECT_NO_THROW(test::parse(minimal_scenario("obstacles:\n  - {id: wall, pos: [10, 0], size: [4, 0.4, 3]}\n")));
+  const std::string text = minimal_scenario("obstacles:\n  - {id: lost, pos: [30, 5], size: [1, 1, 1]}\n");
+  expect_geometry_error(text, "obstacle 'lost' lies off the floor", "- {id: lost", "obstacles[0]");
 }
 
 TEST(ScenarioCheck, RackRunningOffTheFloor) {

@@ -2,6 +2,9 @@
 // line, column, key) for every kind of bad input.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
+#include "engine/layout.hpp"
 #include "engine/scenario.hpp"
 #include "support/test_files.hpp"
 
@@ -224,10 +227,17 @@ TEST(ScenarioParse, UnsupportedMeshFormat) {
   expect_error(text, "unsupported format", "shelf.blend", "racks[0].shelf.mesh");
 }
 
-TEST(ScenarioParse, DocumentedExampleParses) {
-  // SCENARIO_FORMAT.md's example, as a file next to the project's assets.
-  const Scenario s = load_scenario(test::repo_path("tests/engine/data/format_example.yaml"));
+TEST(ScenarioParse, DocumentedExampleParsesVerbatim) {
+  // SCENARIO_FORMAT.md's example, byte for byte, in a folder beside an assets/
+  // folder holding the shelf mesh it names.
+  test::ScratchDir dir;
+  std::ifstream in(test::repo_path("tests/engine/data/format_example.yaml"));
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ifstream mesh(test::repo_path("assets/shelf.obj"));
+  dir.write("assets/shelf.obj", std::string((std::istreambuf_iterator<char>(mesh)), std::istreambuf_iterator<char>()));
+  const Scenario s = load_scenario(dir.write("scenarios/example.yaml", text));
   EXPECT_EQ(s.name, "layout-a-3x6");
+  EXPECT_EQ(s.seed, 42u);
   EXPECT_EQ(s.shelves.size(), 40u);
   EXPECT_EQ(s.obstacles.size(), 1u);
   EXPECT_EQ(s.stations.size(), 5u);
@@ -238,6 +248,14 @@ TEST(ScenarioParse, DocumentedExampleParses) {
   EXPECT_FALSE(s.obstacles[0].mesh.has_value());
   ASSERT_EQ(s.warnings.size(), 3u);
   EXPECT_NE(s.warnings[0].find("means no mesh"), std::string::npos) << s.warnings[0];
+  EXPECT_NO_THROW(derive_layout(s));
+}
+
+TEST(ScenarioParse, KeysWithNoValueTakeTheirDefaults) {
+  const Scenario s = parse(minimal_scenario("shelves:\nobstacles: ~\ndescription:\nseed:\n"));
+  EXPECT_TRUE(s.obstacles.empty());
+  EXPECT_EQ(s.seed, 0u);
+  expect_error(scenario_with("floor:\n  size:\n"), "required key 'size' has no value", "  size:", "floor.size");
 }
 
 TEST(ScenarioParse, NullMeshMeansNoMesh) {

@@ -16,6 +16,7 @@ TEST(YamlGuard, RefusesDeepFlowNesting) {
   const std::string text = "a: " + std::string(200000, '[') + std::string(200000, ']') + "\n";
   const InputError e = expect_input_error([&] { guard_yaml(text, "deep.yaml"); });
   EXPECT_NE(e.message().find("nesting deeper than 64"), std::string::npos) << e.what();
+  EXPECT_EQ(e.key().substr(0, 7), "a[0][0]");
   EXPECT_EQ(e.loc().file, "deep.yaml");
   EXPECT_EQ(e.loc().line, 1);
 }
@@ -46,6 +47,7 @@ TEST(YamlGuard, RefusesAliasExpansionBomb) {
   const InputError e = expect_input_error([&] { guard_yaml(text, "bomb.yaml"); });
   EXPECT_NE(e.message().find("alias expansion"), std::string::npos) << e.what();
   EXPECT_GT(e.loc().line, 1);
+  EXPECT_EQ(e.key().substr(0, 1), "a");
 }
 
 TEST(YamlGuard, AllowsModestAliases) {
@@ -56,13 +58,16 @@ TEST(YamlGuard, RefusesDuplicateKeysWithTheSecondOnesLine) {
   const std::string text = "version: 1\nname: x\nfloor:\n  size: [1, 2]\n  size: [3, 4]\n";
   const InputError e = expect_input_error([&] { guard_yaml(text, "dup.yaml"); });
   EXPECT_NE(e.message().find("duplicate key 'size'"), std::string::npos) << e.what();
+  EXPECT_EQ(e.key(), "floor.size");
   EXPECT_EQ(e.loc().line, 5);
   EXPECT_EQ(e.loc().column, 3);
 }
 
 TEST(YamlGuard, RefusesDuplicateKeysInFlowMaps) {
-  const InputError e = expect_input_error([&] { guard_yaml("s: {id: a, id: b}\n", "dup.yaml"); });
+  const InputError e = expect_input_error([&] { guard_yaml("s:\n  - {id: a}\n  - {id: b, id: c}\n", "dup.yaml"); });
   EXPECT_NE(e.message().find("duplicate key 'id'"), std::string::npos) << e.what();
+  EXPECT_EQ(e.key(), "s[1].id");
+  EXPECT_EQ(e.loc().line, 3);
 }
 
 TEST(YamlGuard, RefusesSeveralDocuments) {

@@ -1,5 +1,3 @@
-# The example of SCENARIO_FORMAT.md v1, verbatim but for the shelf mesh, which
-# points at the project's assets from here.
 version: 1                      # required
 name: layout-a-3x6              # required, [a-z0-9-]+
 description: free text          # optional
@@ -22,7 +20,9 @@ racks:                          # blocks of identical shelves
       goods_per_level: 4
       good_mass: 8              # kg per unit of goods (cargo body mass)
       good_value: 100           # loss when one unit burns or is destroyed
-      mesh: ../../../assets/shelf.obj # optional; a box of `size` when absent (see Meshes below)
+      mesh: ../assets/shelf.obj # optional; a box of `size` when absent (see Meshes below)
+
+shelves:                        # optional single shelves: same keys as rack.shelf plus id, pos, yaw
 
 obstacles:                      # optional: pillars, walls, machines
   - {id: pillar-1, pos: [20, 12], size: [0.6, 0.6, 6], yaw: 0, mesh: optional}
