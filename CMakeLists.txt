@@ -11,12 +11,17 @@ endif()
 
 option(WIRE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(WIRE_BUILD_BENCH "Build the Google Benchmark targets" ON)
+option(WIRE_BUILD_FUZZ "Build only the engine and its libFuzzer targets (needs clang)" OFF)
 set(WIRE_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
 
 include(cmake/WireOptions.cmake)
 include(cmake/WireDependencies.cmake)
 
 add_subdirectory(engine)
+if(WIRE_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
 add_subdirectory(learning)
 add_subdirectory(render)
 add_subdirectory(tools)

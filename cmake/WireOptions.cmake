@@ -20,6 +20,10 @@ target_compile_definitions(wire_options INTERFACE
   WIRE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(wire_options INTERFACE ${PROJECT_SOURCE_DIR})
 
+if(WIRE_BUILD_FUZZ)
+  target_compile_options(wire_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  target_link_options(wire_options INTERFACE -fsanitize=address,undefined)
+endif()
 if(WIRE_SANITIZE)
   target_compile_options(wire_options INTERFACE -fsanitize=${WIRE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(wire_options INTERFACE -fsanitize=${WIRE_SANITIZE})

@@ -275,7 +275,7 @@ TriMesh load_mesh(const std::string& path) {
     rlimit cpu{kImportTimeoutSeconds, kImportTimeoutSeconds + 5};
     ::setrlimit(RLIMIT_CPU, &cpu);
 #if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
-    rlimit mem{8ull << 30, 8ull << 30};
+    rlimit mem{4ull << 30, 4ull << 30};  // a hostile count must not take the machine
     ::setrlimit(RLIMIT_AS, &mem);
 #endif
     std::string out;

@@ -122,7 +122,9 @@ class Builder {
   [[noreturn]] void fail_at(const Station& st, const std::string& msg) const { throw InputError(st.loc, st.key, msg); }
 
   std::string raster_hint() const {
-    return " (AGV " + metres(2 * s_.fleet.half_width()) + " wide, floor.raster " + metres(g_.cell) + ")";
+    std::string hint = " (AGV " + metres(2 * s_.fleet.half_width()) + " wide, floor.raster " + metres(g_.cell);
+    if (g_.cell > 0.5 * s_.fleet.half_width()) hint += "; a finer floor.raster may open narrow gaps";
+    return hint + ")";
   }
 
   // The free cell nearest the station's position within its footprint.

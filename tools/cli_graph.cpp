@@ -25,11 +25,11 @@ struct GraphArgs {
 
 void add_graph(CLI::App& app, Action& action) {
   auto a = std::make_shared<GraphArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "graph",
-      "Derive the operation graph G' of a scenario and write it to DIR as graph.json (nodes, edges with\n"
-      "their paths, shelf access points, and G), graph.dot (GraphViz; draw with neato -n) and map.png\n"
-      "(a top-down map of the layout with G' drawn over it).");
+  CLI::App* cmd = app.add_subcommand("graph", "Write a scenario's operation graph G' (JSON, DOT) and a map (PNG)");
+  cmd->footer(
+      "Writes to DIR: graph.json (G' nodes, edges with their paths, shelf access points, and G; see\n"
+      "docs/operation-graph.md), graph.dot (GraphViz: neato -n -Tsvg graph.dot) and map.png (a top-down\n"
+      "map of the layout with G' drawn over it). Files are written whole or not at all.");
   cmd->add_option("FILE", a->file, "Scenario YAML file")->required();
   cmd->add_option("-o,--out", a->out, "Output folder (created if missing)")->capture_default_str();
   cmd->add_option("--size", a->size, "Longer side of map.png in pixels")->check(CLI::Range(200, 8000))->capture_default_str();

@@ -14,11 +14,11 @@ namespace wire::tools {
 void add_validate(CLI::App& app, Action& action) {
   auto files = std::make_shared<std::vector<std::string>>();
   auto quiet = std::make_shared<bool>(false);
-  CLI::App* cmd = app.add_subcommand(
-      "validate",
-      "Check scenario files: syntax, keys, values, geometry and reachability. Prints one line per file\n"
-      "(shelves, goods, |V| |E| of G, |V'| |E'| of G') and stops with a located error (file:line:col: key)\n"
-      "and a non-zero exit at the first invalid file.");
+  CLI::App* cmd = app.add_subcommand("validate", "Check scenario files and print the sizes of G and G'");
+  cmd->footer(
+      "Checks syntax, keys, values, geometry and reachability. Prints one line per valid file (shelves,\n"
+      "goods, |V| |E| of G, |V'| |E'| of G') and stops at the first invalid file with a located error\n"
+      "(file:line:col: error: key: message) and exit status 1. Format: docs/scenario-format.md.");
   cmd->add_option("FILE", *files, "Scenario YAML files")->required();
   cmd->add_flag("-q,--quiet", *quiet, "Print nothing for valid files");
   cmd->callback([&action, files, quiet] {

@@ -112,3 +112,20 @@ TEST(Mesh, FromMemory) {
 
 }  // namespace
 }  // namespace wire::engine
+
+namespace wire::engine {
+namespace {
+
+// Inputs the fuzzer found (tools/fuzz); each must stay a clean MeshError.
+TEST(Mesh, FuzzerFindingsAreCleanErrors) {
+  for (const char* name : {"collada_huge_alloc.dae"}) {
+    try {
+      load_mesh(test::repo_path(std::string("tests/engine/data/hostile/") + name));
+    } catch (const MeshError& e) {
+      SUCCEED() << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace wire::engine

@@ -31,5 +31,17 @@ TEST(ScenarioFiles, NineLayoutConfigurationsAndTheDefault) {
   EXPECT_TRUE(std::filesystem::exists(test::repo_path("scenarios/layout-a-3x6.yaml")));
 }
 
+TEST(ScenarioFiles, ExamplesAreValid) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(test::repo_path("scenarios/examples"))) {
+    if (entry.path().extension() != ".yaml") continue;
+    const Scenario s = load_scenario(entry.path().string());
+    EXPECT_EQ(s.name + ".yaml", entry.path().filename().string());
+    EXPECT_NO_THROW(derive_layout(s)) << s.name;
+    ++count;
+  }
+  EXPECT_GE(count, 1);
+}
+
 }  // namespace
 }  // namespace wire::engine
