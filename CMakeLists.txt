@@ -12,6 +12,7 @@ endif()
 option(WIRE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(WIRE_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(WIRE_BUILD_FUZZ "Build only the engine and its libFuzzer targets (needs clang)" OFF)
+set(WIRE_FUZZ_SANITIZE "address,undefined" CACHE STRING "Sanitizers for the fuzz build")
 set(WIRE_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
 
 include(cmake/WireOptions.cmake)

@@ -21,8 +21,8 @@ target_compile_definitions(wire_options INTERFACE
 target_include_directories(wire_options INTERFACE ${PROJECT_SOURCE_DIR})
 
 if(WIRE_BUILD_FUZZ)
-  target_compile_options(wire_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
-  target_link_options(wire_options INTERFACE -fsanitize=address,undefined)
+  target_compile_options(wire_options INTERFACE -fsanitize=fuzzer-no-link,${WIRE_FUZZ_SANITIZE} -fno-omit-frame-pointer)
+  target_link_options(wire_options INTERFACE -fsanitize=${WIRE_FUZZ_SANITIZE})
 endif()
 if(WIRE_SANITIZE)
   target_compile_options(wire_options INTERFACE -fsanitize=${WIRE_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)

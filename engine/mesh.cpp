@@ -38,11 +38,11 @@ bool accepted(const std::string& ext) {
   return ext == "obj" || ext == "stl" || ext == "dae" || ext == "gltf" || ext == "glb";
 }
 
-// An importer that knows only the formats wire accepts, so a file is never
-// handed to one of assimp's forty other parsers because of its content.
+// An importer that knows only the format the file's extension names, so a
+// file is never handed to one of assimp's other parsers because of its content.
 class RestrictedImporter {
  public:
-  RestrictedImporter() {
+  explicit RestrictedImporter(const std::string& ext) {
     importer_.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
     importer_.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
     for (size_t i = importer_.GetImporterCount(); i-- > 0;) {
@@ -53,7 +53,7 @@ class RestrictedImporter {
       while (start < exts.size()) {
         size_t end = exts.find(' ', start);
         if (end == std::string::npos) end = exts.size();
-        keep |= accepted(exts.substr(start, end - start));
+        keep |= exts.substr(start, end - start) == ext;
         start = end + 1;
       }
       if (!keep) {
@@ -241,10 +241,11 @@ bool is_supported_mesh_extension(const std::string& path) { return accepted(lowe
 
 TriMesh load_mesh_in_process(const std::string& path) {
   check_file(path);
-  RestrictedImporter imp;
+  RestrictedImporter imp(lower_extension(path));
   const aiScene* scene = imp.get().ReadFile(path, kImportFlags);
   if (!scene) {
     std::string why = imp.get().GetErrorString();
+    if (why.find("No suitable reader") != std::string::npos) why = "not a valid ." + lower_extension(path) + " file";
     throw MeshError("cannot be read" + (why.empty() ? std::string() : ": " + why));
   }
   return convert_scene(scene, lower_extension(path), std::filesystem::path(path).parent_path().string());
@@ -254,7 +255,7 @@ TriMesh load_mesh_from_memory(const void* data, size_t size, const std::string& 
   std::string ext = lower_extension("x." + extension);
   if (!accepted(ext)) throw MeshError("unsupported mesh format '." + extension + "'");
   if (size == 0) throw MeshError("the buffer is empty");
-  RestrictedImporter imp;
+  RestrictedImporter imp(ext);
   const aiScene* scene = imp.get().ReadFileFromMemory(data, size, kImportFlags, ext.c_str());
   if (!scene) throw MeshError(std::string("cannot be read: ") + imp.get().GetErrorString());
   return convert_scene(scene, ext, "");

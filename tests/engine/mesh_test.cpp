@@ -117,6 +117,12 @@ namespace wire::engine {
 namespace {
 
 // Inputs the fuzzer found (tools/fuzz); each must stay a clean MeshError.
+TEST(Mesh, ImporterCrashBecomesAnError) {
+  // assimp 5.2's glTF importer dies of SIGSEGV on this text when it is read
+  // from memory; from a file it must be a clean error either way.
+  EXPECT_THROW(load_mesh(test::repo_path("tests/engine/data/hostile/gltf_importer_segv.gltf")), MeshError);
+}
+
 TEST(Mesh, FuzzerFindingsAreCleanErrors) {
   for (const char* name : {"collada_huge_alloc.dae"}) {
     try {
