@@ -2,6 +2,7 @@
 
 #include <btBulletDynamicsCommon.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -23,6 +24,7 @@ struct PhysicsWorld::Impl {
   struct Body {
     std::unique_ptr<btRigidBody> body;
     std::unique_ptr<btMotionState> motion;
+    double dormant_mass = 0;  // > 0: a dynamic body held static until woken
   };
   std::vector<Body> bodies;  // by BodyId; removed ones are empty
   std::map<std::array<float, 3>, std::unique_ptr<btBoxShape>> boxes;
@@ -131,12 +133,40 @@ BodyId PhysicsWorld::add_kinematic_box(Vec3 size, Vec3 centre, double yaw_rad) {
 }
 
 BodyId PhysicsWorld::add_dynamic_box(Vec3 size, double mass, Vec3 centre, double yaw_rad, bool asleep) {
-  const BodyId id = impl_->add(impl_->box(size), mass, pose(centre, yaw_rad));
+  // Bullet integrates every non-static body each step, sleeping or not; a
+  // body that is asleep is therefore kept static (costing nothing) until woken.
+  const BodyId id = impl_->add(impl_->box(size), asleep ? 0.0 : mass, pose(centre, yaw_rad));
   btRigidBody& b = impl_->get(id);
   b.setCcdMotionThreshold(static_cast<btScalar>(0.25 * std::min({size.x, size.y, size.z})));
   b.setCcdSweptSphereRadius(static_cast<btScalar>(0.2 * std::min({size.x, size.y, size.z})));
-  if (asleep) b.setActivationState(ISLAND_SLEEPING);
+  if (asleep) impl_->bodies[id].dormant_mass = mass;
   return id;
+}
+
+void PhysicsWorld::wake(BodyId id) {
+  btRigidBody& b = impl_->get(id);
+  double& m = impl_->bodies[id].dormant_mass;
+  if (m > 0) {
+    impl_->world.removeRigidBody(&b);
+    btVector3 inertia(0, 0, 0);
+    b.getCollisionShape()->calculateLocalInertia(static_cast<btScalar>(m), inertia);
+    b.setMassProps(static_cast<btScalar>(m), inertia);
+    b.updateInertiaTensor();
+    m = 0;
+    impl_->world.addRigidBody(&b);
+  }
+  b.activate(true);
+}
+
+void PhysicsWorld::settle(BodyId id) {
+  btRigidBody& b = impl_->get(id);
+  if (b.isStaticOrKinematicObject() || b.getActivationState() != ISLAND_SLEEPING) return;
+  impl_->world.removeRigidBody(&b);
+  impl_->bodies[id].dormant_mass = 1.0 / b.getInvMass();
+  b.setMassProps(0, btVector3(0, 0, 0));
+  b.setLinearVelocity(btVector3(0, 0, 0));
+  b.setAngularVelocity(btVector3(0, 0, 0));
+  impl_->world.addRigidBody(&b);
 }
 
 void PhysicsWorld::remove(BodyId id) {
@@ -155,11 +185,9 @@ void PhysicsWorld::set_kinematic_pose(BodyId id, Vec3 centre, double yaw_rad) {
   b.getMotionState()->setWorldTransform(t);
 }
 
-void PhysicsWorld::wake(BodyId id) { impl_->get(id).activate(true); }
-
 void PhysicsWorld::set_velocity(BodyId id, Vec3 lin, Vec3 ang) {
+  wake(id);
   btRigidBody& b = impl_->get(id);
-  b.activate(true);
   b.setLinearVelocity(btVector3(static_cast<btScalar>(lin.x), static_cast<btScalar>(lin.y), static_cast<btScalar>(lin.z)));
   b.setAngularVelocity(btVector3(static_cast<btScalar>(ang.x), static_cast<btScalar>(ang.y), static_cast<btScalar>(ang.z)));
 }
@@ -183,7 +211,7 @@ BodyState PhysicsWorld::state(BodyId id) const {
   const btVector3& w = b.getAngularVelocity();
   s.lin_vel = {v.x(), v.y(), v.z()};
   s.ang_vel = {w.x(), w.y(), w.z()};
-  s.asleep = b.getActivationState() == ISLAND_SLEEPING;
+  s.asleep = b.getActivationState() == ISLAND_SLEEPING || impl_->bodies[id].dormant_mass > 0;
   return s;
 }
 

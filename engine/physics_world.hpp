@@ -59,7 +59,10 @@ class PhysicsWorld {
 
   // Moves a kinematic body to its pose for the end of the next step.
   void set_kinematic_pose(BodyId id, Vec3 centre, double yaw_rad);
+  // Turns a body added asleep (or settled) into a moving one.
   void wake(BodyId id);
+  // A dynamic body Bullet has put to sleep is made static until woken again.
+  void settle(BodyId id);
   void set_velocity(BodyId id, Vec3 lin, Vec3 ang);
 
   void step();

@@ -72,6 +72,9 @@ struct Agv {
   double waited = 0;          // s blocked waiting for a reservation
   bool failed = false;        // a device failure or fire stopped it (incident type a/c)
   bool held_from = false;     // still holds the node it left
+  bool sidestep = false;      // stepping out of another AGV's way, then plan again
+  bool moving = false;        // on its way (holds the edge it drives)
+  bool next_ready = false;    // holds the way on past this edge: drive through
   NodeId home = kNoNode;      // where it parks when idle
 };
 
@@ -99,6 +102,7 @@ struct FireField {
   std::vector<FireCluster> clusters;
   double next_update = 0;           // s
   double total_hrr = 0;             // kW
+  bool warm = false;                // some fuel cell is above ambient
 };
 
 // --- incidents (paper Defs. 4, 5, 8) ---------------------------------------------
@@ -115,6 +119,8 @@ struct Incident {
   AgvId agv = kNone;              // device failures and equipment fires
   int shelf = -1;                 // shelf anomalies (and shelf fires)
   int cluster = -1;               // fires
+  int cell = -1;                  // fires: where it started (an equipment fire's cell)
+  double onset_speed = 0;         // device failures: X's speed until repaired
   std::array<double, 3> x{};      // X = [speed, load, environment] (docs/model.md)
   std::array<double, 3> p{};      // P_Type(I), P_Type(II), P_Type(III)
   double work = 0;                // device failures: responder-seconds done
@@ -142,7 +148,7 @@ struct Responder {
   ResponderAction action;
   double extinguishant = 0;     // s of spraying left
   int carrying = 0;             // cargo units on board
-  std::vector<double> carried_mass;  // kg of each unit carried
+  std::vector<int> carried_types;    // shelf type of each unit carried
   IncidentId working_on = kNone;
   bool spraying = false;
 };
@@ -163,8 +169,15 @@ struct EpisodeCounters {
   double min_agv_gap = 1e9;          // m between AGV footprints, smallest seen
 };
 
+// Reward terms earned since the last decision (eq. 3.12 before weighting).
+struct PendingReward {
+  double succ = 0;  // +r_s per incident handled, -r_s per incident failed
+  double work = 0;  // +r_w per operation done in time, -r_w per deadline missed
+};
+
 struct SimState {
   double time = 0;
+  PendingReward pending;
   int64_t step = 0;
   std::vector<Task> tasks;
   std::vector<Agv> agvs;
@@ -176,8 +189,17 @@ struct SimState {
   std::vector<uint8_t> edge_blocked;
   std::vector<NodeId> node_holder;     // AGV reservation per node (-1 free)
   std::vector<AgvId> edge_holder;
-  std::vector<std::vector<BodyId>> shelf_cargo;  // cargo bodies still on each shelf
-  std::vector<BodyId> floor_cargo;     // fallen cargo bodies (any incident)
+  double next_deadlock_check = 0;
+  struct SlotBody {
+    int slot;
+    BodyId body;
+  };
+  std::vector<std::vector<SlotBody>> shelf_cargo;  // cargo bodies still on each shelf, by slot
+  struct FloorCargo {
+    BodyId body;
+    int type;  // shelf type it came from (size, mass)
+  };
+  std::vector<FloorCargo> floor_cargo;  // cargo bodies off their shelves
   FireField fire;
   EpisodeCounters counters;
   std::vector<uint8_t> vf_ever;        // node ever in V^f (n_vf)

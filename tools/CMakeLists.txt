@@ -1,11 +1,13 @@
 # The `wire` command line: one subcommand per user job.
 add_executable(wire
   cli_graph.cpp
+  cli_simulate.cpp
   cli_validate.cpp
   guarded.cpp
   main.cpp
+  progress.cpp
   version.cpp
 )
-target_link_libraries(wire PRIVATE wire_options wire_engine wire_learning wire_render CLI11::CLI11 yaml-cpp assimp::assimp)
+target_link_libraries(wire PRIVATE wire_options wire_engine wire_learning wire_render CLI11::CLI11 yaml-cpp assimp::assimp nlohmann_json::nlohmann_json Threads::Threads)
 # build/wire, so the README's commands stay short.
 set_target_properties(wire PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   Action action;
   add_validate(app, action);
   add_graph(app, action);
+  add_simulate(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

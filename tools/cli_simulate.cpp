@@ -1,0 +1,182 @@
+// wire simulate SCENARIO --policy P --episodes N --seed S --out DIR: run
+// episodes with a heuristic policy, print the metrics, write them.
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "engine/layout.hpp"
+#include "engine/output_file.hpp"
+#include "engine/policy.hpp"
+#include "engine/scenario.hpp"
+#include "engine/simulation.hpp"
+#include "tools/commands.hpp"
+#include "tools/progress.hpp"
+
+namespace wire::tools {
+
+namespace {
+
+struct SimulateArgs {
+  std::string file;
+  std::string policy = "greedy";
+  int episodes = 10;
+  uint64_t seed = 0;
+  bool seed_given = false;
+  std::string out;
+  int threads = 1;
+};
+
+uint64_t episode_seed(uint64_t base, int episode) {
+  engine::Rng r(base ^ (0x9E3779B97F4A7C15ull * static_cast<uint64_t>(episode + 1)));
+  return r.next();
+}
+
+struct Stat {
+  double mean = 0, std = 0;
+  int n = 0;
+};
+
+Stat stat_of(const std::vector<double>& v) {
+  Stat s;
+  s.n = static_cast<int>(v.size());
+  if (v.empty()) return s;
+  for (double x : v) s.mean += x;
+  s.mean /= v.size();
+  double ss = 0;
+  for (double x : v) ss += (x - s.mean) * (x - s.mean);
+  s.std = v.size() > 1 ? std::sqrt(ss / (v.size() - 1)) : 0.0;
+  return s;
+}
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+}  // namespace
+
+int run_simulate(const SimulateArgs& a) {
+  const engine::Scenario s = engine::load_scenario(a.file);
+  for (const std::string& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  const engine::Layout L = engine::derive_layout(s);
+  const engine::PolicyKind kind = engine::parse_policy(a.policy);
+  const uint64_t base = a.seed_given ? a.seed : s.seed;
+  if (!a.out.empty()) engine::make_output_dir(a.out);
+
+  install_interrupt_handler();
+  std::vector<engine::EpisodeMetrics> results(a.episodes);
+  std::vector<uint8_t> finished(a.episodes, 0);
+  std::atomic<int> next{0}, done{0};
+  std::atomic<long> steps{0};
+  std::mutex report;
+  Progress progress("simulate " + s.name + " (" + a.policy + ")", a.episodes);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string failure;
+  auto worker = [&] {
+    engine::Simulation sim(s, L);
+    engine::HeuristicPolicy policy(kind);
+    for (int e; (e = next.fetch_add(1)) < a.episodes && !interrupted();) {
+      sim.reset(episode_seed(base, e));
+      policy.reset();
+      while (!sim.done() && !interrupted()) {
+        sim.step(policy.act(sim));
+        steps.fetch_add(1);
+      }
+      if (interrupted() && !sim.done()) break;
+      results[e] = sim.metrics();
+      finished[e] = 1;
+      if (sim.state().blew_up) {
+        std::lock_guard<std::mutex> lock(report);
+        std::fprintf(stderr, "\nwarning: episode %d: %s\n", e, sim.state().blow_up_message.c_str());
+      }
+      const int d = done.fetch_add(1) + 1;
+      std::lock_guard<std::mutex> lock(report);
+      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      progress.update(d, number(steps.load() * s.episode.decision_interval / std::max(el, 1e-9)) + "x real time");
+    }
+  };
+  const int nthreads = std::max(1, std::min(a.threads, a.episodes));
+  std::vector<std::thread> pool;
+  for (int i = 1; i < nthreads; ++i) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  progress.finish();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  // Only episodes run to their end count, in episode order.
+  std::vector<int> kept;
+  for (int e = 0; e < a.episodes; ++e)
+    if (finished[e]) kept.push_back(e);
+  std::vector<std::string> names;
+  for (const auto& [name, v] : engine::metric_list(engine::EpisodeMetrics{})) names.push_back(name);
+  std::vector<Stat> stats;
+  for (size_t m = 0; m < names.size(); ++m) {
+    std::vector<double> v;
+    for (int e : kept) v.push_back(engine::metric_list(results[e])[m].second);
+    stats.push_back(stat_of(v));
+  }
+  std::printf("%s, policy %s, %zu episodes, seed %llu\n", s.name.c_str(), a.policy.c_str(), kept.size(),
+              static_cast<unsigned long long>(base));
+  for (size_t m = 0; m < names.size(); ++m)
+    std::printf("  %-24s %12s +- %s\n", names[m].c_str(), number(stats[m].mean).c_str(), number(stats[m].std).c_str());
+  const double sim_seconds = steps.load() * s.episode.decision_interval;
+  std::printf("  %.0f simulated seconds in %.2f s wall (%.0fx real time)\n", sim_seconds, wall, sim_seconds / std::max(wall, 1e-9));
+
+  if (!a.out.empty()) {
+    nlohmann::ordered_json j;
+    j["scenario"] = s.name;
+    j["scenario_file"] = a.file;
+    j["policy"] = a.policy;
+    j["seed"] = base;
+    j["episodes"] = kept.size();
+    for (size_t m = 0; m < names.size(); ++m)
+      j[names[m]] = {{"mean", stats[m].mean}, {"std", stats[m].std}, {"n", stats[m].n}};
+    const std::filesystem::path dir(a.out);
+    engine::write_file_atomic((dir / "metrics.json").string(), j.dump(2) + "\n");
+    std::ostringstream csv;
+    csv << "episode,seed";
+    for (const auto& n : names) csv << ',' << n;
+    csv << '\n';
+    for (int e : kept) {
+      csv << e << ',' << episode_seed(base, e);
+      for (const auto& [n, v] : engine::metric_list(results[e])) csv << ',' << number(v);
+      csv << '\n';
+    }
+    engine::write_file_atomic((dir / "episodes.csv").string(), csv.str());
+    std::printf("  wrote %s/{metrics.json, episodes.csv}\n", a.out.c_str());
+  }
+  if (interrupted()) {
+    std::fprintf(stderr, "interrupted: %zu of %d episodes done and written\n", kept.size(), a.episodes);
+    return kInterrupted;
+  }
+  return kOk;
+}
+
+void add_simulate(CLI::App& app, Action& action) {
+  auto a = std::make_shared<SimulateArgs>();
+  CLI::App* cmd = app.add_subcommand("simulate", "Run episodes with a heuristic responder policy; print and write metrics");
+  cmd->footer(
+      "Each episode is seeded from --seed (default: the scenario's seed) and its index, so results do not\n"
+      "depend on --threads. Writes DIR/metrics.json (every metric as {mean, std, n}, with the scenario,\n"
+      "policy and seed) and DIR/episodes.csv (one row per episode). Ctrl-C stops after the running\n"
+      "episodes' current step and writes the episodes already finished.");
+  cmd->add_option("SCENARIO", a->file, "Scenario YAML file")->required();
+  cmd->add_option("-p,--policy", a->policy, "idle | greedy | assign")
+      ->check(CLI::IsMember({"idle", "greedy", "assign"}))
+      ->capture_default_str();
+  cmd->add_option("-n,--episodes", a->episodes, "Episodes to run")->check(CLI::Range(1, 1000000))->capture_default_str();
+  cmd->add_option("-s,--seed", a->seed, "Base seed (default: the scenario's)")->each([a](const std::string&) { a->seed_given = true; });
+  cmd->add_option("-o,--out", a->out, "Output folder for metrics.json and episodes.csv");
+  cmd->add_option("-j,--threads", a->threads, "Episodes run in parallel")->check(CLI::Range(1, 256))->capture_default_str();
+  cmd->callback([&action, a] { action = [a] { return run_simulate(*a); }; });
+}
+
+}  // namespace wire::tools
