@@ -59,11 +59,13 @@ Vec2 shelf_front(const SimContext& c, int shelf, Vec2* normal) {
   return sh.pos + rotate(Vec2{n_local.x * 0.5 * size.x, n_local.y * 0.5 * size.y}, yaw);
 }
 
+// Mass of the incident's cargo still lying on free floor (boxes that came to
+// rest on a shelf are back in storage).
 double fallen_mass(const PhysicsWorld& world, const SimContext& c, const Incident& inc) {
   double m = 0;
   const double unit = c.s.type_of(c.s.shelves[inc.shelf]).good_mass;
   for (BodyId b : inc.cargo)
-    if (world.exists(b)) m += unit;
+    if (cargo_in_the_way(c, world, b)) m += unit;
   return m;
 }
 
@@ -86,6 +88,14 @@ void open_incident(const SimContext& c, SimState& st, Incident& inc) {
 }
 
 }  // namespace
+
+bool cargo_in_the_way(const SimContext& c, const PhysicsWorld& world, BodyId b) {
+  if (!world.exists(b)) return false;
+  const BodyState s = world.state(b);
+  const Grid& g = c.L.raster.grid;
+  int x, y;
+  return !(g.cell_of({s.pos.x, s.pos.y}, x, y) && c.L.raster.solid(g.index(x, y)));
+}
 
 Vec2 incident_position(const SimContext& c, const SimState& st, const Incident& inc) {
   if (inc.agv >= 0) return st.agvs[inc.agv].pos;
@@ -274,6 +284,7 @@ void update_incidents(const SimContext& c, SimState& st, const PhysicsWorld& wor
     inc.responders_present = 0;
     for (const Responder& r : st.responders)
       if (r.working_on == static_cast<IncidentId>(id)) ++inc.responders_present;
+    if (inc.responders_present > 0) inc.responded = true;
     // t_m = CT / n: n responders do n responder-seconds of work per second.
     if (inc.type == IncidentType::device_failure) inc.work += inc.responders_present * dt;
     if (inc.type == IncidentType::fire && inc.cluster >= 0 && !st.fire.clusters[inc.cluster].alive) {
@@ -286,7 +297,9 @@ void update_incidents(const SimContext& c, SimState& st, const PhysicsWorld& wor
     if (inc.type == IncidentType::device_failure && inc.work < c.s.incidents.response_time) continue;
     inc.x = explanatory(c, st, world, inc);
     inc.p = severity(c.s.incidents.severity[static_cast<int>(inc.type)], inc.x);
-    if (!has_impact(inc.p)) {
+    // Handled (Def. 8) when P(I) is largest again after a response; a fire
+    // that burns itself out has not been handled.
+    if (!has_impact(inc.p) && inc.responded) {
       inc.state = IncidentState::resolved;
       inc.resolved_at = st.time;
       --st.counters.incidents_open;

@@ -41,6 +41,9 @@ void update_incidents(const SimContext& c, SimState& st, const PhysicsWorld& wor
 // At the episode's end every open incident has failed (-r_s each).
 void finish_incidents(const SimContext& c, SimState& st);
 
+// A fallen box still lying on free floor (not back on a shelf): in the way.
+bool cargo_in_the_way(const SimContext& c, const PhysicsWorld& world, BodyId b);
+
 // Where an incident is now (its device, its shelf's aisle side, its fire).
 Vec2 incident_position(const SimContext& c, const SimState& st, const Incident& inc);
 

@@ -131,6 +131,7 @@ bool stands_at(const SimState& st, NodeId n, AgvId me) {
 // AGVs standing still when that is possible.
 void set_route(const SimContext& c, SimState& st, AgvId id, NodeId goal) {
   Agv& a = st.agvs[id];
+  if (a.goal != goal) a.goal_since = st.time;
   a.goal = goal;
   const NodeId from = agv_node(a);
   auto hard = [&](NodeId n) {
@@ -168,6 +169,7 @@ void finish_task(const SimContext& c, SimState& st, PhysicsWorld& world, AgvId i
     ++st.counters.ops_late;
   }
   a.task = kNone;
+  // Home: a place few routes pass (an AGV idling in an aisle blocks it).
   a.mode = AgvMode::parking;
   set_route(c, st, id, a.home);
 }
@@ -245,6 +247,11 @@ bool retreat(const SimContext& c, SimState& st, AgvId id, AgvId other) {
   };
   mark(agv_node(o));
   for (NodeId n : o.route) mark(n);
+  // Not onto a station or another AGV's goal: it would stand in the way there.
+  for (size_t i = 0; i < g.nodes.size(); ++i)
+    if (g.nodes[i].roles & kStation) in_way[i] = 1;
+  for (const Agv& x : st.agvs)
+    if (x.goal != kNoNode && x.task != kNone) in_way[x.goal] = 1;
   const auto held_by_other = [&](NodeId n) { return st.node_holder[n] >= 0 && st.node_holder[n] != id; };
   std::vector<NodeId> prev(g.nodes.size(), kNoNode);
   std::vector<uint8_t> seen(g.nodes.size(), 0);
@@ -272,6 +279,62 @@ bool retreat(const SimContext& c, SimState& st, AgvId id, AgvId other) {
   return false;
 }
 
+// Another AGV stands on `id`'s goal, or set out earlier for the same dead
+// end (a station spur takes one AGV at a time, and the way in is the way out).
+bool goal_claimed(const SimContext& c, const SimState& st, AgvId id) {
+  const Agv& a = st.agvs[id];
+  if (a.goal == kNoNode) return false;
+  if (st.node_holder[a.goal] >= 0 && st.node_holder[a.goal] != id) return true;
+  if (c.L.gp.degree(a.goal) > 1) return false;
+  // Far off, drive on; the queue forms only near the spur.
+  double left = 0;
+  NodeId at = a.place.from;
+  for (NodeId n : a.route) {
+    left += c.edge_length(c.edge_between(at, n));
+    at = n;
+  }
+  if (left > c.k.spur_queue_distance) return false;
+  for (size_t i = 0; i < st.agvs.size(); ++i) {
+    const Agv& o = st.agvs[i];
+    if (static_cast<AgvId>(i) == id || o.failed || o.goal != a.goal || o.task == kNone || o.dwell > 0) continue;
+    if (o.mode != AgvMode::to_pickup && o.mode != AgvMode::to_dropoff) continue;
+    if (o.goal_since < a.goal_since || (o.goal_since == a.goal_since && static_cast<AgvId>(i) < id)) return true;
+  }
+  return false;
+}
+
+bool parked(const Agv& o) {
+  return !o.failed && o.task == kNone && o.place.at_node() && o.route.empty() && o.dwell <= 0;
+}
+
+// Moves an idle AGV out of `requester`'s way; when idle AGVs box it in, those
+// move first (it follows on a later round).
+bool nudge(const SimContext& c, SimState& st, AgvId o, AgvId requester, int depth) {
+  // Home first (a place few routes pass), when the way there opens now and
+  // does not run along the requester's way.
+  Agv& a = st.agvs[o];
+  if (a.place.from != a.home) {
+    set_route(c, st, o, a.home);
+    const Agv& r = st.agvs[requester];
+    const bool along = !a.route.empty() && std::find(r.route.begin(), r.route.end(), a.route.front()) != r.route.end();
+    const EdgeId e = a.route.empty() ? -1 : c.edge_between(a.place.from, a.route.front());
+    if (!along && e >= 0 && edge_available(c, st, e, o) && node_available(c, st, a.route.front(), o)) {
+      a.mode = AgvMode::parking;
+      return true;
+    }
+    a.route.clear();
+    a.goal = a.place.from;
+  }
+  if (retreat(c, st, o, requester)) return true;
+  if (depth >= 6) return false;
+  const NodeId at = st.agvs[o].place.from;
+  for (auto l = c.L.gp.links_begin(at); l != c.L.gp.links_end(at); ++l) {
+    const AgvId q = st.node_holder[l->node];
+    if (q >= 0 && q != requester && q != o && parked(st.agvs[q]) && nudge(c, st, q, o, depth + 1)) return true;
+  }
+  return false;
+}
+
 bool waiting(const Agv& a) { return !a.failed && a.place.at_node() && !a.moving && a.dwell <= 0 && !a.route.empty(); }
 
 // AGVs waiting on each other in a cycle: the least urgent that can, retreats.
@@ -283,16 +346,49 @@ void resolve_deadlocks(const SimContext& c, SimState& st) {
     if (waiting(st.agvs[i]) && st.agvs[i].waited >= 1.0) waits_for[i] = blocker_ahead(c, st, static_cast<AgvId>(i));
   for (size_t i = 0; i < n; ++i) {
     const AgvId b = waits_for[i];
-    if (b < 0) continue;
-    Agv& o = st.agvs[b];
-    if (!o.failed && o.task == kNone && o.place.at_node() && o.route.empty() && o.dwell <= 0)
-      retreat(c, st, b, static_cast<AgvId>(i));
+    if (b >= 0 && parked(st.agvs[b])) nudge(c, st, b, static_cast<AgvId>(i), 0);
+  }
+  // An AGV waiting for its goal to be free, standing in another's way, steps off it.
+  for (size_t i = 0; i < n; ++i) {
+    const AgvId b = waits_for[i];
+    if (b >= 0 && st.agvs[b].waiting_claim && waiting(st.agvs[b])) retreat(c, st, b, static_cast<AgvId>(i));
+  }
+  // An idle AGV standing on another's goal goes home (or anywhere else).
+  for (size_t i = 0; i < n; ++i) {
+    const Agv& a = st.agvs[i];
+    if (!waiting(a) || a.goal == kNoNode) continue;
+    const AgvId h = st.node_holder[a.goal];
+    if (h < 0 || h == static_cast<AgvId>(i)) continue;
+    Agv& o = st.agvs[h];
+    if (o.failed || o.task != kNone || !o.place.at_node() || !o.route.empty() || o.dwell > 0) continue;
+    if (o.home != a.goal) {
+      o.mode = AgvMode::parking;
+      set_route(c, st, h, o.home);
+    } else {
+      retreat(c, st, h, static_cast<AgvId>(i));
+    }
   }
   // Waiting long on anything at all: step back out of the blocker's way.
   for (size_t i = 0; i < n; ++i)
     if (waits_for[i] >= 0 && st.agvs[i].waited >= c.k.give_way_wait) {
       if (retreat(c, st, static_cast<AgvId>(i), waits_for[i])) st.agvs[i].waited = 0;
     }
+  // Jammed for long all the same: a step to a neighbour picked at random (but
+  // reproducibly) breaks the symmetry that keeps a knot tied.
+  for (size_t i = 0; i < n; ++i) {
+    Agv& a = st.agvs[i];
+    if (!waiting(a) || a.waited < c.k.jam_wait) continue;
+    std::vector<std::pair<EdgeId, NodeId>> free;
+    for (auto l = c.L.gp.links_begin(a.place.from); l != c.L.gp.links_end(a.place.from); ++l)
+      if (edge_available(c, st, l->edge, static_cast<AgvId>(i)) && node_available(c, st, l->node, static_cast<AgvId>(i)) &&
+          !(c.L.gp.nodes[l->node].roles & kStation))
+        free.push_back({l->edge, l->node});
+    if (free.empty()) continue;
+    Rng pick(static_cast<uint64_t>(st.step) * 7919 + i);
+    a.route.assign(1, free[static_cast<size_t>(pick.uniform_int(0, static_cast<int64_t>(free.size()) - 1))].second);
+    a.sidestep = true;
+    a.waited = 0;
+  }
   std::vector<uint8_t> done(n, 0);
   for (size_t start = 0; start < n; ++start) {
     // Follow the waits-for chain; a repeat closes a cycle.
@@ -308,8 +404,21 @@ void resolve_deadlocks(const SimContext& c, SimState& st) {
     if (cur < 0 || pos[cur] < 0) continue;
     std::vector<AgvId> cycle(chain.begin() + pos[cur], chain.end());
     std::stable_sort(cycle.begin(), cycle.end(), [&](AgvId x, AgvId y) { return urgency(st, x) > urgency(st, y); });
+    bool freed = false;
     for (AgvId x : cycle)
-      if (retreat(c, st, x, waits_for[x])) break;
+      if ((freed = retreat(c, st, x, waits_for[x]))) break;
+    // Everyone in the cycle boxed in: move a neighbour that boxes one of them in.
+    for (size_t k = 0; !freed && k < cycle.size(); ++k) {
+      const AgvId x = cycle[k];
+      const NodeId at = st.agvs[x].place.from;
+      for (auto l = c.L.gp.links_begin(at); !freed && l != c.L.gp.links_end(at); ++l) {
+        const AgvId y = st.node_holder[l->node];
+        if (y < 0 || y == x || y == waits_for[x] || st.agvs[y].failed || !st.agvs[y].place.at_node() ||
+            st.agvs[y].dwell > 0 || st.agvs[y].moving)
+          continue;
+        freed = retreat(c, st, y, x);
+      }
+    }
   }
 }
 
@@ -436,18 +545,18 @@ void drive_agvs(const SimContext& c, SimState& st, PhysicsWorld& world, double d
         a.waited = 0;
         if (a.sidestep) {
           a.sidestep = false;
-          if (a.mode != AgvMode::idle) set_route(c, st, id, a.goal);
+          if (a.mode == AgvMode::idle && a.place.from != a.home) a.mode = AgvMode::parking;  // back home later
+          if (a.mode != AgvMode::idle) set_route(c, st, id, a.mode == AgvMode::parking ? a.home : a.goal);
         } else if (a.mode == AgvMode::to_pickup || a.mode == AgvMode::to_dropoff || a.mode == AgvMode::parking) {
           if (agv_node(a) == a.goal) arrive(c, st, world, id);
           else set_route(c, st, id, a.goal);
         }
         continue;
       }
-      // Never queue up to a goal another AGV stands on (a station at the end
-      // of a spur, above all): wait here, off its way out.
-      const bool goal_taken = a.goal != kNoNode && st.node_holder[a.goal] >= 0 && st.node_holder[a.goal] != id &&
-                              !a.sidestep;
-      if (goal_taken || !acquire_ahead(c, st, id, a.place.from, 0)) {
+      // Never queue up to a goal another AGV stands on or is bound for first
+      // (a station at the end of a spur, above all): wait here, off its way.
+      a.waiting_claim = !a.sidestep && goal_claimed(c, st, id);
+      if (a.waiting_claim || !acquire_ahead(c, st, id, a.place.from, 0)) {
         wait_at_node(c, st, id, dt);
         continue;
       }

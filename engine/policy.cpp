@@ -75,7 +75,7 @@ NodeId goal_for(const SimContext& c, const SimState& st, const PhysicsWorld& wor
       Vec2 best = incident_position(c, st, inc);
       double best_d = 1e300;
       for (BodyId b : inc.cargo) {
-        if (!world.exists(b)) continue;
+        if (!cargo_in_the_way(c, world, b)) continue;
         const BodyState s = world.state(b);
         const double dd = distance({s.pos.x, s.pos.y}, from);
         if (dd < best_d) {
@@ -166,7 +166,7 @@ ResponderAction HeuristicPolicy::pursue(const Simulation& sim, ResponderId rid, 
   if (r.carrying > 0 && (r.carrying >= c.s.responders.carry_capacity || !cargo_job || o.pickup == kNoBody)) {
     bool more = false;
     if (cargo_job)
-      for (BodyId b : st.incidents[target].cargo) more |= sim.world().exists(b);
+      for (BodyId b : st.incidents[target].cargo) more |= cargo_in_the_way(c, sim.world(), b);
     if (r.carrying >= c.s.responders.carry_capacity || !more || !cargo_job) {
       if (o.at_drop_zone) return {ActionKind::drop, kNoNode};
       return move_toward(c, st, rid, c.L.gp.station_node[c.drop_stations.front()]);

@@ -137,6 +137,8 @@ void begin_decision(const SimContext& c, SimState& st, PhysicsWorld& world, cons
           st.floor_cargo.erase(it);
           world.remove(o.pickup);
           ++r.carrying;
+          for (Incident& inc : st.incidents)
+            if (std::find(inc.cargo.begin(), inc.cargo.end(), o.pickup) != inc.cargo.end()) inc.responded = true;
         }
         break;
       case ActionKind::drop:

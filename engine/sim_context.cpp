@@ -51,25 +51,47 @@ SimContext::SimContext(const Scenario& sc, const Layout& lay) : s(sc), L(lay) {
   for (size_t e = 0; e < gp.edges.size(); ++e)
     for (NodeId n : edge_near_nodes[e]) node_near_edges[n].push_back(static_cast<EdgeId>(e));
 
-  // Parking: chargers first, then dead ends and other quiet nodes, far from
-  // each other's conflicts, so idle AGVs keep out of the corridors.
+  // Parking: chargers first, then places few routes pass through (a sampled
+  // count of shortest paths between shelves and stations), spread apart so
+  // parked AGVs never touch.
   std::vector<NodeId> order;
   for (size_t i = 0; i < s.stations.size(); ++i)
     if (s.stations[i].kind == StationKind::charger) order.push_back(gp.station_node[i]);
+  std::vector<NodeId> key;
+  for (size_t n = 0; n < gp.nodes.size(); ++n)
+    if (gp.nodes[n].roles & (kAccess | kStation)) key.push_back(static_cast<NodeId>(n));
+  std::vector<double> through(gp.nodes.size(), 0.0);
+  const size_t stride = std::max<size_t>(1, key.size() / 48);
+  for (size_t k = 0; k < key.size(); k += stride) {
+    const std::vector<double> dist = gp.distances_from(key[k]);
+    // Walk each key node back to the source along a shortest path.
+    for (NodeId t : key) {
+      if (!std::isfinite(dist[t])) continue;
+      NodeId cur = t;
+      for (size_t guard = 0; guard < gp.nodes.size() && cur != key[k]; ++guard) {
+        NodeId best = kNoNode;
+        for (auto l = gp.links_begin(cur); l != gp.links_end(cur); ++l)
+          if (std::abs(dist[l->node] + gp.edges[l->edge].length - dist[cur]) < 1e-9 && (best == kNoNode || l->node < best))
+            best = l->node;
+        if (best == kNoNode) break;
+        if (best != key[k]) through[best] += 1;
+        cur = best;
+      }
+    }
+  }
   std::vector<NodeId> rest(gp.nodes.size());
   std::iota(rest.begin(), rest.end(), 0);
-  std::stable_sort(rest.begin(), rest.end(), [&](NodeId a, NodeId b) {
-    // Dead ends serving no shelf or station first; access points and
-    // stations last (an AGV parked there would stand in others' way).
-    const auto rank = [&](NodeId n) {
-      const OpNode& node = gp.nodes[n];
-      if (node.roles & kStation) return 3;
-      if (node.roles & kAccess) return 2;
-      if (gp.degree(n) == 2) return 2;  // on a corridor
-      return gp.degree(n) <= 1 ? 0 : 1;
-    };
-    return rank(a) < rank(b);
-  });
+  // Dead ends first, then corridor nodes serving no shelf, then shelves'
+  // access points, then junctions (a parked AGV there stands in every way
+  // through it), stations last; fewest routes first within each.
+  const auto penalty = [&](NodeId n) {
+    const OpNode& node = gp.nodes[n];
+    int rank = gp.degree(n) <= 1 ? 0 : gp.degree(n) == 2 ? 1 : 3;
+    if (rank == 1 && (node.roles & kAccess)) rank = 2;
+    if (node.roles & kStation) rank = 4;
+    return rank * 1e9 + through[n];
+  };
+  std::stable_sort(rest.begin(), rest.end(), [&](NodeId a, NodeId b) { return penalty(a) < penalty(b); });
   order.insert(order.end(), rest.begin(), rest.end());
   std::vector<uint8_t> taken(gp.nodes.size(), 0);
   for (NodeId n : order) {
@@ -77,7 +99,7 @@ SimContext::SimContext(const Scenario& sc, const Layout& lay) : s(sc), L(lay) {
     if (taken[n]) continue;
     parking.push_back(n);
     taken[n] = 1;
-    for (NodeId c : node_conflicts[n]) taken[c] = 1;
+    for (NodeId m : node_conflicts[n]) taken[m] = 1;
   }
   for (NodeId n : order) {  // more AGVs than spread-out places: share what is left
     if (static_cast<int>(parking.size()) >= s.fleet.count) break;

@@ -28,13 +28,15 @@ struct ModelConstants {
   double handling_per_good = 1.0;      // s per unit
   double respond_range = 2.0;          // m: a responder at a device or cargo
   double spray_range = 3.5;            // m from a burning cell
-  double pickup_range = 1.6;           // m
+  double pickup_range = 2.0;           // m
   double refill_rate = 20;             // s of extinguishant per s at the depot
   double depot_range = 2.0;            // m
   double blocking_period = 0.5;        // s between fallen-cargo blocking updates
   double dispatch_period = 0.5;        // s between dispatch rounds
   double replan_wait = 3.0;            // s an AGV waits before re-routing
-  double give_way_wait = 15.0;         // s an AGV waits before stepping out of its blocker's way
+  double spur_queue_distance = 10.0;   // m: within this of a busy dead-end goal, wait
+  double give_way_wait = 20.0;
+  double jam_wait = 40.0;              // s: still stuck, a random step aside         // s an AGV waits before stepping out of its blocker's way
 };
 
 struct CargoSlot {

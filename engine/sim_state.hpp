@@ -74,6 +74,8 @@ struct Agv {
   bool held_from = false;     // still holds the node it left
   bool sidestep = false;      // stepping out of another AGV's way, then plan again
   bool moving = false;        // on its way (holds the edge it drives)
+  bool waiting_claim = false; // waiting for its goal, held or claimed by another
+  double goal_since = 0;      // s: when it set out for its goal
   bool next_ready = false;    // holds the way on past this edge: drive through
   NodeId home = kNoNode;      // where it parks when idle
 };
@@ -124,6 +126,7 @@ struct Incident {
   std::array<double, 3> x{};      // X = [speed, load, environment] (docs/model.md)
   std::array<double, 3> p{};      // P_Type(I), P_Type(II), P_Type(III)
   double work = 0;                // device failures: responder-seconds done
+  bool responded = false;         // a responder has worked on it (handled needs a response)
   int responders_present = 0;
   double resolved_at = -1;
   std::vector<BodyId> cargo;      // shelf anomalies: the bodies that fell

@@ -36,6 +36,9 @@ class Simulation {
   ActionOptions options(ResponderId r) const { return action_options(ctx_, st_, *world_, r); }
   EpisodeMetrics metrics() const { return compute_metrics(ctx_, st_); }
   int substeps() const { return substeps_; }
+  // Fault injection for tests (a NaN, a lost body); not for normal use.
+  PhysicsWorld& physics_for_testing() { return *world_; }
+  SimState& state_for_testing() { return st_; }
 
  private:
   void physics_step();

@@ -18,16 +18,22 @@ target_compile_definitions(wire_test_support PUBLIC WIRE_TEST_DATA="${CMAKE_CURR
 
 wire_test_suite(engine_tests
   SOURCES
+    engine/fire_test.cpp
     engine/geometry_test.cpp
     engine/graph_io_test.cpp
+    engine/hungarian_test.cpp
+    engine/incidents_test.cpp
     engine/layout_test.cpp
     engine/mesh_test.cpp
     engine/op_graph_test.cpp
     engine/output_file_test.cpp
+    engine/physics_world_test.cpp
     engine/raster_test.cpp
+    engine/rng_test.cpp
     engine/scenario_check_test.cpp
     engine/scenario_files_test.cpp
     engine/scenario_parse_test.cpp
+    engine/simulation_test.cpp
     engine/skeleton_test.cpp
     engine/yaml_guard_test.cpp
   LIBS wire_engine nlohmann_json::nlohmann_json)
