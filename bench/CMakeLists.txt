@@ -3,3 +3,6 @@ find_package(benchmark REQUIRED)
 
 add_executable(scenario_bench scenario_bench.cpp)
 target_link_libraries(scenario_bench PRIVATE wire_options wire_engine benchmark::benchmark yaml-cpp)
+
+add_executable(engine_bench engine_bench.cpp)
+target_link_libraries(engine_bench PRIVATE wire_options wire_engine benchmark::benchmark PkgConfig::BULLET)

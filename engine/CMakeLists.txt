@@ -31,7 +31,6 @@ add_library(wire_engine STATIC
   yaml_guard.cpp
   yaml_reader.cpp
 )
-pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 target_link_libraries(wire_engine
   PUBLIC wire_options
   PRIVATE yaml-cpp assimp::assimp nlohmann_json::nlohmann_json PkgConfig::BULLET)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job on a scenario (default: scenarios/layout-a-3x6.yaml): validate
-# it, then derive and draw its operation graph G' into out/<name>/. Grows into
-# simulate → train → render as those land.
+# it, derive and draw its operation graph G', then simulate it with the
+# heuristic responder baselines; everything goes to out/<name>/. Grows into
+# train → render as those land.
 #
 #   tools/main_job.sh [SCENARIO] [OUT_DIR]
 set -euo pipefail
@@ -13,4 +14,8 @@ wire=${WIRE:-build/wire}
 
 "$wire" validate "$scenario"
 "$wire" graph "$scenario" --out "$out"
+for policy in idle greedy assign; do
+  "$wire" simulate "$scenario" --policy "$policy" --episodes "${EPISODES:-10}" --threads "$(nproc 2>/dev/null || echo 2)" \
+    --out "$out/simulate-$policy"
+done
 echo "main job done: $out"

@@ -106,3 +106,69 @@ TEST(Cli, GraphWritesJsonDotAndPng) {
 
 }  // namespace
 }  // namespace wire
+
+namespace wire {
+namespace {
+
+std::string slurp(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+TEST(Cli, SimulateWritesMetricsAndEpisodes) {
+  test::ScratchDir dir;
+  const std::string out = (dir.path() / "sim").string();
+  const CmdResult r = run("simulate " + test::repo_path("scenarios/layout-a-2x4.yaml") +
+                          " --policy greedy --episodes 3 --seed 5 --out " + out);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("rate_sf"), std::string::npos);
+  const auto j = nlohmann::json::parse(slurp(out + "/metrics.json"));
+  EXPECT_EQ(j["scenario"], "layout-a-2x4");
+  EXPECT_EQ(j["policy"], "greedy");
+  EXPECT_EQ(j["seed"], 5);
+  for (const char* m : {"rate_s", "rate_f", "rate_sf", "reward", "loss", "ops_late", "safe_distance_breaches"}) {
+    ASSERT_TRUE(j.contains(m)) << m;
+    EXPECT_EQ(j[m]["n"], 3) << m;
+    EXPECT_TRUE(j[m].contains("mean") && j[m].contains("std")) << m;
+  }
+  const std::string csv = slurp(out + "/episodes.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);  // header + 3 episodes
+}
+
+TEST(Cli, SimulateIsDeterministicWhateverTheThreadCount) {
+  test::ScratchDir dir;
+  const std::string base = "simulate " + test::repo_path("scenarios/layout-b-2x4.yaml") + " --policy assign --episodes 4 --seed 9";
+  ASSERT_EQ(run(base + " --threads 1 --out " + (dir.path() / "a").string()).status, 0);
+  ASSERT_EQ(run(base + " --threads 1 --out " + (dir.path() / "b").string()).status, 0);
+  ASSERT_EQ(run(base + " --threads 2 --out " + (dir.path() / "c").string()).status, 0);
+  const std::string a = slurp((dir.path() / "a/metrics.json").string());
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, slurp((dir.path() / "b/metrics.json").string()));
+  EXPECT_EQ(a, slurp((dir.path() / "c/metrics.json").string()));
+  EXPECT_EQ(slurp((dir.path() / "a/episodes.csv").string()), slurp((dir.path() / "c/episodes.csv").string()));
+}
+
+TEST(Cli, SimulateStopsCleanlyOnInterrupt) {
+  test::ScratchDir dir;
+  const std::string out = (dir.path() / "int").string();
+  const std::string cmd = std::string(WIRE_BINARY) + " simulate " + test::repo_path("scenarios/layout-a-3x6.yaml") +
+                          " --episodes 100000 --out " + out + " >/dev/null 2>&1 & pid=$!; sleep 3; kill -INT $pid; wait $pid";
+  const int st = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(st), 130);
+  const auto j = nlohmann::json::parse(slurp(out + "/metrics.json"));
+  EXPECT_GT(j["rate_s"]["n"].get<int>(), 0);
+  EXPECT_LT(j["rate_s"]["n"].get<int>(), 100000);
+  for (const auto& e : std::filesystem::directory_iterator(out))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << "left a temporary file";
+}
+
+TEST(Cli, SimulateRejectsBadArguments) {
+  EXPECT_EQ(run("simulate " + test::repo_path("scenarios/layout-a-2x4.yaml") + " --policy clever").status, 2);
+  EXPECT_EQ(run("simulate " + test::repo_path("scenarios/layout-a-2x4.yaml") + " --episodes 0").status, 2);
+  test::ScratchDir dir;
+  const std::string file = dir.write("plain", "x");
+  EXPECT_EQ(run("simulate " + test::repo_path("scenarios/layout-a-2x4.yaml") + " --episodes 1 --out " + file + "/x").status, 3);
+}
+
+}  // namespace
+}  // namespace wire
