@@ -100,6 +100,13 @@ double penetration(const ConvexPolygon& a, const ConvexPolygon& b) {
                   min_overlap_on_edges(b.points, a.points, b.points));
 }
 
+double point_segment_distance(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 d = b - a;
+  const double l2 = dot(d, d);
+  const double t = l2 > 0 ? std::clamp(dot(p - a, d) / l2, 0.0, 1.0) : 0.0;
+  return distance(p, a + t * d);
+}
+
 bool triangle_overlaps_box(const std::array<Vec2, 3>& tri, const Aabb2& box, double eps) {
   const std::vector<Vec2> t(tri.begin(), tri.end());
   const std::vector<Vec2> sq = {box.min, {box.max.x, box.min.y}, box.max, {box.min.x, box.max.y}};

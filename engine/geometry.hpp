@@ -54,6 +54,9 @@ ConvexPolygon convex_hull(std::vector<Vec2> points);
 // are apart or only touch.
 double penetration(const ConvexPolygon& a, const ConvexPolygon& b);
 
+// Distance from p to the segment ab.
+double point_segment_distance(Vec2 p, Vec2 a, Vec2 b);
+
 // Same test for a triangle against an axis-aligned square (for rasterising).
 bool triangle_overlaps_box(const std::array<Vec2, 3>& tri, const Aabb2& box, double eps);
 

@@ -24,9 +24,8 @@ void OperationGraph::build_adjacency() {
 
 namespace {
 
-template <class OnSettle>
-void dijkstra(const OperationGraph& g, NodeId from, std::vector<double>& dist, std::vector<NodeId>& prev,
-              OnSettle&& settle) {
+void dijkstra(const OperationGraph& g, NodeId from, NodeId stop_at, const OperationGraph::NodeFilter& node_ok,
+              const OperationGraph::EdgeFilter& edge_ok, std::vector<double>& dist, std::vector<NodeId>& prev) {
   dist.assign(g.nodes.size(), std::numeric_limits<double>::infinity());
   prev.assign(g.nodes.size(), kNoNode);
   using Item = std::pair<double, NodeId>;
@@ -37,10 +36,10 @@ void dijkstra(const OperationGraph& g, NodeId from, std::vector<double>& dist, s
     const auto [d, n] = q.top();
     q.pop();
     if (d > dist[n]) continue;
-    if (!settle(n)) return;
+    if (n == stop_at) return;
     for (auto l = g.links_begin(n); l != g.links_end(n); ++l) {
+      if ((edge_ok && !edge_ok(l->edge)) || (node_ok && !node_ok(l->node))) continue;
       const double nd = d + g.edges[l->edge].length;
-      // Ties broken by node id so paths never depend on heap order.
       if (nd < dist[l->node] || (nd == dist[l->node] && n < prev[l->node])) {
         dist[l->node] = nd;
         prev[l->node] = n;
@@ -52,18 +51,20 @@ void dijkstra(const OperationGraph& g, NodeId from, std::vector<double>& dist, s
 
 }  // namespace
 
-std::vector<double> OperationGraph::distances_from(NodeId from) const {
+std::vector<double> OperationGraph::distances_from(NodeId from, const NodeFilter& node_ok) const {
   std::vector<double> dist;
   std::vector<NodeId> prev;
-  dijkstra(*this, from, dist, prev, [](NodeId) { return true; });
+  dijkstra(*this, from, kNoNode, node_ok, nullptr, dist, prev);
   return dist;
 }
 
-std::vector<NodeId> OperationGraph::shortest_path(NodeId from, NodeId to) const {
+std::vector<NodeId> OperationGraph::shortest_path(NodeId from, NodeId to, const NodeFilter& node_ok,
+                                                  const EdgeFilter& edge_ok) const {
+  if (from == to) return {from};
   std::vector<double> dist;
   std::vector<NodeId> prev;
-  dijkstra(*this, from, dist, prev, [&](NodeId n) { return n != to; });
-  if (dist[to] == std::numeric_limits<double>::infinity()) return {};
+  dijkstra(*this, from, to, node_ok, edge_ok, dist, prev);
+  if (prev[to] == kNoNode) return {};
   std::vector<NodeId> path;
   for (NodeId n = to; n != kNoNode; n = prev[n]) path.push_back(n);
   std::reverse(path.begin(), path.end());

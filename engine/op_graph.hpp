@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -67,10 +68,15 @@ class OperationGraph {
   const Link* links_end(NodeId n) const { return links_.data() + offsets_[n + 1]; }
   int degree(NodeId n) const { return offsets_[n + 1] - offsets_[n]; }
 
+  // Which nodes and edges a search may use (empty: all).
+  using NodeFilter = std::function<bool(NodeId)>;
+  using EdgeFilter = std::function<bool(EdgeId)>;
   // Shortest path lengths from `from` to every node (infinity when unreachable).
-  std::vector<double> distances_from(NodeId from) const;
-  // Node sequence of a shortest path, empty when there is none.
-  std::vector<NodeId> shortest_path(NodeId from, NodeId to) const;
+  std::vector<double> distances_from(NodeId from, const NodeFilter& node_ok = nullptr) const;
+  // Node sequence of a shortest path, empty when there is none. Ties are
+  // broken by node id, so paths never depend on heap order.
+  std::vector<NodeId> shortest_path(NodeId from, NodeId to, const NodeFilter& node_ok = nullptr,
+                                    const EdgeFilter& edge_ok = nullptr) const;
   // Number of connected components.
   int components() const;
 

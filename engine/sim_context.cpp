@@ -5,17 +5,6 @@
 #include <numeric>
 
 namespace wire::engine {
-namespace {
-
-double point_segment_distance(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 d = b - a;
-  const double l2 = dot(d, d);
-  const double t = l2 > 0 ? std::clamp(dot(p - a, d) / l2, 0.0, 1.0) : 0.0;
-  return distance(p, a + t * d);
-}
-
-}  // namespace
-
 SimContext::SimContext(const Scenario& sc, const Layout& lay) : s(sc), L(lay) {
   const OperationGraph& gp = L.gp;
   edge_arc.resize(gp.edges.size());

@@ -11,17 +11,6 @@
 
 namespace wire::engine {
 
-namespace {
-
-double point_segment_distance(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 d = b - a;
-  const double l2 = dot(d, d);
-  const double t = l2 > 0 ? std::clamp(dot(p - a, d) / l2, 0.0, 1.0) : 0.0;
-  return distance(p, a + t * d);
-}
-
-}  // namespace
-
 Simulation::Simulation(const Scenario& s, const Layout& L) : ctx_(s, L) {
   substeps_ = std::max(1, static_cast<int>(std::lround(s.episode.decision_interval * s.episode.physics_rate)));
   reset(s.seed);
