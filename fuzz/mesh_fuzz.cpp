@@ -1,28 +1,51 @@
-// Any bytes as a mesh in one of the accepted formats (the first byte picks
-// which): the import succeeds or throws MeshError, or std::bad_alloc when a
-// hostile count asks for more memory than allowed. wire's load_mesh runs the
-// import in a memory-capped child, where that becomes a MeshError; here the
-// same cap is set on this process. Built without ASan (tools/fuzz), whose
-// operator new aborts on a huge request instead of throwing.
+// Any bytes as a mesh file in one of the accepted formats (the first byte
+// picks which). By default through wire's own load_mesh, which runs assimp in a
+// memory-capped child process: whatever the file, the answer is a mesh or a
+// MeshError, never a crash of wire. With WIRE_FUZZ_IN_PROCESS=1 assimp runs in
+// this process instead (coverage-guided, for hunting inputs that crash
+// assimp itself; such inputs go to tests/engine/data/hostile/).
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <new>
-
-#include <sys/resource.h>
+#include <string>
 
 #include "engine/mesh.hpp"
 
+namespace {
+bool in_process() {
+  static const bool v = std::getenv("WIRE_FUZZ_IN_PROCESS") != nullptr;
+  return v;
+}
+}  // namespace
+
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  rlimit mem{3ull << 30, 3ull << 30};
-  ::setrlimit(RLIMIT_AS, &mem);
+  if (in_process()) {
+    rlimit mem{3ull << 30, 3ull << 30};
+    ::setrlimit(RLIMIT_AS, &mem);
+  }
   return 0;
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 2) return 0;
   static const char* kFormats[] = {"obj", "stl", "dae", "gltf", "glb"};
+  const std::string ext = kFormats[data[0] % 5];
   try {
-    (void)wire::engine::load_mesh_from_memory(data + 1, size - 1, kFormats[data[0] % 5]);
+    if (in_process()) {
+      (void)wire::engine::load_mesh_from_memory(data + 1, size - 1, ext);
+    } else {
+      const std::string path = "/tmp/wire-mesh-fuzz-" + std::to_string(::getpid()) + "." + ext;
+      if (FILE* f = std::fopen(path.c_str(), "wb")) {
+        std::fwrite(data + 1, 1, size - 1, f);
+        std::fclose(f);
+        (void)wire::engine::load_mesh(path);
+      }
+    }
   } catch (const wire::engine::MeshError&) {
   } catch (const std::bad_alloc&) {
   }

@@ -124,7 +124,7 @@ TEST(Mesh, ImporterCrashBecomesAnError) {
 }
 
 TEST(Mesh, FuzzerFindingsAreCleanErrors) {
-  for (const char* name : {"collada_huge_alloc.dae"}) {
+  for (const char* name : {"collada_huge_alloc.dae", "obj_map_in_memory_segv.obj"}) {
     try {
       load_mesh(test::repo_path(std::string("tests/engine/data/hostile/") + name));
     } catch (const MeshError& e) {
