@@ -43,8 +43,7 @@ void build_shelves(const SimContext& c, SimState& st, PhysicsWorld& world) {
   }
 }
 
-int take_shelf_goods(const SimContext& c, SimState& st, PhysicsWorld& world, int shelf, int n) {
-  (void)c;
+int take_shelf_goods(SimState& st, PhysicsWorld& world, int shelf, int n) {
   auto& slots = st.shelf_cargo[shelf];
   std::sort(slots.begin(), slots.end(), [](const auto& a, const auto& b) { return a.slot < b.slot; });
   int taken = 0;

@@ -15,7 +15,7 @@ Vec3 cargo_slot_position(const SimContext& c, int shelf, int slot);
 void build_shelves(const SimContext& c, SimState& st, PhysicsWorld& world);
 
 // Takes up to n goods off a shelf (top levels first); returns how many.
-int take_shelf_goods(const SimContext& c, SimState& st, PhysicsWorld& world, int shelf, int n);
+int take_shelf_goods(SimState& st, PhysicsWorld& world, int shelf, int n);
 
 // Puts n goods on a shelf, in free slots while there are any.
 void put_shelf_goods(const SimContext& c, SimState& st, PhysicsWorld& world, int shelf, int n);

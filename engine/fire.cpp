@@ -131,7 +131,7 @@ void step_fire(const SimContext& c, SimState& st, PhysicsWorld& world, double dt
       for (uint32_t j : c.shelf_cells[s]) shelf_fuel += F.fuel[j];
       const int left = static_cast<int>(std::ceil(shelf_fuel / fuel_per_good(c, s) - 1e-6));
       if (left < st.shelf_goods[s]) {
-        const int burnt = take_shelf_goods(c, st, world, s, st.shelf_goods[s] - left);
+        const int burnt = take_shelf_goods(st, world, s, st.shelf_goods[s] - left);
         const double value = burnt * c.s.type_of(c.s.shelves[s]).good_value;
         st.counters.loss_value += value;
         st.node_loss[c.L.gp.shelf_node[s]] += value;

@@ -80,11 +80,10 @@ double max_temperature(const SimContext& c, const SimState& st, const Incident& 
   return T;
 }
 
-void open_incident(const SimContext& c, SimState& st, Incident& inc) {
+void open_incident(SimState& st, Incident& inc) {
   inc.state = IncidentState::open;
   ++st.counters.incidents_open;
   st.vf_ever[inc.node] = 1;
-  (void)c;
 }
 
 }  // namespace
@@ -247,7 +246,7 @@ void start_due_incidents(const SimContext& c, SimState& st, PhysicsWorld& world,
         break;
       }
     }
-    open_incident(c, st, inc);
+    open_incident(st, inc);
   }
 }
 
@@ -273,7 +272,7 @@ void chain_fires(const SimContext& c, SimState& st, const PhysicsWorld& world, c
     inc.p = severity(c.s.incidents.severity[static_cast<int>(IncidentType::fire)], inc.x);
     ++st.counters.chain_fires;
     st.incidents.push_back(inc);
-    open_incident(c, st, st.incidents.back());
+    open_incident(st, st.incidents.back());
   }
 }
 

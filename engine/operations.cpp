@@ -180,7 +180,7 @@ void arrive(const SimContext& c, SimState& st, PhysicsWorld& world, AgvId id) {
     case AgvMode::to_pickup: {
       Task& t = st.tasks[a.task];
       a.mode = AgvMode::loading;
-      a.carrying = t.inbound ? t.goods : take_shelf_goods(c, st, world, t.shelf, t.goods);
+      a.carrying = t.inbound ? t.goods : take_shelf_goods(st, world, t.shelf, t.goods);
       a.dwell = handling_time(c, t.goods);
       break;
     }
