@@ -461,6 +461,7 @@ Scenario load_scenario(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError({path, 0, 0}, "", "no such file");
   if (std::filesystem::is_directory(path, ec)) throw InputError({path, 0, 0}, "", "is a directory, not a scenario file");
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError({path, 0, 0}, "", "is not a regular file");
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) throw InputError({path, 0, 0}, "", "cannot read: " + ec.message());
   const YamlLimits limits;
