@@ -2,6 +2,7 @@
 # incidents, fire, metrics and the multi-agent environment.
 add_library(wire_engine STATIC
   cargo.cpp
+  env.cpp
   error.cpp
   fire.cpp
   footprint.cpp

@@ -97,19 +97,27 @@ void place_responders(const SimContext& c, SimState& st, PhysicsWorld& world) {
 }
 
 ActionOptions action_options(const SimContext& c, const SimState& st, const PhysicsWorld& world, ResponderId id) {
-  const Responder& r = st.responders[id];
   ActionOptions o;
+  action_options(c, st, world, id, o);
+  return o;
+}
+
+void action_options(const SimContext& c, const SimState& st, const PhysicsWorld& world, ResponderId id, ActionOptions& o) {
+  const Responder& r = st.responders[id];
+  o.moves.clear();
+  o.respond = kNone;
+  o.pickup = kNoBody;
   if (r.place.at_node()) {
     for (auto l = c.L.gp.links_begin(r.place.from); l != c.L.gp.links_end(r.place.from); ++l)
       if (c.L.responder_reachable[l->node]) o.moves.push_back(l->node);
   } else {
-    o.moves = {r.place.from, r.place.to};
+    o.moves.push_back(r.place.from);
+    o.moves.push_back(r.place.to);
   }
   o.respond = respond_target(c, st, r);
   if (r.carrying < c.s.responders.carry_capacity) o.pickup = pickup_target(c, st, world, r);
   o.drop = r.carrying > 0;
   o.at_drop_zone = in_drop_zone(c, r.pos);
-  return o;
 }
 
 void begin_decision(const SimContext& c, SimState& st, PhysicsWorld& world, const std::vector<ResponderAction>& actions) {
@@ -127,6 +135,7 @@ void begin_decision(const SimContext& c, SimState& st, PhysicsWorld& world, cons
       case ActionKind::pickup:
         if (r.carrying >= c.s.responders.carry_capacity) {
           ++st.counters.resource_exhaustions;  // asked to carry more than it can
+          ++r.exhaustions;
           a = {};
         } else if (o.pickup == kNoBody) {
           a = {};
@@ -210,6 +219,7 @@ void drive_responders(const SimContext& c, SimState& st, PhysicsWorld& world, do
           if (r.extinguishant <= 0) {
             r.extinguishant = 0;
             ++st.counters.resource_exhaustions;
+            ++r.exhaustions;
           }
         }
       }

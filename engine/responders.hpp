@@ -23,6 +23,8 @@ struct ActionOptions {
   bool at_drop_zone = false;
 };
 ActionOptions action_options(const SimContext& c, const SimState& st, const PhysicsWorld& world, ResponderId r);
+// The same into `out`, reusing its storage.
+void action_options(const SimContext& c, const SimState& st, const PhysicsWorld& world, ResponderId r, ActionOptions& out);
 
 // Sets each responder's action for the coming decision interval; pickups and
 // drops happen here, at once. Invalid actions become `stay`.

@@ -154,6 +154,7 @@ struct Responder {
   std::vector<int> carried_types;    // shelf type of each unit carried
   IncidentId working_on = kNone;
   bool spraying = false;
+  int exhaustions = 0;          // times its tank ran dry or it was asked to carry too much
 };
 
 // --- metrics ------------------------------------------------------------------------

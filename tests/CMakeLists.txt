@@ -18,6 +18,7 @@ target_compile_definitions(wire_test_support PUBLIC WIRE_TEST_DATA="${CMAKE_CURR
 
 wire_test_suite(engine_tests
   SOURCES
+    engine/env_test.cpp
     engine/fire_test.cpp
     engine/geometry_test.cpp
     engine/graph_io_test.cpp
