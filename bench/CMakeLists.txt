@@ -6,3 +6,6 @@ target_link_libraries(scenario_bench PRIVATE wire_options wire_engine benchmark:
 
 add_executable(engine_bench engine_bench.cpp)
 target_link_libraries(engine_bench PRIVATE wire_options wire_engine benchmark::benchmark PkgConfig::BULLET)
+
+add_executable(env_bench env_bench.cpp)
+target_link_libraries(env_bench PRIVATE wire_options wire_engine benchmark::benchmark PkgConfig::BULLET)

@@ -29,9 +29,10 @@ add_library(wire_engine STATIC
   simulation.cpp
   skeleton.cpp
   synthetic_layout.cpp
+  vec_env.cpp
   yaml_guard.cpp
   yaml_reader.cpp
 )
 target_link_libraries(wire_engine
-  PUBLIC wire_options
+  PUBLIC wire_options Threads::Threads
   PRIVATE yaml-cpp assimp::assimp nlohmann_json::nlohmann_json PkgConfig::BULLET)

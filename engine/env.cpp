@@ -200,7 +200,8 @@ void Env::observe_agent(int i, float* obs, uint8_t* mask) const {
   v[7] = static_cast<float>(L_.gp.nodes[node].pos.y / fs.y);
   v[8] = me.place.at_node() ? 1.0f : 0.0f;
   // Open incidents, nearest by path first.
-  node_dist_ = L_.gp.distances_from(node, [&](NodeId x) { return L_.responder_reachable[x] != 0; });
+  const auto reachable = [&](NodeId x) { return L_.responder_reachable[x] != 0; };
+  L_.gp.distances_from(node, node_dist_, reachable);
   incident_order_.clear();
   for (size_t k = 0; k < st.incidents.size(); ++k)
     if (st.incidents[k].state == IncidentState::open) incident_order_.push_back(static_cast<int32_t>(k));

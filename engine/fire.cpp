@@ -110,10 +110,14 @@ void step_fire(const SimContext& c, SimState& st, PhysicsWorld& world, double dt
 
   // 2. Burning cells share their cluster's heat release and use up fuel; burnt
   //    goods come off their shelf (w_i) and their value is loss at the node (f(t)).
-  std::vector<int> count(nk, 0);
+  // Scratch kept across updates (a step allocates nothing once warm).
+  thread_local std::vector<int> count;
+  thread_local std::vector<uint32_t> still;
+  thread_local std::vector<Vec2> sum;
+  thread_local std::vector<double> reach2;
+  count.assign(nk, 0);
   for (uint32_t i : F.burning) ++count[F.cluster[i]];
-  std::vector<uint32_t> still;
-  still.reserve(F.burning.size());
+  still.clear();
   const double cooled = c.k.ambient + 0.5 * (fd.ignition_temperature - c.k.ambient);
   for (uint32_t i : F.burning) {
     const int32_t k = F.cluster[i];
@@ -146,7 +150,7 @@ void step_fire(const SimContext& c, SimState& st, PhysicsWorld& world, double dt
   F.burning.swap(still);
 
   // Clusters: cells left and their centre; none left means the fire is over.
-  std::vector<Vec2> sum(nk, Vec2{0, 0});
+  sum.assign(nk, Vec2{0, 0});
   std::fill(count.begin(), count.end(), 0);
   for (uint32_t i : F.burning) {
     ++count[F.cluster[i]];
@@ -166,18 +170,38 @@ void step_fire(const SimContext& c, SimState& st, PhysicsWorld& world, double dt
     F.total_hrr += f.hrr;
   }
 
-  // 3. Fuel cells follow the radiant heat they receive; hot enough, they ignite.
-  const double h = c.k.heat_transfer, relax = 1 - std::exp(-dt / c.k.heating_tau);
+  // 3. Fuel cells follow the radiant heat they receive; hot enough, they
+  //    ignite. Temperatures change slowly (tau 8 s): every heating_every-th
+  //    update is enough. A cluster's reach: where its flux falls below
+  //    0.1 kW/m^2 (2.5 K).
+  if (++F.updates % c.k.heating_every != 0) {
+    for (FireCluster& f : F.clusters) f.suppressed_by = 0;
+    return;
+  }
+  const double heat_dt = dt * c.k.heating_every;
+  const double h = c.k.heat_transfer, relax = 1 - std::exp(-heat_dt / c.k.heating_tau);
+  reach2.assign(nk, -1.0);
+  for (size_t k = 0; k < nk; ++k) {
+    const FireCluster& f = F.clusters[k];
+    if (!f.alive || f.hrr <= 0) continue;
+    const double r = std::sqrt(fd.spread_scale * c.k.radiative_fraction * f.hrr / (4 * M_PI * 0.1)) + cluster_radius(c, f);
+    reach2[k] = r * r;
+  }
   bool warm = false;
   for (uint32_t i : F.fuel_cells) {
     if (F.cluster[i] >= 0) continue;
     double q = 0;
     const Vec2 p = g.centre(i);
-    for (const FireCluster& f : F.clusters)
-      if (f.alive) q += radiant_flux(c, f, p);
-    const double target = c.k.ambient + q / h;
+    for (size_t k = 0; k < nk; ++k) {
+      if (reach2[k] < 0) continue;
+      const Vec2 d = p - F.clusters[k].centre;
+      if (dot(d, d) <= reach2[k]) q += radiant_flux(c, F.clusters[k], p);
+    }
     float& T = F.temperature[i];
+    if (q == 0 && T == static_cast<float>(c.k.ambient)) continue;
+    const double target = c.k.ambient + q / h;
     T = static_cast<float>(T + (target - T) * relax);
+    if (std::abs(T - c.k.ambient) < 0.05) T = static_cast<float>(c.k.ambient);
     warm |= T > c.k.ambient + 1;
     if (T >= fd.ignition_temperature && F.fuel[i] > 0) {
       join_or_start(c, st, i);

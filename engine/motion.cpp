@@ -13,12 +13,12 @@ NodeId nearest_node(const SimContext& c, const GraphPlace& p) {
   return p.along <= 0.5 * c.edge_length(p.edge) ? p.from : p.to;
 }
 
-std::vector<NodeId> plan_route(const SimContext& c, NodeId from, NodeId to, const std::function<bool(NodeId)>& node_ok,
-                               const std::function<bool(EdgeId)>& edge_ok) {
+std::vector<NodeId> plan_route(const SimContext& c, NodeId from, NodeId to, OperationGraph::NodeFilter node_ok,
+                               OperationGraph::EdgeFilter edge_ok) {
   return c.L.gp.shortest_path(from, to, node_ok, edge_ok);
 }
 
-std::vector<double> route_distances(const SimContext& c, NodeId from, const std::function<bool(NodeId)>& node_ok) {
+std::vector<double> route_distances(const SimContext& c, NodeId from, OperationGraph::NodeFilter node_ok) {
   return c.L.gp.distances_from(from, node_ok);
 }
 

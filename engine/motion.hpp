@@ -2,7 +2,6 @@
 // responders.
 #pragma once
 
-#include <functional>
 #include <vector>
 
 #include "engine/sim_context.hpp"
@@ -18,12 +17,11 @@ NodeId nearest_node(const SimContext& c, const GraphPlace& p);
 // Shortest node sequence from `from` to `to` (both included) over nodes and
 // edges the filters accept; empty when there is none. Deterministic.
 std::vector<NodeId> plan_route(const SimContext& c, NodeId from, NodeId to,
-                               const std::function<bool(NodeId)>& node_ok = nullptr,
-                               const std::function<bool(EdgeId)>& edge_ok = nullptr);
+                               OperationGraph::NodeFilter node_ok = nullptr,
+                               OperationGraph::EdgeFilter edge_ok = nullptr);
 
 // Distances from `from` to every node under the same filters.
-std::vector<double> route_distances(const SimContext& c, NodeId from,
-                                    const std::function<bool(NodeId)>& node_ok = nullptr);
+std::vector<double> route_distances(const SimContext& c, NodeId from, OperationGraph::NodeFilter node_ok = nullptr);
 
 // Speed after one step toward `target`, changing by at most accel * dt.
 inline double approach(double speed, double target, double accel, double dt) {

@@ -24,17 +24,26 @@ void OperationGraph::build_adjacency() {
 
 namespace {
 
-void dijkstra(const OperationGraph& g, NodeId from, NodeId stop_at, const OperationGraph::NodeFilter& node_ok,
-              const OperationGraph::EdgeFilter& edge_ok, std::vector<double>& dist, std::vector<NodeId>& prev) {
+using Item = std::pair<double, NodeId>;
+
+void dijkstra(const OperationGraph& g, NodeId from, NodeId stop_at, OperationGraph::NodeFilter node_ok,
+              OperationGraph::EdgeFilter edge_ok, std::vector<double>& dist, std::vector<NodeId>& prev) {
   dist.assign(g.nodes.size(), std::numeric_limits<double>::infinity());
   prev.assign(g.nodes.size(), kNoNode);
-  using Item = std::pair<double, NodeId>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
+  // The heap's storage is kept between calls (searches run every step).
+  thread_local std::vector<Item> heap;
+  heap.clear();
+  const auto cmp = std::greater<Item>();
+  const auto push = [&](Item it) {
+    heap.push_back(it);
+    std::push_heap(heap.begin(), heap.end(), cmp);
+  };
   dist[from] = 0;
-  q.push({0, from});
-  while (!q.empty()) {
-    const auto [d, n] = q.top();
-    q.pop();
+  push({0, from});
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), cmp);
+    const auto [d, n] = heap.back();
+    heap.pop_back();
     if (d > dist[n]) continue;
     if (n == stop_at) return;
     for (auto l = g.links_begin(n); l != g.links_end(n); ++l) {
@@ -43,7 +52,7 @@ void dijkstra(const OperationGraph& g, NodeId from, NodeId stop_at, const Operat
       if (nd < dist[l->node] || (nd == dist[l->node] && n < prev[l->node])) {
         dist[l->node] = nd;
         prev[l->node] = n;
-        q.push({nd, l->node});
+        push({nd, l->node});
       }
     }
   }
@@ -51,23 +60,35 @@ void dijkstra(const OperationGraph& g, NodeId from, NodeId stop_at, const Operat
 
 }  // namespace
 
-std::vector<double> OperationGraph::distances_from(NodeId from, const NodeFilter& node_ok) const {
+void OperationGraph::distances_from(NodeId from, std::vector<double>& out, NodeFilter node_ok) const {
+  thread_local std::vector<NodeId> prev;
+  dijkstra(*this, from, kNoNode, node_ok, nullptr, out, prev);
+}
+
+std::vector<double> OperationGraph::distances_from(NodeId from, NodeFilter node_ok) const {
   std::vector<double> dist;
-  std::vector<NodeId> prev;
-  dijkstra(*this, from, kNoNode, node_ok, nullptr, dist, prev);
+  distances_from(from, dist, node_ok);
   return dist;
 }
 
-std::vector<NodeId> OperationGraph::shortest_path(NodeId from, NodeId to, const NodeFilter& node_ok,
-                                                  const EdgeFilter& edge_ok) const {
-  if (from == to) return {from};
-  std::vector<double> dist;
-  std::vector<NodeId> prev;
+void OperationGraph::shortest_path(NodeId from, NodeId to, std::vector<NodeId>& path, NodeFilter node_ok,
+                                   EdgeFilter edge_ok) const {
+  path.clear();
+  if (from == to) {
+    path.push_back(from);
+    return;
+  }
+  thread_local std::vector<double> dist;
+  thread_local std::vector<NodeId> prev;
   dijkstra(*this, from, to, node_ok, edge_ok, dist, prev);
-  if (prev[to] == kNoNode) return {};
-  std::vector<NodeId> path;
+  if (prev[to] == kNoNode) return;
   for (NodeId n = to; n != kNoNode; n = prev[n]) path.push_back(n);
   std::reverse(path.begin(), path.end());
+}
+
+std::vector<NodeId> OperationGraph::shortest_path(NodeId from, NodeId to, NodeFilter node_ok, EdgeFilter edge_ok) const {
+  std::vector<NodeId> path;
+  shortest_path(from, to, path, node_ok, edge_ok);
   return path;
 }
 

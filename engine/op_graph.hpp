@@ -3,10 +3,10 @@
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <string>
 #include <vector>
 
+#include "engine/fn_ref.hpp"
 #include "engine/geometry.hpp"
 
 namespace wire::engine {
@@ -69,14 +69,17 @@ class OperationGraph {
   int degree(NodeId n) const { return offsets_[n + 1] - offsets_[n]; }
 
   // Which nodes and edges a search may use (empty: all).
-  using NodeFilter = std::function<bool(NodeId)>;
-  using EdgeFilter = std::function<bool(EdgeId)>;
+  using NodeFilter = FnRef<bool(NodeId)>;
+  using EdgeFilter = FnRef<bool(EdgeId)>;
   // Shortest path lengths from `from` to every node (infinity when unreachable).
-  std::vector<double> distances_from(NodeId from, const NodeFilter& node_ok = nullptr) const;
+  std::vector<double> distances_from(NodeId from, NodeFilter node_ok = nullptr) const;
+  void distances_from(NodeId from, std::vector<double>& out, NodeFilter node_ok = nullptr) const;
   // Node sequence of a shortest path, empty when there is none. Ties are
   // broken by node id, so paths never depend on heap order.
-  std::vector<NodeId> shortest_path(NodeId from, NodeId to, const NodeFilter& node_ok = nullptr,
-                                    const EdgeFilter& edge_ok = nullptr) const;
+  std::vector<NodeId> shortest_path(NodeId from, NodeId to, NodeFilter node_ok = nullptr,
+                                    EdgeFilter edge_ok = nullptr) const;
+  void shortest_path(NodeId from, NodeId to, std::vector<NodeId>& out, NodeFilter node_ok = nullptr,
+                     EdgeFilter edge_ok = nullptr) const;
   // Number of connected components.
   int components() const;
 

@@ -1,6 +1,7 @@
 #include "engine/operations.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <numeric>
@@ -81,16 +82,25 @@ struct Step {
   NodeId node;
 };
 
+// A way ahead is a few steps (through a junction cluster): no heap needed.
+struct Way {
+  std::array<Step, 12> steps;
+  int n = 0;
+  const Step* begin() const { return steps.data(); }
+  const Step* end() const { return steps.data() + n; }
+  bool empty() const { return n == 0; }
+};
+
 // The way ahead from `from` along the route from index k: the next step, and
 // on through junctions (degree != 2) to the next corridor node or the goal.
-std::vector<Step> way_ahead(const SimContext& c, const Agv& a, NodeId from, size_t k) {
-  std::vector<Step> out;
+Way way_ahead(const SimContext& c, const Agv& a, NodeId from, size_t k) {
+  Way out;
   NodeId at = from;
-  for (size_t i = k; i < a.route.size(); ++i) {
+  for (size_t i = k; i < a.route.size() && out.n < static_cast<int>(out.steps.size()); ++i) {
     const NodeId next = a.route[i];
     const EdgeId e = c.edge_between(at, next);
     if (e < 0) break;
-    out.push_back({e, next});
+    out.steps[out.n++] = {e, next};
     if (next == a.goal || c.L.gp.degree(next) == 2) break;
     at = next;
   }
@@ -98,7 +108,7 @@ std::vector<Step> way_ahead(const SimContext& c, const Agv& a, NodeId from, size
 }
 
 bool acquire_ahead(const SimContext& c, SimState& st, AgvId me, NodeId from, size_t k) {
-  const std::vector<Step> way = way_ahead(c, st.agvs[me], from, k);
+  const Way way = way_ahead(c, st.agvs[me], from, k);
   if (way.empty()) return false;
   for (const Step& s : way)
     if (!edge_available(c, st, s.edge, me) || !node_available(c, st, s.node, me)) return false;
@@ -145,9 +155,10 @@ void set_route(const SimContext& c, SimState& st, AgvId id, NodeId goal) {
     return h < 0 || h == id || !st.agvs[h].failed;
   };
   auto soft = [&](NodeId n) { return hard(n) && (n == goal || !stands_at(st, n, id)); };
-  std::vector<NodeId> path = plan_route(c, from, goal, soft, hard_edge);
-  if (path.empty()) path = plan_route(c, from, goal, hard, hard_edge);
-  if (path.empty()) path = plan_route(c, from, goal);  // wait for the way to clear
+  thread_local std::vector<NodeId> path;
+  c.L.gp.shortest_path(from, goal, path, soft, hard_edge);
+  if (path.empty()) c.L.gp.shortest_path(from, goal, path, hard, hard_edge);
+  if (path.empty()) c.L.gp.shortest_path(from, goal, path);  // wait for the way to clear
   // The route lists the nodes still to reach; on an edge it starts with its end.
   a.route.assign(path.begin() + (path.empty() || !a.place.at_node() ? 0 : 1), path.end());
   if (!a.place.at_node() && a.route.empty()) a.route.push_back(a.place.to);
@@ -341,7 +352,8 @@ bool waiting(const Agv& a) { return !a.failed && a.place.at_node() && !a.moving 
 // An idle AGV parked in someone's way moves off it.
 void resolve_deadlocks(const SimContext& c, SimState& st) {
   const size_t n = st.agvs.size();
-  std::vector<AgvId> waits_for(n, kNone);
+  thread_local std::vector<AgvId> waits_for;
+  waits_for.assign(n, kNone);
   for (size_t i = 0; i < n; ++i)
     if (waiting(st.agvs[i]) && st.agvs[i].waited >= 1.0) waits_for[i] = blocker_ahead(c, st, static_cast<AgvId>(i));
   for (size_t i = 0; i < n; ++i) {
@@ -389,11 +401,14 @@ void resolve_deadlocks(const SimContext& c, SimState& st) {
     a.sidestep = true;
     a.waited = 0;
   }
-  std::vector<uint8_t> done(n, 0);
+  thread_local std::vector<uint8_t> done;
+  thread_local std::vector<AgvId> chain;
+  thread_local std::vector<int> pos;
+  done.assign(n, 0);
   for (size_t start = 0; start < n; ++start) {
     // Follow the waits-for chain; a repeat closes a cycle.
-    std::vector<AgvId> chain;
-    std::vector<int> pos(n, -1);
+    chain.clear();
+    pos.assign(n, -1);
     AgvId cur = static_cast<AgvId>(start);
     while (cur >= 0 && !done[cur] && pos[cur] < 0) {
       pos[cur] = static_cast<int>(chain.size());
@@ -479,20 +494,23 @@ void place_agvs(const SimContext& c, SimState& st, PhysicsWorld& world) {
 }
 
 void dispatch_tasks(const SimContext& c, SimState& st) {
-  std::vector<TaskId> ready;
+  thread_local std::vector<TaskId> ready;
+  ready.clear();
   for (size_t i = 0; i < st.tasks.size(); ++i)
     if (st.tasks[i].status == TaskStatus::pending && st.tasks[i].release <= st.time) ready.push_back(static_cast<TaskId>(i));
   if (ready.empty()) return;
   std::stable_sort(ready.begin(), ready.end(), [&](TaskId a, TaskId b) { return st.tasks[a].deadline < st.tasks[b].deadline; });
   for (TaskId t : ready) {
-    std::vector<AgvId> idle;
+    thread_local std::vector<AgvId> idle;
+    idle.clear();
     for (size_t i = 0; i < st.agvs.size(); ++i) {
       const Agv& a = st.agvs[i];
       if (!a.failed && a.task == kNone && (a.mode == AgvMode::idle || a.mode == AgvMode::parking))
         idle.push_back(static_cast<AgvId>(i));
     }
     if (idle.empty()) return;
-    const std::vector<double> d = c.L.gp.distances_from(pickup_node(st.tasks[t]));
+    thread_local std::vector<double> d;
+    c.L.gp.distances_from(pickup_node(st.tasks[t]), d);
     AgvId best = idle[0];
     for (AgvId a : idle)
       if (d[agv_node(st.agvs[a])] < d[agv_node(st.agvs[best])]) best = a;

@@ -25,12 +25,20 @@ bool in_drop_zone(const SimContext& c, Vec2 p) {
   return false;
 }
 
-// The nearest burning cell of a cluster to p, as a distance.
-double distance_to_fire(const SimContext& c, const SimState& st, int cluster, Vec2 p) {
-  double best = 1e300;
+// The nearest burning cell of a cluster to p, as a distance; `within` stops
+// the search early (anything closer will do).
+double distance_to_fire(const SimContext& c, const SimState& st, int cluster, Vec2 p, double within) {
+  const FireCluster& f = st.fire.clusters[cluster];
   const Grid& g = c.L.raster.grid;
+  // No cell of the cluster lies nearer than its centre less its extent.
+  const double extent = g.cell * std::sqrt(2.0 * std::max(1, f.cells));
+  if (distance(f.centre, p) - extent > within) return 1e300;
+  double best = 1e300;
   for (uint32_t i : st.fire.burning)
-    if (st.fire.cluster[i] == cluster) best = std::min(best, distance(g.centre(i), p));
+    if (st.fire.cluster[i] == cluster) {
+      best = std::min(best, distance(g.centre(i), p));
+      if (best <= within) break;
+    }
   return best;
 }
 
@@ -48,7 +56,7 @@ IncidentId respond_target(const SimContext& c, const SimState& st, const Respond
       if (d > c.k.respond_range) continue;
     } else if (inc.type == IncidentType::fire) {
       if (r.extinguishant <= 0 || inc.cluster < 0 || !st.fire.clusters[inc.cluster].alive) continue;
-      d = distance_to_fire(c, st, inc.cluster, r.pos);
+      d = distance_to_fire(c, st, inc.cluster, r.pos, c.k.spray_range);
       if (d > c.k.spray_range) continue;
     } else {
       continue;  // fallen cargo is cleared by pickup
@@ -124,7 +132,8 @@ void begin_decision(const SimContext& c, SimState& st, PhysicsWorld& world, cons
   for (size_t i = 0; i < st.responders.size(); ++i) {
     Responder& r = st.responders[i];
     ResponderAction a = i < actions.size() ? actions[i] : ResponderAction{};
-    const ActionOptions o = action_options(c, st, world, static_cast<ResponderId>(i));
+    thread_local ActionOptions o;
+    action_options(c, st, world, static_cast<ResponderId>(i), o);
     switch (a.kind) {
       case ActionKind::move:
         if (std::find(o.moves.begin(), o.moves.end(), a.target) == o.moves.end()) a = {};

@@ -20,7 +20,8 @@ struct ModelConstants {
   double radiative_fraction = 0.35;    // chi_r
   double heat_transfer = 0.04;         // kW/(m^2 K): target surface losses
   double heating_tau = 8;              // s: how fast a cell follows its heat flux
-  double fire_dt = 0.25;               // s between fire-field updates
+  double fire_dt = 0.25;               // s between fire-field updates (growth, decay, fuel)
+  int heating_every = 4;               // heating and ignition every this many updates (1 s)
   double extinguished_hrr = 1.0;       // kW: below this a suppressed fire is out
   double agv_accel = 1.0;              // m/s^2
   double responder_accel = 2.0;        // m/s^2

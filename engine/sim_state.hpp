@@ -105,6 +105,7 @@ struct FireField {
   double next_update = 0;           // s
   double total_hrr = 0;             // kW
   bool warm = false;                // some fuel cell is above ambient
+  int64_t updates = 0;              // field updates so far
 };
 
 // --- incidents (paper Defs. 4, 5, 8) ---------------------------------------------

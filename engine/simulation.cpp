@@ -83,9 +83,9 @@ void Simulation::physics_step() {
     next_dispatch_ += ctx_.k.dispatch_period;
   }
   if (st_.time >= next_fire_) {
-    std::vector<size_t> ignited;
-    step_fire(ctx_, st_, *world_, ctx_.k.fire_dt, ignited);
-    chain_fires(ctx_, st_, *world_, ignited);
+    ignited_.clear();
+    step_fire(ctx_, st_, *world_, ctx_.k.fire_dt, ignited_);
+    chain_fires(ctx_, st_, *world_, ignited_);
     update_incidents(ctx_, st_, *world_, ctx_.k.fire_dt);
     next_fire_ += ctx_.k.fire_dt;
   }

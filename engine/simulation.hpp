@@ -55,6 +55,7 @@ class Simulation {
   double next_dispatch_ = 0, next_fire_ = 0, next_block_ = 0;
   double last_loss_frac_ = 0;
   std::vector<uint8_t> pair_close_;  // responder x AGV pairs inside d
+  std::vector<size_t> ignited_;      // scratch
 };
 
 }  // namespace wire::engine

@@ -36,6 +36,7 @@ wire_test_suite(engine_tests
     engine/scenario_parse_test.cpp
     engine/simulation_test.cpp
     engine/skeleton_test.cpp
+    engine/vec_env_test.cpp
     engine/yaml_guard_test.cpp
   LIBS wire_engine nlohmann_json::nlohmann_json)
 
