@@ -9,6 +9,7 @@ add_library(wire_engine STATIC
   geometry.cpp
   graph_io.cpp
   hungarian.cpp
+  incident_log.cpp
   incidents.cpp
   layout.cpp
   mesh.cpp

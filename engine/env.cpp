@@ -287,6 +287,15 @@ void Env::state(float* out) const {
   e[5] = static_cast<float>(sim_.context().total_goods_value > 0 ? st.counters.loss_value / sim_.context().total_goods_value : 0.0);
 }
 
+void Env::stacked_grids(float* out) const {
+  std::vector<float> obs(obs_size());
+  std::vector<uint8_t> mask(act_.count);
+  for (int i = 0; i < n_agents_; ++i) {
+    observe_agent(i, obs.data(), mask.data());
+    std::copy(obs.begin(), obs.begin() + static_cast<long>(grid_size()), out + static_cast<size_t>(i) * grid_size());
+  }
+}
+
 void Env::graph_snapshot(float* f) const {
   const SimContext& c = sim_.context();
   const SimState& st = sim_.state();
@@ -327,6 +336,8 @@ void Env::constraint_matrix(uint8_t* mc) const {
       if (a.failed && a.task != kNone) at_risk = st.time > st.tasks[a.task].deadline - st.tasks[a.task].expected;
       if (distance(a.pos, me) < d || at_risk) mark(a.pos, 0.0);
     }
+    for (int j = 0; j < n_agents_; ++j)
+      if (j != i && distance(st.responders[j].pos, me) < d) mark(st.responders[j].pos, 0.0);
     for (int y = 0; y < n; ++y)
       for (int x = 0; x < n; ++x) {
         const Vec2 p = me + Vec2{(x - half) * cfg_.cell, (y - half) * cfg_.cell};

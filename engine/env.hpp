@@ -87,10 +87,14 @@ class Env {
   // S = {M_c, h_c, I_t, A_t} flattened: every agent's vector part, then
   // episode features (time, operation and incident status).
   void state(float* out) const;
+  // F_X: every agent's local grid, stacked (n_agents x grid_size()).
+  void stacked_grids(float* out) const;
   // The G' snapshot: node features (node_count x kNodeFeatures); adjacency is
   // constant: layout().gp.
   void graph_snapshot(float* node_features) const;
-  // Ground-truth constraint matrix M_c (n_agents x grid x grid, 0/1) and
+  // Ground-truth constraint matrix M_c (n_agents x grid x grid, 0/1): the
+  // cells holding a constraint entity (a device or responder within d, a
+  // burning cell, a blocked node, a stopped AGV whose deadline is at risk);
   // threshold h_c; the accumulated violation counts per agent and kind.
   void constraint_matrix(uint8_t* mc) const;
   double constraint_threshold() const;

@@ -23,6 +23,7 @@ wire_test_suite(engine_tests
     engine/geometry_test.cpp
     engine/graph_io_test.cpp
     engine/hungarian_test.cpp
+    engine/incident_log_test.cpp
     engine/incidents_test.cpp
     engine/layout_test.cpp
     engine/mesh_test.cpp

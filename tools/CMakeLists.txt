@@ -1,6 +1,7 @@
 # The `wire` command line: one subcommand per user job.
 add_executable(wire
   cli_graph.cpp
+  cli_logs.cpp
   cli_simulate.cpp
   cli_validate.cpp
   guarded.cpp

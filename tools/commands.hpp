@@ -18,6 +18,7 @@ using Action = std::function<int()>;
 void add_validate(CLI::App& app, Action& action);
 void add_graph(CLI::App& app, Action& action);
 void add_simulate(CLI::App& app, Action& action);
+void add_logs(CLI::App& app, Action& action);
 
 // Runs an action, printing InputError / OutputError / other failures as one
 // clean message each.

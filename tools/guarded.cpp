@@ -4,6 +4,7 @@
 #include "engine/error.hpp"
 #include "engine/output_file.hpp"
 #include "tools/commands.hpp"
+#include "tools/progress.hpp"
 
 namespace wire::tools {
 
@@ -17,6 +18,9 @@ int run_guarded(const Action& action) {
   } catch (const engine::OutputError& e) {
     std::fprintf(stderr, "wire: error: %s\n", e.what());
     return kOutputFailed;
+  } catch (const Interrupted&) {
+    std::fprintf(stderr, "wire: interrupted; what was finished is written\n");
+    return kInterrupted;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "wire: error: out of memory\n");
     return kInternal;

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   add_validate(app, action);
   add_graph(app, action);
   add_simulate(app, action);
+  add_logs(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -21,6 +21,9 @@ class Progress {
   std::chrono::steady_clock::time_point start_, last_;
 };
 
+// Thrown by a job to stop after Ctrl-C once what is done is written.
+struct Interrupted {};
+
 // Installs SIGINT/SIGTERM handlers that only set a flag.
 void install_interrupt_handler();
 bool interrupted();

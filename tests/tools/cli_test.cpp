@@ -170,5 +170,26 @@ TEST(Cli, SimulateRejectsBadArguments) {
   EXPECT_EQ(run("simulate " + test::repo_path("scenarios/layout-a-2x4.yaml") + " --episodes 1 --out " + file + "/x").status, 3);
 }
 
+TEST(Cli, LogsGenerateThenCheck) {
+  test::ScratchDir dir;
+  const std::string out = (dir.path() / "logs").string();
+  const CmdResult g = run("logs generate " + test::repo_path("scenarios/layout-a-2x4.yaml") +
+                          " --episodes 2 --policy random --seed 3 --out " + out);
+  ASSERT_EQ(g.status, 0) << g.out;
+  const CmdResult c = run("logs check " + out);
+  ASSERT_EQ(c.status, 0) << c.out;
+  EXPECT_NE(c.out.find("2 episodes"), std::string::npos) << c.out;
+
+  // A cut-off episode file is reported with its name, never trusted.
+  const std::string ep = out + "/episode-000000.wlog";
+  const std::string bytes = slurp(ep);
+  ASSERT_GT(bytes.size(), 64u);
+  std::ofstream(ep, std::ios::binary | std::ios::trunc).write(bytes.data(), std::streamsize(bytes.size() / 2));
+  const CmdResult bad = run("logs check " + out);
+  EXPECT_EQ(bad.status, 1) << bad.out;
+  EXPECT_NE(bad.out.find("episode-000000.wlog"), std::string::npos) << bad.out;
+  EXPECT_EQ(run("logs check " + (dir.path() / "missing").string()).status, 1);
+}
+
 }  // namespace
 }  // namespace wire
