@@ -9,3 +9,8 @@ target_link_libraries(engine_bench PRIVATE wire_options wire_engine benchmark::b
 
 add_executable(env_bench env_bench.cpp)
 target_link_libraries(env_bench PRIVATE wire_options wire_engine benchmark::benchmark PkgConfig::BULLET)
+
+add_executable(render_bench render_bench.cpp)
+target_link_libraries(render_bench PRIVATE wire_options wire_render benchmark::benchmark PkgConfig::OSMESA)
+target_include_directories(render_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(render_bench PRIVATE WIRE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

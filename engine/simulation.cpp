@@ -50,10 +50,15 @@ void Simulation::reset(uint64_t seed) {
   last_loss_frac_ = 0;
 }
 
-double Simulation::step(const std::vector<ResponderAction>& actions) {
+double Simulation::step(const std::vector<ResponderAction>& actions) { return step(actions, nullptr); }
+
+double Simulation::step(const std::vector<ResponderAction>& actions, FnRef<void()> each_physics_step) {
   if (done_) return 0;
   begin_decision(ctx_, st_, *world_, actions);
-  for (int i = 0; i < substeps_ && !done_; ++i) physics_step();
+  for (int i = 0; i < substeps_ && !done_; ++i) {
+    physics_step();
+    if (each_physics_step) each_physics_step();
+  }
   if (!done_ && st_.time >= ctx_.s.episode.duration - 1e-9) finish();
 
   // eq. 3.12 with R_loss = -grad f * exp(-f), f the share of the warehouse's

@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "engine/fn_ref.hpp"
 #include "engine/metrics.hpp"
 #include "engine/physics_world.hpp"
 #include "engine/responders.hpp"
@@ -28,6 +29,9 @@ class Simulation {
   // (episode.decision_interval of physics steps at episode.physics_rate).
   // Returns the team reward of the interval (eq. 3.12).
   double step(const std::vector<ResponderAction>& actions);
+  // The same, calling `each_physics_step` after every physics step (video
+  // frames between decisions); it must not change the simulation.
+  double step(const std::vector<ResponderAction>& actions, FnRef<void()> each_physics_step);
 
   bool done() const { return done_; }
   const SimState& state() const { return st_; }

@@ -29,7 +29,7 @@ void on_warning(png_structp, png_const_charp) {}
 
 }  // namespace
 
-void write_png(const std::string& path, const Image& img) {
+void write_png(const std::string& path, const Image& img, int compression) {
   engine::produce_file_atomic(path, [&](const std::string& tmp) {
     File file;
     file.f = std::fopen(tmp.c_str(), "wb");
@@ -46,6 +46,10 @@ void write_png(const std::string& path, const Image& img) {
       throw engine::OutputError("cannot write " + path + ": " + err);
     }
     png_init_io(png, file.f);
+    png_set_compression_level(png, compression);
+    // Trying every row filter is most of the time at low levels; 'sub' alone
+    // suits flat rendered colours.
+    if (compression <= 3) png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
     png_set_IHDR(png, info, img.width, img.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_write_info(png, info);

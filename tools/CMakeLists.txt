@@ -2,6 +2,7 @@
 add_executable(wire
   cli_graph.cpp
   cli_logs.cpp
+  cli_render.cpp
   cli_simulate.cpp
   cli_validate.cpp
   guarded.cpp

@@ -3,6 +3,7 @@
 
 #include "engine/error.hpp"
 #include "engine/output_file.hpp"
+#include "render/gl_context.hpp"
 #include "tools/commands.hpp"
 #include "tools/progress.hpp"
 
@@ -18,6 +19,9 @@ int run_guarded(const Action& action) {
   } catch (const engine::OutputError& e) {
     std::fprintf(stderr, "wire: error: %s\n", e.what());
     return kOutputFailed;
+  } catch (const render::RenderError& e) {
+    std::fprintf(stderr, "wire: error: %s\n", e.what());
+    return kBadInput;
   } catch (const Interrupted&) {
     std::fprintf(stderr, "wire: interrupted; what was finished is written\n");
     return kInterrupted;

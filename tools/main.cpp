@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   add_graph(app, action);
   add_simulate(app, action);
   add_logs(app, action);
+  add_render(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,122 @@
+#include "render/episode_render.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "engine/output_file.hpp"
+#include "engine/simulation.hpp"
+#include "render/gl_context.hpp"
+#include "render/image.hpp"
+#include "render/png_io.hpp"
+#include "render/scene.hpp"
+#include "render/video_writer.hpp"
+
+namespace wire::render {
+namespace {
+
+Image to_image(const uint8_t* rgba, int w, int h) {
+  Image img;
+  img.width = w;
+  img.height = h;
+  img.rgb.resize(static_cast<size_t>(w) * h * 3);
+  for (size_t i = 0, n = static_cast<size_t>(w) * h; i < n; ++i)
+    for (int c = 0; c < 3; ++c) img.rgb[3 * i + c] = rgba[4 * i + c];
+  return img;
+}
+
+void check_job(const engine::Scenario& s, const RenderJob& job) {
+  if (job.camera.kind == CameraKind::follow && job.camera.responder >= s.responders.count)
+    throw RenderError("camera follow:" + std::to_string(job.camera.responder) + ": the scenario has " +
+                      std::to_string(s.responders.count) + " responders (0 to " + std::to_string(s.responders.count - 1) + ")");
+  if (job.fps < 1 || job.fps > 240) throw RenderError("fps must be 1 to 240");
+  if (!(job.speed > 0 && job.speed <= 1000)) throw RenderError("speed must be above 0 and at most 1000");
+  if (!(job.duration >= 0)) throw RenderError("duration must not be negative");
+}
+
+std::string title(const engine::Scenario& s, const RenderJob& job) {
+  return s.name + "  |  " + engine::to_string(job.policy) + "  |  seed " + std::to_string(job.seed);
+}
+
+}  // namespace
+
+RenderReport render_episode(const engine::Scenario& s, const engine::Layout& L, const RenderJob& job,
+                            RenderProgress progress) {
+  check_job(s, job);
+  const auto start = std::chrono::steady_clock::now();
+  if (!job.frames_dir.empty()) engine::make_output_dir(job.frames_dir);
+  auto ctx = make_gl_context({job.width, job.height, job.render_threads});
+  std::unique_ptr<VideoWriter> video;
+  if (!job.video.empty())
+    video = std::make_unique<VideoWriter>(job.video, VideoOptions{job.width, job.height, job.fps, job.encode_threads, job.crf});
+
+  engine::Simulation sim(s, L);
+  sim.reset(job.seed);
+  engine::HeuristicPolicy policy(job.policy);
+  policy.reset();
+  SceneRenderer scene(s, L, {job.graph_overlay, job.hud, title(s, job)});
+  Camera cam(job.camera, s.floor.size, static_cast<double>(job.width) / job.height);
+
+  const double span = job.duration > 0 ? std::min(job.duration, s.episode.duration) : s.episode.duration;
+  const double frame_dt = job.speed / job.fps;  // simulated seconds between frames
+  const int total = static_cast<int>(std::floor(span / frame_dt + 1e-9)) + 1;
+  RenderReport rep;
+  double last_frame_time = 0;
+  auto draw = [&] {
+    const double t = sim.state().time;
+    cam.update(sim.state(), rep.frames == 0 ? 0 : t - last_frame_time);
+    last_frame_time = t;
+    scene.draw(sim, cam, job.width, job.height);
+    const uint8_t* rgba = ctx->finish_frame();
+    if (video) video->add_frame(rgba);
+    if (!job.frames_dir.empty()) {
+      char name[32];
+      std::snprintf(name, sizeof name, "/frame-%06d.png", rep.frames);
+      write_png(job.frames_dir + name, to_image(rgba, job.width, job.height), 1);
+    }
+    ++rep.frames;
+  };
+  draw();
+  auto each_step = [&] {
+    while (rep.frames < total && sim.state().time + 1e-9 >= rep.frames * frame_dt) draw();
+  };
+  while (rep.frames < total && !sim.done()) {
+    sim.step(policy.act(sim), each_step);
+    if (progress && progress(sim.state().time, rep.frames)) {
+      rep.stopped = true;
+      break;
+    }
+  }
+  if (video) {
+    video->finish();
+    rep.encoder = video->encoder();
+  }
+  rep.sim_time = last_frame_time;  // the simulation may have run on to the end of a decision
+  rep.metrics = sim.metrics();
+  rep.warnings = scene.warnings();
+  rep.device = ctx->description();
+  rep.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return rep;
+}
+
+RenderReport render_still(const engine::Scenario& s, const engine::Layout& L, const RenderJob& job,
+                          const std::string& png_path) {
+  check_job(s, job);
+  const auto start = std::chrono::steady_clock::now();
+  auto ctx = make_gl_context({job.width, job.height, job.render_threads});
+  engine::Simulation sim(s, L);
+  sim.reset(job.seed);
+  SceneRenderer scene(s, L, {job.graph_overlay, job.hud, s.name});
+  Camera cam(job.camera, s.floor.size, static_cast<double>(job.width) / job.height);
+  cam.update(sim.state(), 0);
+  scene.draw(sim, cam, job.width, job.height);
+  write_png(png_path, to_image(ctx->finish_frame(), job.width, job.height));
+  RenderReport rep;
+  rep.frames = 1;
+  rep.warnings = scene.warnings();
+  rep.device = ctx->description();
+  rep.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return rep;
+}
+
+}  // namespace wire::render
