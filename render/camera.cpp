@@ -7,6 +7,7 @@ namespace wire::render {
 namespace {
 constexpr double kIsoFov = 38;     // degrees, vertical
 constexpr double kFollowFov = 50;
+constexpr double kIsoHeadroom = 3;  // m above the floor kept in the iso frame
 // Isometric view direction (from the target toward the eye): from the south
 // west, 40 degrees above the floor, so aisles along x and y both read.
 const engine::Vec3 kIsoDir{-0.542, -0.587, 0.643};
@@ -48,15 +49,48 @@ Camera::Camera(const CameraSpec& spec, engine::Vec2 floor_size, double aspect)
     view_ = look_at(eye_, centre, {0, 1, 0});
     proj_ = ortho(-0.5 * w, 0.5 * w, -0.5 * h, 0.5 * h, 1, 200);
   } else if (spec_.kind == CameraKind::iso) {
-    // The floor's bounding sphere, a little inside the narrower field of view
-    // (its corners stay in; the sphere's top and bottom are empty sky).
+    // As close as it can stand with the floor's corners (and goods up to
+    // kIsoHeadroom) inside 94 % of the frame, the target moved so they sit
+    // in its middle: bisection on the distance, then recentre, three times.
     const double r = 0.5 * std::hypot(floor_.x, floor_.y);
-    const double half_v = kIsoFov * M_PI / 360.0, half_h = std::atan(std::tan(half_v) * aspect_);
-    const double dist = 0.76 * r / std::sin(std::min(half_v, half_h));
-    eye_ = {centre.x + kIsoDir.x * dist, centre.y + kIsoDir.y * dist, kIsoDir.z * dist};
-    target_ = centre;
-    view_ = look_at(eye_, centre, {0, 0, 1});
-    proj_ = perspective(kIsoFov, aspect_, std::max(0.5, dist - 1.5 * r), dist + 1.5 * r);
+    const double tan_v = std::tan(kIsoFov * M_PI / 360.0);
+    engine::Vec3 aim_at = centre;
+    double dist = 0;
+    auto place = [&](double d) {
+      eye_ = {aim_at.x + kIsoDir.x * d, aim_at.y + kIsoDir.y * d, aim_at.z + kIsoDir.z * d};
+      target_ = aim_at;
+      view_ = look_at(eye_, aim_at, {0, 0, 1});
+      proj_ = perspective(kIsoFov, aspect_, std::max(0.5, d - 1.5 * r), d + 1.5 * r);
+    };
+    // The corners' extent in normalised device coordinates; false when one is behind.
+    auto extent = [&](double& x0, double& x1, double& y0, double& y1) {
+      x0 = y0 = 1e9, x1 = y1 = -1e9;
+      for (double x : {0.0, floor_.x})
+        for (double y : {0.0, floor_.y})
+          for (double z : {0.0, kIsoHeadroom}) {
+            const auto c = transform(proj_ * view_, {x, y, z});
+            if (c[3] <= 0) return false;
+            x0 = std::min(x0, c[0]), x1 = std::max(x1, c[0]), y0 = std::min(y0, c[1]), y1 = std::max(y1, c[1]);
+          }
+      return true;
+    };
+    for (int pass = 0; pass < 3; ++pass) {
+      double lo = 0.2 * r, hi = 20 * r + 10, x0, x1, y0, y1;
+      for (int i = 0; i < 40; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        place(mid);
+        const bool fits = extent(x0, x1, y0, y1) && x0 >= -0.94 && x1 <= 0.94 && y0 >= -0.94 && y1 <= 0.94;
+        (fits ? hi : lo) = mid;
+      }
+      dist = hi;
+      place(dist);
+      if (pass == 2 || !extent(x0, x1, y0, y1)) break;
+      // Move the target in the view plane by the extent's offset from the middle.
+      const double half_h = dist * tan_v, half_w = half_h * aspect_;
+      const double cx = 0.5 * (x0 + x1) * half_w, cy = 0.5 * (y0 + y1) * half_h;
+      const engine::Vec3 right{view_.at(0, 0), view_.at(0, 1), view_.at(0, 2)}, up{view_.at(1, 0), view_.at(1, 1), view_.at(1, 2)};
+      aim_at = {aim_at.x + cx * right.x + cy * up.x, aim_at.y + cx * right.y + cy * up.y, aim_at.z + cx * right.z + cy * up.z};
+    }
   } else {
     proj_ = perspective(kFollowFov, aspect_, 0.3, 400);
     aim(centre);

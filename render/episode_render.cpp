@@ -15,16 +15,6 @@
 namespace wire::render {
 namespace {
 
-Image to_image(const uint8_t* rgba, int w, int h) {
-  Image img;
-  img.width = w;
-  img.height = h;
-  img.rgb.resize(static_cast<size_t>(w) * h * 3);
-  for (size_t i = 0, n = static_cast<size_t>(w) * h; i < n; ++i)
-    for (int c = 0; c < 3; ++c) img.rgb[3 * i + c] = rgba[4 * i + c];
-  return img;
-}
-
 void check_job(const engine::Scenario& s, const RenderJob& job) {
   if (job.camera.kind == CameraKind::follow && job.camera.responder >= s.responders.count)
     throw RenderError("camera follow:" + std::to_string(job.camera.responder) + ": the scenario has " +
@@ -72,7 +62,7 @@ RenderReport render_episode(const engine::Scenario& s, const engine::Layout& L, 
     if (!job.frames_dir.empty()) {
       char name[32];
       std::snprintf(name, sizeof name, "/frame-%06d.png", rep.frames);
-      write_png(job.frames_dir + name, to_image(rgba, job.width, job.height), 1);
+      write_png(job.frames_dir + name, image_from_rgba(rgba, job.width, job.height), 1);
     }
     ++rep.frames;
   };
@@ -110,7 +100,7 @@ RenderReport render_still(const engine::Scenario& s, const engine::Layout& L, co
   Camera cam(job.camera, s.floor.size, static_cast<double>(job.width) / job.height);
   cam.update(sim.state(), 0);
   scene.draw(sim, cam, job.width, job.height);
-  write_png(png_path, to_image(ctx->finish_frame(), job.width, job.height));
+  write_png(png_path, image_from_rgba(ctx->finish_frame(), job.width, job.height));
   RenderReport rep;
   rep.frames = 1;
   rep.warnings = scene.warnings();

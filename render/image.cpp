@@ -102,4 +102,14 @@ Image downsample(const Image& big, int f) {
   return out;
 }
 
+Image image_from_rgba(const uint8_t* rgba, int width, int height) {
+  Image img;
+  img.width = width;
+  img.height = height;
+  img.rgb.resize(static_cast<size_t>(width) * height * 3);
+  for (size_t i = 0, n = static_cast<size_t>(width) * height; i < n; ++i)
+    for (int c = 0; c < 3; ++c) img.rgb[3 * i + c] = rgba[4 * i + c];
+  return img;
+}
+
 }  // namespace wire::render

@@ -23,6 +23,9 @@ struct Image {
   void blend(int x, int y, Rgb c, double a);
 };
 
+// An RGBA frame (top row first, as GlContext::finish_frame gives it) without its alpha.
+Image image_from_rgba(const uint8_t* rgba, int width, int height);
+
 // Draws in floor coordinates (metres, y up) onto an image (pixels, y down).
 class Canvas {
  public:

@@ -35,13 +35,13 @@ inline constexpr Rgba sky{34, 38, 46};
 inline constexpr Rgba floor{150, 152, 150};
 inline constexpr Rgba aisle{186, 187, 182};
 inline constexpr Rgba lane{222, 186, 40};
-inline constexpr Rgba shelf{214, 110, 34};
+inline constexpr Rgba shelf{56, 100, 168};  // blue racking: never read as fire
 inline constexpr Rgba goods{196, 160, 104};
 inline constexpr Rgba obstacle{92, 94, 102};
-inline constexpr Rgba agv_moving{46, 112, 230};
+inline constexpr Rgba agv_moving{0, 190, 210};
 inline constexpr Rgba agv_waiting{132, 150, 178};
 inline constexpr Rgba agv_failed{226, 36, 36};
-inline constexpr Rgba responder{250, 214, 40};
+inline constexpr Rgba responder{40, 215, 110};  // emergency green: never read as fire
 inline constexpr Rgba cargo_fallen{216, 150, 84};
 inline constexpr Rgba burnt{46, 40, 36};
 inline constexpr Rgba graph_edge{40, 96, 220};

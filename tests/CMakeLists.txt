@@ -42,7 +42,16 @@ wire_test_suite(engine_tests
   LIBS wire_engine nlohmann_json::nlohmann_json)
 
 wire_test_suite(render_tests
-  SOURCES render/map_image_test.cpp render/png_io_test.cpp
+  SOURCES
+    render/camera_test.cpp
+    render/episode_render_test.cpp
+    render/frame_check.cpp
+    render/map_image_test.cpp
+    render/mesh_cache_test.cpp
+    render/png_io_test.cpp
+    render/scene_test.cpp
+    render/triangle_batch_test.cpp
+    render/video_writer_test.cpp
   LIBS wire_render)
 
 wire_test_suite(learning_tests

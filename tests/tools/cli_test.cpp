@@ -191,5 +191,68 @@ TEST(Cli, LogsGenerateThenCheck) {
   EXPECT_EQ(run("logs check " + (dir.path() / "missing").string()).status, 1);
 }
 
+TEST(Cli, RenderStillIsTheSameWhateverTheThreadCount) {
+  test::ScratchDir dir;
+  const std::string base = "render " + test::repo_path("scenarios/layout-a-2x4.yaml") + " --size 320x180 --still ";
+  const std::string a = (dir.path() / "a.png").string(), b = (dir.path() / "b.png").string(),
+                    c = (dir.path() / "c.png").string();
+  const CmdResult r = run(base + a + " --threads 1");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("still 320x180"), std::string::npos) << r.out;
+  ASSERT_EQ(run(base + b + " --threads 1").status, 0);
+  ASSERT_EQ(run(base + c + " --threads 2").status, 0);
+  EXPECT_GT(slurp(a).size(), 1000u);
+  EXPECT_EQ(slurp(a), slurp(b));
+  EXPECT_EQ(slurp(a), slurp(c));
+}
+
+TEST(Cli, RenderWritesAVideoAndSaysSo) {
+  test::ScratchDir dir;
+  const std::string out = (dir.path() / "ep.mp4").string();
+  const CmdResult r = run("render " + test::repo_path("scenarios/layout-a-2x4.yaml") +
+                          " --camera top --size 320x180 --fps 10 --duration 3 --out " + out);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("31 frames 320x180"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("rate_sf"), std::string::npos) << r.out;
+  EXPECT_GT(std::filesystem::file_size(out), 1000u);
+  EXPECT_EQ(r.out.find("libx264 @"), std::string::npos) << "encoder chatter leaked: " << r.out;
+}
+
+TEST(Cli, RenderRejectsBadArgumentsBeforeWriting) {
+  test::ScratchDir dir;
+  const std::string scen = test::repo_path("scenarios/layout-a-2x4.yaml");
+  const std::string out = " --out " + (dir.path() / "x.mp4").string();
+  for (const char* bad : {"--size 100x", "--size 321x180", "--size 8x8", "--camera side", "--camera follow:99",
+                          "--fps 0", "--speed 0", "--policy clever"}) {
+    const CmdResult r = run("render " + scen + " " + bad + out);
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.out;
+  }
+  const CmdResult none = run("render " + scen);
+  EXPECT_EQ(none.status, 2);
+  EXPECT_NE(none.out.find("--out"), std::string::npos) << none.out;
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
+  const std::string file = dir.write("plain", "x");
+  EXPECT_EQ(run("render " + scen + " --size 64x64 --duration 1 --out " + file + "/x.mp4").status, 3);
+  const CmdResult broken = run("render " + dir.write("bad.yaml", "floor: {size: [10, ten]}\n") + out);
+  EXPECT_EQ(broken.status, 1);
+  EXPECT_NE(broken.out.find("bad.yaml:1:"), std::string::npos) << broken.out;
+}
+
+TEST(Cli, RenderKilledOrInterruptedNeverLeavesAHalfVideo) {
+  test::ScratchDir dir;
+  const std::string scen = test::repo_path("scenarios/layout-a-2x4.yaml");
+  const std::string killed = (dir.path() / "killed.mp4").string(), stopped = (dir.path() / "stopped.mp4").string();
+  auto in_background = [&](const std::string& out, const char* signal) {
+    const std::string cmd = std::string(WIRE_BINARY) + " render " + scen + " --size 320x180 --out " + out +
+                            " >/dev/null 2>&1 & pid=$!; sleep 3; kill -" + signal + " $pid; wait $pid";
+    return WEXITSTATUS(std::system(cmd.c_str()));
+  };
+  EXPECT_EQ(in_background(killed, "KILL"), 137);
+  EXPECT_FALSE(std::filesystem::exists(killed)) << "a killed render left a video under its final name";
+  EXPECT_EQ(in_background(stopped, "INT"), 130);
+  ASSERT_TRUE(std::filesystem::exists(stopped)) << "Ctrl-C keeps the frames drawn";
+  EXPECT_GT(std::filesystem::file_size(stopped), 1000u);
+}
+
 }  // namespace
 }  // namespace wire
