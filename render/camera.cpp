@@ -11,7 +11,10 @@ constexpr double kIsoHeadroom = 3;  // m above the floor kept in the iso frame
 // Isometric view direction (from the target toward the eye): from the south
 // west, 40 degrees above the floor, so aisles along x and y both read.
 const engine::Vec3 kIsoDir{-0.542, -0.587, 0.643};
-const engine::Vec3 kFollowOffset{-5.0, -6.5, 6.0};  // m from the responder
+// The follow camera stands this far behind and above its responder, looking
+// across it toward the middle of the floor (from the south west near the middle).
+constexpr double kFollowBack = 8.2, kFollowUp = 6.0, kFollowLead = 4.0;  // m
+const engine::Vec2 kFollowDefaultDir{0.61, 0.79};
 constexpr double kFollowEase = 0.6;                 // s: time constant of the follow camera
 }  // namespace
 
@@ -93,26 +96,44 @@ Camera::Camera(const CameraSpec& spec, engine::Vec2 floor_size, double aspect)
     }
   } else {
     proj_ = perspective(kFollowFov, aspect_, 0.3, 400);
+    dir_ = kFollowDefaultDir;
     aim(centre);
   }
 }
 
 void Camera::aim(engine::Vec3 target) {
   target_ = target;
-  eye_ = {target.x + kFollowOffset.x, target.y + kFollowOffset.y, target.z + kFollowOffset.z};
-  view_ = look_at(eye_, target_, {0, 0, 1});
+  eye_ = {target.x - kFollowBack * dir_.x, target.y - kFollowBack * dir_.y, target.z + kFollowUp};
+  // Looking a little ahead puts the responder in the lower part of the frame,
+  // with more of where it is heading in view.
+  view_ = look_at(eye_, {target.x + kFollowLead * dir_.x, target.y + kFollowLead * dir_.y, target.z}, {0, 0, 1});
+}
+
+engine::Vec2 Camera::follow_direction(engine::Vec2 at) const {
+  // Toward the floor's middle; near the middle, where that direction swings
+  // fast, the default one takes over.
+  const engine::Vec2 d{0.5 * floor_.x - at.x, 0.5 * floor_.y - at.y};
+  const double len = engine::norm(d), w = std::clamp(len / 10.0, 0.0, 1.0);
+  engine::Vec2 v = (1 - w) * kFollowDefaultDir;
+  if (len > 1e-9) v = v + (w / len) * d;
+  const double n = engine::norm(v);
+  return n > 1e-9 ? (1 / n) * v : kFollowDefaultDir;
 }
 
 void Camera::update(const engine::SimState& st, double dt) {
   if (spec_.kind != CameraKind::follow || st.responders.empty()) return;
   const int r = std::clamp(spec_.responder, 0, static_cast<int>(st.responders.size()) - 1);
   const engine::Vec3 want{st.responders[r].pos.x, st.responders[r].pos.y, 0.4};
+  const engine::Vec2 want_dir = follow_direction({want.x, want.y});
   if (!placed_ || dt <= 0) {
     placed_ = true;
+    dir_ = want_dir;
     aim(want);
     return;
   }
   const double k = 1.0 - std::exp(-dt / kFollowEase);
+  const engine::Vec2 d = dir_ + k * (want_dir - dir_);
+  dir_ = engine::norm(d) > 1e-9 ? (1 / engine::norm(d)) * d : want_dir;
   aim({target_.x + k * (want.x - target_.x), target_.y + k * (want.y - target_.y), want.z});
 }
 

@@ -38,12 +38,14 @@ class Camera {
 
  private:
   void aim(engine::Vec3 target);
+  engine::Vec2 follow_direction(engine::Vec2 at) const;
 
   CameraSpec spec_;
   engine::Vec2 floor_;
   double aspect_;
   Mat4 view_, proj_;
   engine::Vec3 eye_, target_;
+  engine::Vec2 dir_{0, 1};  // follow: the horizontal view direction
   bool placed_ = false;
 };
 

@@ -304,6 +304,9 @@ struct SceneRenderer::Impl {
       b.floor_rect({c.x - 0.5 * g.cell, c.y - 0.5 * g.cell}, {c.x + 0.5 * g.cell, c.y + 0.5 * g.cell}, z, col::burnt);
     }
     for (uint32_t cell : f.burning) {
+      // Columns on every other cell, faint: additive overlap of neighbours
+      // would burn the picture out to white.
+      if ((cell % g.nx + cell / g.nx) % 2) continue;
       const Vec2 c = g.centre(static_cast<size_t>(cell));
       const Rgba h = col::heat(std::max<double>(f.temperature[cell], 600));
       b.floor_rect({c.x - 0.5 * g.cell, c.y - 0.5 * g.cell}, {c.x + 0.5 * g.cell, c.y + 0.5 * g.cell}, kFireZ, h);
@@ -335,14 +338,17 @@ struct SceneRenderer::Impl {
       }
     }
     for (uint32_t cell : f.burning) {
+      // Columns on every other cell, faint: additive overlap of neighbours
+      // would burn the picture out to white.
+      if ((cell % g.nx + cell / g.nx) % 2) continue;
       const Vec2 c = g.centre(static_cast<size_t>(cell));
       const int cl = f.cluster[cell];
       const double q = cl >= 0 && cl < static_cast<int>(f.clusters.size()) ? f.clusters[cl].hrr : 0;
       const double base = f.shelf[cell] >= 0 ? s.type_of(s.shelves[f.shelf[cell]]).size.z : 0.3;
       const double flicker = 0.8 + 0.2 * std::sin(7.0 * st.time + 1.7 * (cell % 97));
       const double h = base + std::clamp(0.4 + 0.0008 * q, 0.4, 2.5) * flicker;
-      const Rgba c0 = with_alpha(col::heat(1000), 0.55), c1 = with_alpha(col::heat(500), 0.25);
-      b.box(Placement::yawed({c.x, c.y, 0.5 * h}, 0), {0.9 * g.cell, 0.9 * g.cell, h}, c0, c1);
+      const Rgba c0 = with_alpha(col::heat(900), 0.3), c1 = with_alpha(col::heat(500), 0.08);
+      b.box(Placement::yawed({c.x, c.y, 0.5 * h}, 0), {1.4 * g.cell, 1.4 * g.cell, h}, c0, c1);
     }
     const engine::SimContext& ctx = sim.context();
     for (const auto& r : st.responders) {

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The main job on a scenario (default: scenarios/layout-a-3x6.yaml): validate
-# it, derive and draw its operation graph G', then simulate it with the
-# heuristic responder baselines; everything goes to out/<name>/. Grows into
-# train → render as those land.
+# it, derive and draw its operation graph G', simulate it with the heuristic
+# responder baselines, then render a picture of the layout and a video of one
+# greedy episode (at twice real time); everything goes to out/<name>/. Grows
+# into train as the learners land.
 #
 #   tools/main_job.sh [SCENARIO] [OUT_DIR]
 set -euo pipefail
@@ -18,4 +19,6 @@ for policy in idle greedy assign; do
   "$wire" simulate "$scenario" --policy "$policy" --episodes "${EPISODES:-10}" --threads "$(nproc 2>/dev/null || echo 2)" \
     --out "$out/simulate-$policy"
 done
+"$wire" render "$scenario" --policy greedy --camera iso --speed "${VIDEO_SPEED:-2}" \
+  --still "$out/layout.png" --out "$out/episode.mp4"
 echo "main job done: $out"

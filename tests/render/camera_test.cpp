@@ -49,7 +49,7 @@ TEST(Camera, TopAndIsoFrameTheWholeFloor) {
   EXPECT_GT(x1, x0);
 }
 
-TEST(Camera, FollowKeepsItsResponderInTheMiddleAndEases) {
+TEST(Camera, FollowKeepsItsResponderInViewAndEases) {
   engine::SimState st;
   st.responders.resize(2);
   st.responders[1].pos = {12, 8};
@@ -57,8 +57,10 @@ TEST(Camera, FollowKeepsItsResponderInTheMiddleAndEases) {
   cam.update(st, 0);  // the first update jumps
   double x, y;
   ASSERT_TRUE(cam.project({12, 8, 0.4}, 1280, 720, x, y));
-  EXPECT_NEAR(x, 640, 1);
-  EXPECT_NEAR(y, 360, 1);
+  EXPECT_NEAR(x, 640, 1);  // in the middle, in the lower part of the frame
+  EXPECT_GT(y, 400);
+  EXPECT_LT(y, 650);
+  const double rest_y = y;
   // After a jump of the responder the camera moves part of the way per
   // update, and arrives within a few time constants.
   st.responders[1].pos = {22, 8};
@@ -67,7 +69,8 @@ TEST(Camera, FollowKeepsItsResponderInTheMiddleAndEases) {
   EXPECT_GT(x, 700);
   for (int i = 0; i < 60; ++i) cam.update(st, 0.1);
   ASSERT_TRUE(cam.project({22, 8, 0.4}, 1280, 720, x, y));
-  EXPECT_NEAR(x, 640, 1);
+  EXPECT_NEAR(x, 640, 20);  // it also turns toward the floor's middle
+  EXPECT_NEAR(y, rest_y, 20);
 }
 
 }  // namespace

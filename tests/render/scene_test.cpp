@@ -122,6 +122,20 @@ TEST(Scene, HudWritesTextInItsPanel) {
   EXPECT_EQ(changed_elsewhere, 0);
 }
 
+TEST(Scene, MissingFontLeavesTheHudOutWithAWarning) {
+  SmallScene scene(false, 0);
+  ::setenv("WIRE_FONT", "/no/such/font.ttf", 1);
+  auto ctx = make_gl_context({160, 96, 1});
+  SceneRenderer r(scene.s, scene.L);
+  const Camera cam({CameraKind::iso, 0}, scene.s.floor.size, 160.0 / 96);
+  r.draw(scene.sim, cam, 160, 96);
+  r.draw(scene.sim, cam, 160, 96);
+  ::unsetenv("WIRE_FONT");
+  ASSERT_EQ(r.warnings().size(), 1u);
+  EXPECT_NE(r.warnings()[0].find("/no/such/font.ttf"), std::string::npos) << r.warnings()[0];
+  EXPECT_NE(r.warnings()[0].find("no HUD"), std::string::npos) << r.warnings()[0];
+}
+
 TEST(Scene, EveryCameraSeesTheFloor) {
   SmallScene scene(false, 0);
   for (const char* spec : {"top", "iso", "follow:0", "follow:2"}) {
