@@ -28,7 +28,8 @@ TEST(MeshCache, MissingOrMalformedMeshesBecomeBoxesWithAWarning) {
   test::ScratchDir dir;
   MeshCache cache;
   const auto missing = ref_to("gone.obj", (dir.path() / "gone.obj").string());
-  const auto garbage = ref_to("junk.stl", dir.write("junk.stl", std::string("solid x\nfacet normal nan\n\0\xff\xfe", 30)));
+  static const char junk[] = "solid x\nfacet normal nan\n\0\xff\xfe";
+  const auto garbage = ref_to("junk.stl", dir.write("junk.stl", std::string(junk, sizeof junk - 1)));
   const auto empty = ref_to("empty.obj", dir.write("empty.obj", "# nothing\n"));
   EXPECT_EQ(cache.get(missing, "obstacle pillar"), nullptr);
   EXPECT_EQ(cache.get(garbage, "fleet"), nullptr);

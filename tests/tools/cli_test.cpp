@@ -242,9 +242,13 @@ TEST(Cli, RenderKilledOrInterruptedNeverLeavesAHalfVideo) {
   test::ScratchDir dir;
   const std::string scen = test::repo_path("scenarios/layout-a-2x4.yaml");
   const std::string killed = (dir.path() / "killed.mp4").string(), stopped = (dir.path() / "stopped.mp4").string();
+  // The signal goes once the video's temporary file exists (rendering has
+  // begun: a background job ignores SIGINT until wire installs its handler).
   auto in_background = [&](const std::string& out, const char* signal) {
-    const std::string cmd = std::string(WIRE_BINARY) + " render " + scen + " --size 320x180 --out " + out +
-                            " >/dev/null 2>&1 & pid=$!; sleep 3; kill -" + signal + " $pid; wait $pid";
+    const std::string tmp = (dir.path() / ("." + std::filesystem::path(out).filename().string() + ".tmp.")).string();
+    const std::string cmd = std::string(WIRE_BINARY) + " render " + scen + " --size 320x180 --duration 120 --out " + out +
+                            " >/dev/null 2>&1 & pid=$!; for i in $(seq 1200); do ls " + tmp +
+                            "* >/dev/null 2>&1 && break; sleep 0.1; done; sleep 1; kill -" + signal + " $pid; wait $pid";
     return WEXITSTATUS(std::system(cmd.c_str()));
   };
   EXPECT_EQ(in_background(killed, "KILL"), 137);
