@@ -304,9 +304,6 @@ struct SceneRenderer::Impl {
       b.floor_rect({c.x - 0.5 * g.cell, c.y - 0.5 * g.cell}, {c.x + 0.5 * g.cell, c.y + 0.5 * g.cell}, z, col::burnt);
     }
     for (uint32_t cell : f.burning) {
-      // Columns on every other cell, faint: additive overlap of neighbours
-      // would burn the picture out to white.
-      if ((cell % g.nx + cell / g.nx) % 2) continue;
       const Vec2 c = g.centre(static_cast<size_t>(cell));
       const Rgba h = col::heat(std::max<double>(f.temperature[cell], 600));
       b.floor_rect({c.x - 0.5 * g.cell, c.y - 0.5 * g.cell}, {c.x + 0.5 * g.cell, c.y + 0.5 * g.cell}, kFireZ, h);

@@ -16,10 +16,17 @@ std::map<std::string, std::string> probe_video(const std::string& path);  // vid
 
 namespace {
 
+// The test scenario and its layout.
+struct Small {
+  engine::Scenario s = test::parse(test::minimal_scenario());
+  engine::Layout L = engine::derive_layout(s);
+};
+
 TEST(EpisodeRender, FirstSecondsToVideoAndFrames) {
   test::ScratchDir dir;
-  const engine::Scenario s = test::parse(test::minimal_scenario());
-  const engine::Layout L = engine::derive_layout(s);
+  const Small m;
+  const engine::Scenario& s = m.s;
+  const engine::Layout& L = m.L;
   RenderJob job;
   job.camera = parse_camera("follow:0");
   job.width = 160, job.height = 96;
@@ -47,8 +54,9 @@ TEST(EpisodeRender, FirstSecondsToVideoAndFrames) {
 
 TEST(EpisodeRender, StoppingEarlyStillWritesTheFramesDrawn) {
   test::ScratchDir dir;
-  const engine::Scenario s = test::parse(test::minimal_scenario());
-  const engine::Layout L = engine::derive_layout(s);
+  const Small m;
+  const engine::Scenario& s = m.s;
+  const engine::Layout& L = m.L;
   RenderJob job;
   job.width = 64, job.height = 64;
   job.fps = 5;
@@ -62,8 +70,9 @@ TEST(EpisodeRender, StoppingEarlyStillWritesTheFramesDrawn) {
 
 TEST(EpisodeRender, BadJobsAreRefusedBeforeAnythingIsWritten) {
   test::ScratchDir dir;
-  const engine::Scenario s = test::parse(test::minimal_scenario());
-  const engine::Layout L = engine::derive_layout(s);
+  const Small m;
+  const engine::Scenario& s = m.s;
+  const engine::Layout& L = m.L;
   RenderJob job;
   job.width = 64, job.height = 64;
   job.video = (dir.path() / "ep.mp4").string();
@@ -77,8 +86,9 @@ TEST(EpisodeRender, BadJobsAreRefusedBeforeAnythingIsWritten) {
 
 TEST(EpisodeRender, StillIsAPngOfTheAskedSize) {
   test::ScratchDir dir;
-  const engine::Scenario s = test::parse(test::minimal_scenario());
-  const engine::Layout L = engine::derive_layout(s);
+  const Small m;
+  const engine::Scenario& s = m.s;
+  const engine::Layout& L = m.L;
   RenderJob job;
   job.width = 200, job.height = 120;
   const std::string png = (dir.path() / "still.png").string();
