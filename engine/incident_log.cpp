@@ -251,7 +251,11 @@ LogManifest read_manifest(const std::string& dir) {
   const std::string path = (std::filesystem::path(dir) / "manifest.json").string();
   std::ifstream in(path);
   if (!in) bad(path, "no manifest.json here: not a wire incident log folder");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return parse_manifest(text, path);
+}
+
+LogManifest parse_manifest(const std::string& text, const std::string& path) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
@@ -292,10 +296,15 @@ namespace {
 class Cursor {
  public:
   Cursor(const std::string& file, const std::string& data) : file_(file), d_(data) {}
-  void take(void* dst, size_t n, const std::string& what) {
+  // Fails unless n more bytes are there: checked before anything is sized
+  // by numbers read from the file.
+  void need(size_t n, const std::string& what) const {
     if (n > d_.size() - pos_)
       bad(file_, "truncated at byte " + std::to_string(d_.size()) + " while reading " + what + " (needs " +
                      std::to_string(pos_ + n) + ")");
+  }
+  void take(void* dst, size_t n, const std::string& what) {
+    need(n, what);
     std::memcpy(dst, d_.data() + pos_, n);
     pos_ += n;
   }
@@ -317,7 +326,11 @@ std::vector<LogStep> read_episode_log(const std::string& path, const LogManifest
   if (ec) bad(path, "cannot read: " + ec.message());
   if (size > kMaxLogBytes) bad(path, "larger than 4 GiB");
   std::ifstream in(path, std::ios::binary);
-  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return parse_episode_log(data, path, m);
+}
+
+std::vector<LogStep> parse_episode_log(const std::string& data, const std::string& path, const LogManifest& m) {
   Cursor c(path, data);
   char magic[4];
   c.take(magic, 4, "the file magic");
@@ -350,6 +363,7 @@ std::vector<LogStep> read_episode_log(const std::string& path, const LogManifest
     LogStep s;
     c.take(&s.index, 4, "a step index");
     c.take(&s.time, 8, "a step time");
+    c.need(fx_n * sizeof(float) + nodes_n * sizeof(float) + mc_n, "a step's arrays");
     s.fx.resize(fx_n);
     c.take(s.fx.data(), fx_n * sizeof(float), "F_X");
     s.nodes.resize(nodes_n);
@@ -361,6 +375,7 @@ std::vector<LogStep> read_episode_log(const std::string& path, const LogManifest
     uint32_t nt;
     c.take(&nt, 4, "the token count");
     if (nt > 1'000'000) bad(path, "corrupt at byte " + std::to_string(start) + ": absurd token count");
+    c.need(size_t{nt} * 2, "the tokens");
     s.tokens.resize(nt);
     c.take(s.tokens.data(), nt * 2, "the tokens");
     const uint32_t expect = crc32(c.at(start), c.pos() - start);

@@ -82,5 +82,8 @@ LogSummary check_logs(const std::string& dir);
 // One episode file's steps (validated as check_logs does).
 std::vector<LogStep> read_episode_log(const std::string& path, const LogManifest& m);
 LogManifest read_manifest(const std::string& dir);
+// The same from bytes in memory; `path` names them in errors (fuzzing, tests).
+std::vector<LogStep> parse_episode_log(const std::string& data, const std::string& path, const LogManifest& m);
+LogManifest parse_manifest(const std::string& text, const std::string& path);
 
 }  // namespace wire::engine

@@ -139,5 +139,42 @@ TEST_F(BrokenLog, TrailingGarbageAndMissingFiles) {
   EXPECT_NE(error().message().find("missing"), std::string::npos);
 }
 
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(IncidentLog, FuzzSeedsAreValidLogs) {
+  // fuzz/log_fuzz.cpp reads episode files with these shapes; its seeds must
+  // be real logs or the fuzzer starts from nothing.
+  LogManifest m;
+  m.agents = 1, m.grid = 2, m.nodes = 2;
+  const auto steps = parse_episode_log(slurp(test::repo_path("fuzz/corpus/log/episode-3-steps.seed")), "seed", m);
+  ASSERT_EQ(steps.size(), 3u);
+  EXPECT_EQ(steps[2].index, 2u);
+  EXPECT_EQ(tokens_to_text(steps[0].tokens).empty(), false);
+  EXPECT_TRUE(parse_episode_log(slurp(test::repo_path("fuzz/corpus/log/episode-empty.seed")), "seed", m).empty());
+  const LogManifest read = parse_manifest(slurp(test::repo_path("fuzz/corpus/log/manifest.seed")), "seed");
+  EXPECT_EQ(read.grid, 2);
+  EXPECT_EQ(read.files.size(), 1u);
+}
+
+TEST(IncidentLog, HugeDeclaredShapesInASmallFileAreRefusedBeforeAllocating) {
+  LogManifest m;
+  m.agents = 64, m.grid = 255, m.nodes = 10'000'000;  // 4.6 GB of arrays per step
+  std::string b = "WLOG";
+  const uint32_t h[6] = {1, 64, 255, static_cast<uint32_t>(m.channels), 10'000'000, static_cast<uint32_t>(m.node_features)};
+  b.append(reinterpret_cast<const char*>(h), sizeof h);
+  b += "STEP";
+  b.append(64, '\0');
+  try {
+    parse_episode_log(b, "tiny.wlog", m);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("tiny.wlog"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace wire::engine
