@@ -34,3 +34,6 @@ endif()
 if(WIRE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+if(TARGET tools_tests AND TARGET scenario_bench)
+  add_dependencies(tools_tests scenario_bench)  # `wire bench` is tested on it
+endif()

@@ -1,5 +1,7 @@
 # The `wire` command line: one subcommand per user job.
 add_executable(wire
+  bench_figures.cpp
+  cli_bench.cpp
   cli_graph.cpp
   cli_logs.cpp
   cli_render.cpp

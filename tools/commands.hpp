@@ -20,6 +20,7 @@ void add_graph(CLI::App& app, Action& action);
 void add_simulate(CLI::App& app, Action& action);
 void add_logs(CLI::App& app, Action& action);
 void add_render(CLI::App& app, Action& action);
+void add_bench(CLI::App& app, Action& action);
 
 // Runs an action, printing InputError / OutputError / other failures as one
 // clean message each.

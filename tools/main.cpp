@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   add_simulate(app, action);
   add_logs(app, action);
   add_render(app, action);
+  add_bench(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -258,5 +258,29 @@ TEST(Cli, RenderKilledOrInterruptedNeverLeavesAHalfVideo) {
   EXPECT_GT(std::filesystem::file_size(stopped), 1000u);
 }
 
+TEST(Cli, BenchWritesEveryFigureWithItsBaseline) {
+  const std::filesystem::path bench_dir = std::filesystem::path(WIRE_BINARY).parent_path() / "bench";
+  if (!std::filesystem::exists(bench_dir / "scenario_bench")) GTEST_SKIP() << "benchmarks not built";
+  test::ScratchDir dir;
+  const std::string json = (dir.path() / "bench.json").string();
+  const CmdResult r = run("bench --suite scenario --filter 'BM_BareYamlCppLoad|BM_ParseScenario' --json " + json);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("scenario.parse"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(slurp(json));
+  ASSERT_EQ(j["figures"].size(), 1u) << j.dump(1);
+  const auto& f = j["figures"][0];
+  EXPECT_EQ(f["name"], "scenario.parse");
+  EXPECT_EQ(f["unit"], "ms");
+  ASSERT_TRUE(f["baseline"].is_number());
+  EXPECT_GT(f["value"].get<double>(), 0);
+  EXPECT_NEAR(f["ratio"].get<double>(), f["value"].get<double>() / f["baseline"].get<double>(), 1e-9);
+  EXPECT_EQ(j["context"]["num_cpus"].is_number(), true);
+
+  EXPECT_EQ(run("bench --suite nonsense").status, 2);
+  const CmdResult missing = run("bench --suite scenario --bench-dir " + (dir.path() / "none").string());
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_NE(missing.out.find("WIRE_BUILD_BENCH"), std::string::npos) << missing.out;
+}
+
 }  // namespace
 }  // namespace wire

@@ -1,0 +1,137 @@
+#include "tools/bench_figures.hpp"
+
+#include <map>
+
+namespace wire::tools {
+namespace {
+
+// Where a figure comes from: a benchmark (its name without the min_time /
+// real_time decorations) and a field: "time" for real time per iteration, or a
+// counter's name. The baseline, when there is one, is read the same way.
+struct Source {
+  const char* bench;
+  const char* field;
+};
+struct Spec {
+  const char* name;
+  Source value;
+  const char* unit;  // nullptr: the benchmark's time unit
+  Source baseline{nullptr, nullptr};
+  const char* note = "";
+};
+
+const std::map<std::string, std::vector<Spec>>& specs() {
+  static const std::map<std::string, std::vector<Spec>> table = {
+      {"scenario",
+       {
+           {"scenario.parse", {"BM_ParseScenario", "time"}, nullptr, {"BM_BareYamlCppLoad", "time"}, "bare yaml-cpp Load of the same file"},
+           {"scenario.rasterise", {"BM_Rasterise", "time"}, nullptr},
+           {"scenario.derive_layout", {"BM_DeriveLayout", "time"}, nullptr},
+           {"scenario.load_and_derive", {"BM_LoadAndDerive", "time"}, nullptr},
+       }},
+      {"engine",
+       {
+           {"engine.world_step", {"BM_EngineWorld", "time"}, nullptr, {"BM_BareBullet", "time"}, "bare btDiscreteDynamicsWorld, same bodies"},
+           {"engine.simulation_steps", {"BM_SimulationGreedy", "steps/s"}, "steps/s", {"BM_BareBullet", "steps/s"}, "bare Bullet steps/s, same bodies"},
+           {"engine.simulation_real_time", {"BM_SimulationGreedy", "sim_s/s"}, "x real time"},
+           {"engine.episode_memory", {"BM_EpisodeMemory", "MiB/episode"}, "MiB"},
+       }},
+      {"env",
+       {
+           {"env.decisions", {"BM_EnvRandomActions", "decisions/s"}, "decisions/s", {"BM_BareBulletBound", "decisions/s bound"}, "bare Bullet stepping the same decision interval"},
+           {"env.allocations", {"BM_EnvRandomActions", "allocs/step"}, "allocations/decision"},
+           {"env.vecenv_2_threads", {"BM_VecEnv/2", "decisions/s"}, "decisions/s", {"BM_VecEnv/1", "decisions/s"}, "the same VecEnv on one thread"},
+       }},
+      {"render",
+       {
+           {"render.640x480", {"BM_WireRender/640/480", "fps"}, "fps", {"BM_BareRender/640/480", "fps"}, "bare OSMesa loop, same triangles"},
+           {"render.1280x720", {"BM_WireRender/1280/720", "fps"}, "fps", {"BM_BareRender/1280/720", "fps"}, "bare OSMesa loop, same triangles"},
+           {"render_encode.640x480", {"BM_WireRenderEncode/640/480", "fps"}, "fps", {"BM_BareRenderEncode/640/480", "fps"}, "bare OSMesa loop + the same encoder"},
+           {"render_encode.1280x720", {"BM_WireRenderEncode/1280/720", "fps"}, "fps", {"BM_BareRenderEncode/1280/720", "fps"}, "bare OSMesa loop + the same encoder"},
+           {"render.episode_video", {"BM_WireEpisodeVideo", "fps"}, "fps"},
+           {"render.episode_video_real_time", {"BM_WireEpisodeVideo", "x_real_time"}, "x real time"},
+       }},
+  };
+  return table;
+}
+
+// "BM_WireRender/640/480/min_time:3.000/real_time" -> "BM_WireRender/640/480".
+std::string plain_name(const std::string& name) {
+  std::string out;
+  size_t start = 0;
+  while (start <= name.size()) {
+    const size_t end = std::min(name.find('/', start), name.size());
+    const std::string part = name.substr(start, end - start);
+    if (part.find(':') == std::string::npos && part != "real_time" && part != "manual_time")
+      out += (out.empty() ? "" : "/") + part;
+    start = end + 1;
+  }
+  return out;
+}
+
+struct Reading {
+  double value;
+  std::string unit;
+};
+
+std::optional<Reading> read(const nlohmann::json& run, const Source& src) {
+  if (!run.contains("benchmarks")) return std::nullopt;
+  for (const auto& b : run["benchmarks"]) {
+    if (!b.contains("name") || plain_name(b["name"].get<std::string>()) != src.bench) continue;
+    if (b.value("run_type", "iteration") != "iteration") continue;
+    if (std::string(src.field) == "time") {
+      if (!b.contains("real_time") || !b["real_time"].is_number()) return std::nullopt;
+      return Reading{b["real_time"].get<double>(), b.value("time_unit", "ns")};
+    }
+    if (!b.contains(src.field) || !b[src.field].is_number()) return std::nullopt;
+    return Reading{b[src.field].get<double>(), ""};
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+const std::vector<std::string>& bench_suites() {
+  static const std::vector<std::string> suites = {"scenario", "engine", "env", "render"};
+  return suites;
+}
+
+std::vector<Figure> figures_from_run(const std::string& suite, const nlohmann::json& run, const std::string& tag) {
+  std::vector<Figure> out;
+  const auto it = specs().find(suite);
+  if (it == specs().end()) return out;
+  for (const Spec& s : it->second) {
+    const auto v = read(run, s.value);
+    if (!v) continue;
+    Figure f;
+    f.name = std::string(s.name) + (tag.empty() ? "" : "." + tag);
+    f.value = v->value;
+    f.unit = s.unit ? s.unit : v->unit;
+    if (s.baseline.bench) {
+      if (const auto b = read(run, s.baseline)) {
+        f.baseline = b->value;
+        if (b->value != 0) f.ratio = v->value / b->value;
+        f.note = s.note;
+      }
+    }
+    out.push_back(f);
+  }
+  return out;
+}
+
+nlohmann::json figures_json(const std::vector<Figure>& figures) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const Figure& f : figures) {
+    nlohmann::json j;
+    j["name"] = f.name;
+    j["value"] = f.value;
+    j["unit"] = f.unit;
+    j["baseline"] = f.baseline ? nlohmann::json(*f.baseline) : nlohmann::json(nullptr);
+    j["ratio"] = f.ratio ? nlohmann::json(*f.ratio) : nlohmann::json(nullptr);
+    if (!f.note.empty()) j["baseline_is"] = f.note;
+    a.push_back(j);
+  }
+  return a;
+}
+
+}  // namespace wire::tools
