@@ -73,6 +73,30 @@ TEST(Simulation, SameSeedSameEpisode) {
   }
 }
 
+TEST(Simulation, GoldenHashOfAWholeEpisode) {
+  // Every decision's state of a fixed episode, bit for bit: positions, fire
+  // field, incidents; then the metrics.
+  const Scenario s = load_scenario(test::repo_path("scenarios/layout-a-2x4.yaml"));
+  const Layout L = derive_layout(s);
+  Simulation sim(s, L);
+  sim.reset(11);
+  HeuristicPolicy p(PolicyKind::greedy);
+  p.reset();
+  test::Hasher h;
+  while (!sim.done()) {
+    sim.step(p.act(sim));
+    const SimState& st = sim.state();
+    h.add(st.time);
+    for (const Agv& a : st.agvs) h.add(a.pos), h.add(a.yaw);
+    for (const Responder& r : st.responders) h.add(r.pos), h.add(r.yaw), h.add(r.extinguishant), h.add(r.carrying);
+    for (const Incident& i : st.incidents) h.add(i.state), h.add(i.node), h.add(i.work);
+    h.add_all(st.fire.temperature);
+    h.add_all(st.fire.fuel);
+  }
+  for (const auto& [name, m] : metric_list(sim.metrics())) h.add(m);
+  test::expect_golden_hash("simulation.layout-a-2x4.greedy.seed11", h.value());
+}
+
 TEST(Simulation, BaselinesBeatIdleByAWideMargin) {
   for (const char* file : {"layout-a-3x6.yaml", "layout-b-3x6.yaml", "layout-c-3x6.yaml"}) {
     const Scenario s = load_scenario(test::repo_path(std::string("scenarios/") + file));

@@ -60,6 +60,25 @@ TEST(VecEnv, ResultsDoNotDependOnTheThreadCount) {
   }
 }
 
+TEST(VecEnv, GoldenHashOnOneAndTwoThreads) {
+  const Scenario s = load_scenario(test::repo_path("scenarios/layout-b-2x4.yaml"));
+  const Layout L = derive_layout(s);
+  auto hash = [&](int threads) {
+    test::Hasher h;
+    for (const auto& r : drive(s, L, threads, 60)) {
+      h.add_all(r.obs);
+      h.add_all(r.masks);
+      h.add_all(r.rewards);
+      h.add_all(r.costs);
+      h.add_all(r.dones);
+    }
+    return h.value();
+  };
+  const uint64_t one = hash(1);
+  EXPECT_EQ(one, hash(2));
+  test::expect_golden_hash("vec_env.layout-b-2x4.random.seed77", one);
+}
+
 TEST(VecEnv, EpisodesResetThemselves) {
   const Scenario s = test::parse(test::minimal_scenario("episode: {duration: 20}\n"));
   const Layout L = derive_layout(s);

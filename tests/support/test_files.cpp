@@ -1,7 +1,10 @@
 #include "support/test_files.hpp"
 
+#include <cstdlib>
 #include <fstream>
+#include <map>
 #include <random>
+#include <sstream>
 
 namespace wire::test {
 
@@ -67,6 +70,42 @@ int line_of(const std::string& text, const std::string& needle) {
   const size_t pos = text.find(needle);
   if (pos == std::string::npos) return -1;
   return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
+}
+
+void Hasher::add(const void* p, size_t n) {
+  const auto* b = static_cast<const uint8_t*>(p);
+  for (size_t i = 0; i < n; ++i) h_ = (h_ ^ b[i]) * 0x100000001b3ULL;
+}
+
+void expect_golden_hash(const std::string& name, uint64_t hash) {
+  const std::string path = repo_path("tests/engine/data/golden-hashes.txt");
+  std::map<std::string, std::string> stored;
+  std::string header;
+  {
+    std::ifstream in(path);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') {
+        header += line + "\n";
+        continue;
+      }
+      std::istringstream ls(line);
+      std::string k, v;
+      ls >> k >> v;
+      stored[k] = v;
+    }
+  }
+  char hex[20];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  if (std::getenv("WIRE_UPDATE_GOLDEN")) {
+    stored[name] = hex;
+    std::ofstream out(path, std::ios::trunc);
+    out << header;
+    for (const auto& [k, v] : stored) out << k << " " << v << "\n";
+    return;
+  }
+  ASSERT_TRUE(stored.count(name)) << "no golden hash '" << name << "' in " << path << " (run with WIRE_UPDATE_GOLDEN=1)";
+  EXPECT_EQ(stored[name], hex) << "the result of '" << name << "' changed; if on purpose, rerun with WIRE_UPDATE_GOLDEN=1";
 }
 
 }  // namespace wire::test

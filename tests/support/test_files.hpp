@@ -3,8 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "engine/error.hpp"
 #include "engine/layout.hpp"
@@ -45,6 +47,25 @@ engine::Scenario parse(const std::string& text, const std::string& file = "test.
 // Runs f and returns the InputError it throws; fails the test when it throws
 // nothing or something else.
 engine::InputError expect_input_error(const std::function<void()>& f);
+
+// FNV-1a over bytes, for hashing trajectories bit for bit.
+class Hasher {
+ public:
+  void add(const void* p, size_t n);
+  template <class T>
+  void add(const T& v) { add(&v, sizeof v); }
+  template <class T>
+  void add_all(const std::vector<T>& v) { add(v.data(), v.size() * sizeof(T)); }
+  uint64_t value() const { return h_; }
+
+ private:
+  uint64_t h_ = 0xcbf29ce484222325ULL;
+};
+
+// Compares `hash` with the one stored under `name` in
+// tests/engine/data/golden-hashes.txt (a changed result fails); with
+// WIRE_UPDATE_GOLDEN=1 in the environment it stores it instead.
+void expect_golden_hash(const std::string& name, uint64_t hash);
 
 // Line (1-based) of the first occurrence of `needle` in `text`.
 int line_of(const std::string& text, const std::string& needle);
