@@ -31,6 +31,17 @@ CmdResult run(const std::string& args) {
   return r;
 }
 
+// Starts `wire ARGS` in the background, waits until `started` (a shell glob)
+// exists, then sends `signal` every second until it exits; returns its exit
+// status. A background job of a non-interactive shell ignores SIGINT until
+// wire installs its handler, so a signal sent before that would be lost.
+int signal_when_started(const std::string& args, const std::string& started, const std::string& signal) {
+  const std::string cmd = std::string(WIRE_BINARY) + " " + args + " >/dev/null 2>&1 & pid=$!; " +
+                          "for i in $(seq 1200); do ls -d " + started + " >/dev/null 2>&1 && break; sleep 0.1; done; " +
+                          "sleep 1; while kill -" + signal + " $pid 2>/dev/null; do sleep 1; done; wait $pid";
+  return WEXITSTATUS(std::system(cmd.c_str()));
+}
+
 TEST(Cli, HelpAndVersion) {
   for (const char* a : {"--help", "validate --help", "graph --help"}) {
     const CmdResult r = run(a);
@@ -151,10 +162,9 @@ TEST(Cli, SimulateIsDeterministicWhateverTheThreadCount) {
 TEST(Cli, SimulateStopsCleanlyOnInterrupt) {
   test::ScratchDir dir;
   const std::string out = (dir.path() / "int").string();
-  const std::string cmd = std::string(WIRE_BINARY) + " simulate " + test::repo_path("scenarios/layout-a-3x6.yaml") +
-                          " --episodes 100000 --out " + out + " >/dev/null 2>&1 & pid=$!; sleep 3; kill -INT $pid; wait $pid";
-  const int st = std::system(cmd.c_str());
-  EXPECT_EQ(WEXITSTATUS(st), 130);
+  EXPECT_EQ(signal_when_started("simulate " + test::repo_path("scenarios/layout-a-3x6.yaml") + " --episodes 100000 --out " + out,
+                                out, "INT"),
+            130);
   const auto j = nlohmann::json::parse(slurp(out + "/metrics.json"));
   EXPECT_GT(j["rate_s"]["n"].get<int>(), 0);
   EXPECT_LT(j["rate_s"]["n"].get<int>(), 100000);
@@ -242,14 +252,10 @@ TEST(Cli, RenderKilledOrInterruptedNeverLeavesAHalfVideo) {
   test::ScratchDir dir;
   const std::string scen = test::repo_path("scenarios/layout-a-2x4.yaml");
   const std::string killed = (dir.path() / "killed.mp4").string(), stopped = (dir.path() / "stopped.mp4").string();
-  // The signal goes once the video's temporary file exists (rendering has
-  // begun: a background job ignores SIGINT until wire installs its handler).
+  // The signal goes once the video's temporary file exists (rendering has begun).
   auto in_background = [&](const std::string& out, const char* signal) {
     const std::string tmp = (dir.path() / ("." + std::filesystem::path(out).filename().string() + ".tmp.")).string();
-    const std::string cmd = std::string(WIRE_BINARY) + " render " + scen + " --size 320x180 --duration 120 --out " + out +
-                            " >/dev/null 2>&1 & pid=$!; for i in $(seq 1200); do ls " + tmp +
-                            "* >/dev/null 2>&1 && break; sleep 0.1; done; sleep 1; kill -" + signal + " $pid; wait $pid";
-    return WEXITSTATUS(std::system(cmd.c_str()));
+    return signal_when_started("render " + scen + " --size 320x180 --duration 120 --out " + out, tmp + "*", signal);
   };
   EXPECT_EQ(in_background(killed, "KILL"), 137);
   EXPECT_FALSE(std::filesystem::exists(killed)) << "a killed render left a video under its final name";
