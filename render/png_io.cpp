@@ -2,6 +2,7 @@
 
 #include <png.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -20,8 +21,10 @@ struct File {
 };
 
 [[noreturn]] void on_error(png_structp png, png_const_charp msg) {
+  // libpng says "Write Error" for a failed fwrite; errno says why (a full disk).
+  const int e = errno;
   auto* out = static_cast<std::string*>(png_get_error_ptr(png));
-  if (out) *out = msg;
+  if (out) *out = e ? std::string(std::strerror(e)) + " (" + msg + ")" : std::string(msg);
   png_longjmp(png, 1);
 }
 
@@ -46,6 +49,7 @@ void write_png(const std::string& path, const Image& img, int compression) {
       throw engine::OutputError("cannot write " + path + ": " + err);
     }
     png_init_io(png, file.f);
+    errno = 0;
     png_set_compression_level(png, compression);
     // Trying every row filter is most of the time at low levels; 'sub' alone
     // suits flat rendered colours.
@@ -76,6 +80,7 @@ Image read_png(const std::string& path) {
     throw std::runtime_error(path + ": out of memory");
   }
   Image img;
+  errno = 0;  // a corrupt file is no system error
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_read_struct(&png, &info, nullptr);
     throw std::runtime_error(path + ": corrupt PNG: " + err);

@@ -288,5 +288,73 @@ TEST(Cli, BenchWritesEveryFigureWithItsBaseline) {
   EXPECT_NE(missing.out.find("WIRE_BUILD_BENCH"), std::string::npos) << missing.out;
 }
 
+TEST(Cli, KilledSimulateAndLogsLeaveOnlyCompleteFiles) {
+  test::ScratchDir dir;
+  const std::string sim = (dir.path() / "sim").string(), logs = (dir.path() / "logs").string();
+  EXPECT_EQ(signal_when_started("simulate " + test::repo_path("scenarios/layout-a-2x4.yaml") + " --episodes 100000 --out " + sim,
+                                sim, "KILL"),
+            137);
+  // Whatever stands under a final name is whole; temporary names may remain.
+  for (const auto& e : std::filesystem::directory_iterator(sim)) {
+    const std::string name = e.path().filename().string();
+    if (name.find(".tmp.") != std::string::npos) continue;
+    const std::string text = slurp(e.path().string());
+    if (name == "metrics.json") {
+      EXPECT_TRUE(nlohmann::json::accept(text)) << text;
+    }
+    if (name == "episodes.csv") {
+      EXPECT_EQ(text.empty() ? '\n' : text.back(), '\n');
+    }
+  }
+  // A log folder killed between episodes checks clean: the manifest lists
+  // only finished episode files.
+  EXPECT_EQ(signal_when_started("logs generate " + test::repo_path("scenarios/layout-a-2x4.yaml") +
+                                    " --episodes 1000 --policy random --out " + logs,
+                                logs + "/manifest.json", "KILL"),
+            137);
+  const CmdResult check = run("logs check " + logs);
+  EXPECT_EQ(check.status, 0) << check.out;
+}
+
+// Runs `wire ARGS` with OUT replaced by a folder on a full tmpfs, in a mount
+// namespace of its own; returns the run and what the folder holds after.
+struct FullDiskRun {
+  CmdResult r;
+  std::string left;  // `ls -A` of the output folder
+  bool skipped = false;
+};
+FullDiskRun on_full_disk(const std::string& args) {
+  test::ScratchDir dir;
+  const std::string d = dir.path().string();
+  std::string a = args;
+  for (size_t p; (p = a.find("OUT")) != std::string::npos;) a.replace(p, 3, d + "/full/out");
+  const std::string script = "mkdir -p " + d + "/full && mount -t tmpfs -o size=64k none " + d + "/full || exit 99; " +
+                             "dd if=/dev/zero of=" + d + "/full/fill bs=4k >/dev/null 2>&1; mkdir -p " + d + "/full/out; " +
+                             WIRE_BINARY + " " + a + " > " + d + "/log 2>&1; st=$?; ls -A " + d + "/full/out > " + d +
+                             "/left; umount " + d + "/full; exit $st";
+  const int st = std::system(("unshare -m sh -c '" + script + "' >/dev/null 2>&1").c_str());
+  FullDiskRun f;
+  f.r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  f.skipped = f.r.status == 99 || f.r.status == 127 || (f.r.status == 1 && slurp(d + "/log").empty());
+  f.r.out = slurp(d + "/log");
+  f.left = slurp(d + "/left");
+  return f;
+}
+
+TEST(Cli, FullDiskIsAClearErrorAndLeavesNothing) {
+  const std::string scen = test::repo_path("scenarios/layout-a-2x4.yaml");
+  for (const std::string& args : {"graph " + scen + " --out OUT", "simulate " + scen + " --episodes 1 --out OUT",
+                                 "logs generate " + scen + " --episodes 1 --out OUT",
+                                 "render " + scen + " --size 160x96 --duration 2 --out OUT/ep.mp4",
+                                 "render " + scen + " --size 160x96 --still OUT/still.png"}) {
+    const FullDiskRun f = on_full_disk(args);
+    if (f.skipped) GTEST_SKIP() << "cannot mount a tmpfs here (needs root or user namespaces)";
+    EXPECT_EQ(f.r.status, 3) << args << ": " << f.r.out;
+    EXPECT_NE(f.r.out.find("No space left on device"), std::string::npos) << args << ": " << f.r.out;
+    for (const char* name : {"graph.json", "metrics.json", "episodes.csv", "manifest.json", "ep.mp4", "still.png"})
+      EXPECT_EQ(f.left.find(name), std::string::npos) << args << " left " << f.left;
+  }
+}
+
 }  // namespace
 }  // namespace wire
