@@ -259,7 +259,7 @@ LogManifest parse_manifest(const std::string& text, const std::string& path) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // syntax, and numbers too large (out_of_range; found by log_fuzz)
     bad(path, std::string("not valid JSON: ") + e.what());
   }
   LogManifest m;
@@ -305,6 +305,7 @@ class Cursor {
   }
   void take(void* dst, size_t n, const std::string& what) {
     need(n, what);
+    if (n == 0) return;  // dst may be an empty vector's null data()
     std::memcpy(dst, d_.data() + pos_, n);
     pos_ += n;
   }

@@ -154,6 +154,11 @@ TEST(IncidentLog, FuzzSeedsAreValidLogs) {
   EXPECT_EQ(steps[2].index, 2u);
   EXPECT_EQ(tokens_to_text(steps[0].tokens).empty(), false);
   EXPECT_TRUE(parse_episode_log(slurp(test::repo_path("fuzz/corpus/log/episode-empty.seed")), "seed", m).empty());
+  // A step with no tokens (log_fuzz found a 0-byte copy to an empty vector's
+  // null data(), undefined behaviour under UBSan).
+  const auto quiet = parse_episode_log(slurp(test::repo_path("fuzz/corpus/log/episode-no-tokens.seed")), "seed", m);
+  ASSERT_EQ(quiet.size(), 1u);
+  EXPECT_TRUE(quiet[0].tokens.empty());
   const LogManifest read = parse_manifest(slurp(test::repo_path("fuzz/corpus/log/manifest.seed")), "seed");
   EXPECT_EQ(read.grid, 2);
   EXPECT_EQ(read.files.size(), 1u);
@@ -173,6 +178,20 @@ TEST(IncidentLog, HugeDeclaredShapesInASmallFileAreRefusedBeforeAllocating) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("tiny.wlog"), std::string::npos) << e.what();
+  }
+}
+
+TEST(IncidentLog, FuzzerFindingsAreCleanErrors) {
+  // Found by log_fuzz: a manifest number too large for a double threw
+  // nlohmann's out_of_range, which is no parse_error and escaped as a crash.
+  const std::string b = slurp(test::repo_path("tests/engine/data/hostile/log_manifest_number_overflow.json"));
+  ASSERT_FALSE(b.empty());
+  try {
+    (void)parse_manifest(b, "finding.json");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("finding.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("not valid JSON"), std::string::npos) << e.what();
   }
 }
 

@@ -31,6 +31,11 @@ CmdResult run(const std::string& args) {
   return r;
 }
 
+std::string slurp(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
 // Starts `wire ARGS` in the background, waits until `started` (a shell glob)
 // exists, then sends `signal` every second until it exits; returns its exit
 // status. A background job of a non-interactive shell ignores SIGINT until
@@ -91,6 +96,13 @@ TEST(Cli, HostileFilesNeverCrash) {
       dir.write("empty.yaml", ""), dir.write("junk.yaml", junk),
       dir.write("deep.yaml", std::string(100000, '[')),
       dir.write("dir.yaml/x", "") /* a folder named like a file */, dir.path().string() + "/missing.yaml"};
+  // Real scenarios cut short anywhere: an error naming the file, never a crash.
+  const std::string full = slurp(test::repo_path("scenarios/layout-c-3x6.yaml"));
+  for (size_t cut : {full.size() / 7, full.size() / 3, full.size() / 2 + 5, full.size() - 9}) {
+    const CmdResult r = run("validate " + dir.write("cut-" + std::to_string(cut) + ".yaml", full.substr(0, cut)));
+    EXPECT_EQ(r.status, 1) << cut << "\n" << r.out;
+    EXPECT_NE(r.out.find("cut-" + std::to_string(cut) + ".yaml:"), std::string::npos) << r.out;
+  }
   for (const std::string& f : files) {
     const std::string arg = f.size() > 2 && f.substr(f.size() - 2) == "/x" ? f.substr(0, f.size() - 2) : f;
     const CmdResult r = run("validate " + arg);
@@ -120,11 +132,6 @@ TEST(Cli, GraphWritesJsonDotAndPng) {
 
 namespace wire {
 namespace {
-
-std::string slurp(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 TEST(Cli, SimulateWritesMetricsAndEpisodes) {
   test::ScratchDir dir;
