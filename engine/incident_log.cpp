@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -255,6 +256,26 @@ LogManifest read_manifest(const std::string& dir) {
   return parse_manifest(text, path);
 }
 
+namespace {
+// An integer field within [lo, hi]. nlohmann turns a float into an integer
+// type with a plain cast, undefined beyond the type's range (found by
+// log_fuzz), so the kind and range are checked first.
+int64_t integer_field(const nlohmann::json& j, const char* key, int64_t lo, int64_t hi, const std::string& path) {
+  const nlohmann::json& v = j.at(key);
+  if (!v.is_number_integer()) bad(path, std::string(key) + " must be an integer");
+  const bool in_range = v.is_number_unsigned() ? v.get<uint64_t>() <= static_cast<uint64_t>(hi)
+                                               : v.get<int64_t>() >= lo && v.get<int64_t>() <= hi;
+  if (!in_range) bad(path, std::string(key) + " must be from " + std::to_string(lo) + " to " + std::to_string(hi));
+  return v.get<int64_t>();
+}
+
+double number_field(const nlohmann::json& j, const char* key, const std::string& path) {
+  const nlohmann::json& v = j.at(key);
+  if (!v.is_number() || !std::isfinite(v.get<double>())) bad(path, std::string(key) + " must be a finite number");
+  return v.get<double>();
+}
+}  // namespace
+
 LogManifest parse_manifest(const std::string& text, const std::string& path) {
   nlohmann::json j;
   try {
@@ -265,16 +286,17 @@ LogManifest parse_manifest(const std::string& text, const std::string& path) {
   LogManifest m;
   try {
     if (j.at("format") != "wire-incident-log") bad(path, "format is not wire-incident-log");
-    m.version = j.at("version").get<uint32_t>();
+    m.version = static_cast<uint32_t>(integer_field(j, "version", 0, UINT32_MAX, path));
     if (m.version != kLogVersion) bad(path, "log version " + std::to_string(m.version) + "; this wire reads version 1");
     m.scenario = j.at("scenario").get<std::string>();
     m.policy = j.at("policy").get<std::string>();
+    if (!j.at("seed").is_number_unsigned()) bad(path, "seed must be a non-negative integer");
     m.seed = j.at("seed").get<uint64_t>();
-    m.agents = j.at("agents").get<int>();
-    m.grid = j.at("grid").get<int>();
-    m.cell = j.at("cell").get<double>();
-    m.nodes = j.at("nodes").get<int>();
-    m.threshold = j.at("threshold").get<double>();
+    m.agents = static_cast<int>(integer_field(j, "agents", 1, 64, path));
+    m.grid = static_cast<int>(integer_field(j, "grid", 1, 255, path));
+    m.cell = number_field(j, "cell", path);
+    m.nodes = static_cast<int>(integer_field(j, "nodes", 0, 10'000'000, path));
+    m.threshold = number_field(j, "threshold", path);
     m.channels = static_cast<int>(j.at("channels").size());
     m.node_features = static_cast<int>(j.at("node_features").size());
     m.files = j.at("files").get<std::vector<std::string>>();

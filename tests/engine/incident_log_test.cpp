@@ -193,6 +193,22 @@ TEST(IncidentLog, FuzzerFindingsAreCleanErrors) {
     EXPECT_NE(std::string(e.what()).find("finding.json"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("not valid JSON"), std::string::npos) << e.what();
   }
+  // And a seed of 8.9e59 (a float where an integer belongs) was cast to an
+  // integer type: undefined behaviour.
+  try {
+    (void)parse_manifest(slurp(test::repo_path("tests/engine/data/hostile/log_manifest_float_seed.json")), "seed.json");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("seed must be a non-negative integer"), std::string::npos) << e.what();
+  }
+  for (const char* field : {"\"agents\": 1e300", "\"grid\": -3", "\"nodes\": 2.5", "\"cell\": \"one\""}) {
+    std::string text = slurp(test::repo_path("fuzz/corpus/log/manifest.seed"));
+    const std::string key = std::string(field).substr(0, std::string(field).find(':'));
+    const size_t at = text.find(key);
+    ASSERT_NE(at, std::string::npos) << key;
+    text.replace(at, text.find(',', at) - at, field);
+    EXPECT_THROW((void)parse_manifest(text, "m.json"), InputError) << field;
+  }
 }
 
 }  // namespace
