@@ -11,6 +11,7 @@
 #include "render/gl.hpp"
 #include "render/gl_context.hpp"
 #include "render/hud_font.hpp"
+#include "render/map_image.hpp"
 #include "render/mesh_cache.hpp"
 
 namespace wire::render {
@@ -20,14 +21,9 @@ using engine::Vec3;
 
 namespace scene_colours {
 Rgba station(engine::StationKind kind) {
-  switch (kind) {
-    case engine::StationKind::inbound: return {60, 170, 80};
-    case engine::StationKind::outbound: return {60, 120, 210};
-    case engine::StationKind::depot: return {200, 50, 50};
-    case engine::StationKind::charger: return {150, 80, 190};
-    case engine::StationKind::drop_zone: return {40, 160, 160};
-  }
-  return {128, 128, 128};
+  // The layout maps' colours, so a pad reads the same in both.
+  const Rgb c = map_colours::station(kind);
+  return {c[0], c[1], c[2], 255};
 }
 Rgba incident(engine::IncidentType type) {
   switch (type) {
