@@ -42,11 +42,8 @@ TEST(IncidentLog, RoundTrip) {
   // The same inputs give the same bytes.
   const std::string again = (dir.path() / "again").string();
   generate_logs(s, L, "random", 3, 7, again);
-  const auto slurp = [](const std::filesystem::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  };
-  EXPECT_EQ(slurp(std::filesystem::path(out) / m.files[2]), slurp(std::filesystem::path(again) / m.files[2]));
+  EXPECT_EQ(test::slurp((std::filesystem::path(out) / m.files[2]).string()),
+            test::slurp((std::filesystem::path(again) / m.files[2]).string()));
 }
 
 TEST(IncidentLog, ConstraintTextFollowsTheGrammar) {
@@ -91,8 +88,7 @@ class BrokenLog : public ::testing::Test {
     out = (dir.path() / "logs").string();
     m = generate_logs(s, L, "random", 1, 1, out);
     file = (std::filesystem::path(out) / m.files[0]).string();
-    std::ifstream in(file, std::ios::binary);
-    bytes.assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    bytes = test::slurp(file);
   }
   void write(const std::string& b) { std::ofstream(file, std::ios::binary | std::ios::trunc) << b; }
   InputError error() { return test::expect_input_error([&] { check_logs(out); }); }
@@ -139,10 +135,7 @@ TEST_F(BrokenLog, TrailingGarbageAndMissingFiles) {
   EXPECT_NE(error().message().find("missing"), std::string::npos);
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using test::slurp;
 
 TEST(IncidentLog, FuzzSeedsAreValidLogs) {
   // fuzz/log_fuzz.cpp reads episode files with these shapes; its seeds must

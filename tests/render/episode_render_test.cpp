@@ -4,29 +4,24 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <map>
 
+#include "render/frame_check.hpp"
 #include "render/gl_context.hpp"
 #include "render/png_io.hpp"
 #include "support/test_files.hpp"
 
 namespace wire::render {
-
-std::map<std::string, std::string> probe_video(const std::string& path);  // video_writer_test.cpp
-
 namespace {
 
-// The test scenario and its layout.
-struct Small {
-  engine::Scenario s = test::parse(test::minimal_scenario());
-  engine::Layout L = engine::derive_layout(s);
+// Renders of the test scenario into a scratch folder.
+class EpisodeRender : public ::testing::Test {
+ protected:
+  test::ScratchDir dir;
+  const engine::Scenario s = test::parse(test::minimal_scenario());
+  const engine::Layout L = engine::derive_layout(s);
 };
 
-TEST(EpisodeRender, FirstSecondsToVideoAndFrames) {
-  test::ScratchDir dir;
-  const Small m;
-  const engine::Scenario& s = m.s;
-  const engine::Layout& L = m.L;
+TEST_F(EpisodeRender, FirstSecondsToVideoAndFrames) {
   RenderJob job;
   job.camera = parse_camera("follow:0");
   job.width = 160, job.height = 96;
@@ -52,11 +47,7 @@ TEST(EpisodeRender, FirstSecondsToVideoAndFrames) {
   EXPECT_FALSE(std::filesystem::exists(job.frames_dir + "/frame-000016.png"));
 }
 
-TEST(EpisodeRender, StoppingEarlyStillWritesTheFramesDrawn) {
-  test::ScratchDir dir;
-  const Small m;
-  const engine::Scenario& s = m.s;
-  const engine::Layout& L = m.L;
+TEST_F(EpisodeRender, StoppingEarlyStillWritesTheFramesDrawn) {
   RenderJob job;
   job.width = 64, job.height = 64;
   job.fps = 5;
@@ -68,11 +59,7 @@ TEST(EpisodeRender, StoppingEarlyStillWritesTheFramesDrawn) {
   EXPECT_EQ(probe_video(job.video)["nb_read_frames"], std::to_string(r.frames));
 }
 
-TEST(EpisodeRender, BadJobsAreRefusedBeforeAnythingIsWritten) {
-  test::ScratchDir dir;
-  const Small m;
-  const engine::Scenario& s = m.s;
-  const engine::Layout& L = m.L;
+TEST_F(EpisodeRender, BadJobsAreRefusedBeforeAnythingIsWritten) {
   RenderJob job;
   job.width = 64, job.height = 64;
   job.video = (dir.path() / "ep.mp4").string();
@@ -84,11 +71,7 @@ TEST(EpisodeRender, BadJobsAreRefusedBeforeAnythingIsWritten) {
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }
 
-TEST(EpisodeRender, StillIsAPngOfTheAskedSize) {
-  test::ScratchDir dir;
-  const Small m;
-  const engine::Scenario& s = m.s;
-  const engine::Layout& L = m.L;
+TEST_F(EpisodeRender, StillIsAPngOfTheAskedSize) {
   RenderJob job;
   job.width = 200, job.height = 120;
   const std::string png = (dir.path() / "still.png").string();

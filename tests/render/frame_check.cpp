@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
 
@@ -53,6 +54,25 @@ ColourClass colour_class(Rgb c) {
   if (g > 150 && g > r + 60 && g > b + 40) return ColourClass::responder;
   if (r > 200 && g < 0.95 * r && b < 0.55 * r) return ColourClass::fire;  // red through yellow flames
   return ColourClass::other;
+}
+
+std::map<std::string, std::string> probe_video(const std::string& path) {
+  const std::string cmd = "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                          "stream=codec_name,width,height,nb_read_frames,duration,pix_fmt -of default=nw=1 '" +
+                          path + "' 2>&1";
+  std::map<std::string, std::string> out;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return out;
+  char line[512];
+  while (std::fgets(line, sizeof line, p)) {
+    std::string s(line);
+    while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+    const size_t eq = s.find('=');
+    if (eq != std::string::npos) out[s.substr(0, eq)] = s.substr(eq + 1);
+    else out["error"] += s;
+  }
+  pclose(p);
+  return out;
 }
 
 int distance(Rgb a, Rgba b) { return std::abs(a[0] - b.r) + std::abs(a[1] - b.g) + std::abs(a[2] - b.b); }

@@ -2,6 +2,7 @@
 // sort a pixel into the colour class of what the scene draws there.
 #pragma once
 
+#include <map>
 #include <string>
 
 #include "engine/simulation.hpp"
@@ -24,6 +25,11 @@ struct FrameDiff {
 };
 // Frames of different sizes compare as entirely different.
 FrameDiff compare(const Image& a, const Image& b);
+
+// ffprobe's view of a video's first stream (codec_name, width, height,
+// pix_fmt, nb_read_frames counted by decoding, duration); "error" holds
+// anything else it printed.
+std::map<std::string, std::string> probe_video(const std::string& path);
 
 enum class ColourClass { floor, shelf, responder, fire, other };
 // By hue and brightness, wide enough for lighting and blending: grey floor,

@@ -4,38 +4,15 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <filesystem>
-#include <map>
 #include <vector>
 
 #include "engine/output_file.hpp"
+#include "render/frame_check.hpp"
 #include "render/gl_context.hpp"
 #include "support/test_files.hpp"
 
 namespace wire::render {
-
-// ffprobe's view of the first video stream, key=value per line; frames are
-// counted by decoding them all.
-std::map<std::string, std::string> probe_video(const std::string& path) {
-  const std::string cmd = "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                          "stream=codec_name,width,height,nb_read_frames,duration,pix_fmt -of default=nw=1 '" +
-                          path + "' 2>&1";
-  std::map<std::string, std::string> out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return out;
-  char line[512];
-  while (std::fgets(line, sizeof line, p)) {
-    std::string s(line);
-    while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
-    const size_t eq = s.find('=');
-    if (eq != std::string::npos) out[s.substr(0, eq)] = s.substr(eq + 1);
-    else out["error"] += s;
-  }
-  pclose(p);
-  return out;
-}
-
 namespace {
 
 std::vector<uint8_t> gradient(int w, int h, int k) {

@@ -48,6 +48,9 @@ engine::Scenario parse(const std::string& text, const std::string& file = "test.
 // nothing or something else.
 engine::InputError expect_input_error(const std::function<void()>& f);
 
+// A file's bytes (empty when it cannot be read).
+std::string slurp(const std::string& path);
+
 // FNV-1a over bytes, for hashing trajectories bit for bit.
 class Hasher {
  public:

@@ -31,10 +31,7 @@ CmdResult run(const std::string& args) {
   return r;
 }
 
-std::string slurp(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using test::slurp;
 
 // Starts `wire ARGS` in the background, waits until `started` (a shell glob)
 // exists, then sends `signal` every second until it exits; returns its exit
