@@ -2,13 +2,13 @@
 find_package(benchmark REQUIRED)
 
 add_executable(scenario_bench scenario_bench.cpp)
-target_link_libraries(scenario_bench PRIVATE wire_options wire_engine benchmark::benchmark yaml-cpp)
+target_link_libraries(scenario_bench PRIVATE wire_options wire_layout benchmark::benchmark yaml-cpp)
 
 add_executable(engine_bench engine_bench.cpp)
-target_link_libraries(engine_bench PRIVATE wire_options wire_engine benchmark::benchmark PkgConfig::BULLET)
+target_link_libraries(engine_bench PRIVATE wire_options wire_env benchmark::benchmark PkgConfig::BULLET)
 
 add_executable(env_bench env_bench.cpp)
-target_link_libraries(env_bench PRIVATE wire_options wire_engine benchmark::benchmark PkgConfig::BULLET)
+target_link_libraries(env_bench PRIVATE wire_options wire_env benchmark::benchmark PkgConfig::BULLET)
 
 add_executable(render_bench render_bench.cpp)
 target_link_libraries(render_bench PRIVATE wire_options wire_render benchmark::benchmark PkgConfig::OSMESA)

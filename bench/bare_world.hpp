@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "engine/cargo.hpp"
-#include "engine/layout.hpp"
-#include "engine/scenario.hpp"
-#include "engine/sim_context.hpp"
+#include "engine/sim/cargo.hpp"
+#include "engine/layout/layout.hpp"
+#include "engine/scenario/scenario.hpp"
+#include "engine/sim/sim_context.hpp"
 
 namespace wire::bench {
 

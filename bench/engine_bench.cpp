@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "bench/bare_world.hpp"
-#include "engine/policy.hpp"
-#include "engine/scenario.hpp"
-#include "engine/simulation.hpp"
+#include "engine/policy/policy.hpp"
+#include "engine/scenario/scenario.hpp"
+#include "engine/sim/simulation.hpp"
 
 namespace {
 

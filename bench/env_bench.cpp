@@ -11,9 +11,9 @@
 #include <new>
 
 #include "bench/bare_world.hpp"
-#include "engine/env.hpp"
-#include "engine/rng.hpp"
-#include "engine/vec_env.hpp"
+#include "engine/env/env.hpp"
+#include "engine/base/rng.hpp"
+#include "engine/env/vec_env.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};

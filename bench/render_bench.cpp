@@ -19,10 +19,10 @@
 #include <filesystem>
 #include <memory>
 
-#include "engine/layout.hpp"
-#include "engine/policy.hpp"
-#include "engine/scenario.hpp"
-#include "engine/simulation.hpp"
+#include "engine/layout/layout.hpp"
+#include "engine/policy/policy.hpp"
+#include "engine/scenario/scenario.hpp"
+#include "engine/sim/simulation.hpp"
 #include "render/episode_render.hpp"
 #include "render/gl_context.hpp"
 #include "render/scene.hpp"

@@ -5,10 +5,10 @@
 #include <benchmark/benchmark.h>
 #include <yaml-cpp/yaml.h>
 
-#include "engine/layout.hpp"
-#include "engine/raster.hpp"
-#include "engine/scenario.hpp"
-#include "engine/synthetic_layout.hpp"
+#include "engine/layout/layout.hpp"
+#include "engine/layout/raster.hpp"
+#include "engine/scenario/scenario.hpp"
+#include "engine/scenario/synthetic_layout.hpp"
 
 namespace {
 

@@ -1,39 +1,28 @@
-# wire_engine: scenario layer, graphs, and (as they land) physics, operations,
-# incidents, fire, metrics and the multi-agent environment.
-add_library(wire_engine STATIC
-  cargo.cpp
-  env.cpp
-  error.cpp
-  fire.cpp
-  footprint.cpp
-  geometry.cpp
-  graph_io.cpp
-  hungarian.cpp
-  incident_log.cpp
-  incidents.cpp
-  layout.cpp
-  mesh.cpp
-  metrics.cpp
-  motion.cpp
-  op_graph.cpp
-  op_graph_build.cpp
-  operations.cpp
-  output_file.cpp
-  physics_world.cpp
-  policy.cpp
-  raster.cpp
-  responders.cpp
-  scenario.cpp
-  scenario_check.cpp
-  scenario_parse.cpp
-  sim_context.cpp
-  simulation.cpp
-  skeleton.cpp
-  synthetic_layout.cpp
-  vec_env.cpp
-  yaml_guard.cpp
-  yaml_reader.cpp
-)
-target_link_libraries(wire_engine
-  PUBLIC wire_options Threads::Threads
-  PRIVATE yaml-cpp assimp::assimp nlohmann_json::nlohmann_json PkgConfig::BULLET)
+# The engine in layers, one library each, linked only downward (docs/architecture.md):
+#   base <- scenario <- layout <- physics <- sim <- policy <- env
+# A layer sees the ones below it and nothing above; Bullet, assimp, yaml-cpp and
+# nlohmann-json are private to the layer that uses them.
+set(WIRE_ENGINE_LAYERS base scenario layout physics sim policy env)
+foreach(layer IN LISTS WIRE_ENGINE_LAYERS)
+  add_subdirectory(${layer})
+endforeach()
+
+# Linking alone would let a lower layer include a higher one's header (inline
+# code links fine), so configure refuses any include that points upward.
+function(wire_check_layering)
+  set(below "")
+  foreach(layer IN LISTS WIRE_ENGINE_LAYERS)
+    list(APPEND below ${layer})
+    file(GLOB sources ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.hpp)
+    foreach(src IN LISTS sources)
+      file(STRINGS ${src} includes REGEX "^#include \"engine/")
+      foreach(line IN LISTS includes)
+        string(REGEX REPLACE "^#include \"engine/([a-z_]+)/.*" "\\1" target_layer "${line}")
+        if(NOT target_layer IN_LIST below)
+          message(FATAL_ERROR "${src}: ${line}: the ${layer} layer may include only ${below}")
+        endif()
+      endforeach()
+    endforeach()
+  endforeach()
+endfunction()
+wire_check_layering()

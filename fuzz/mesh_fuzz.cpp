@@ -14,7 +14,7 @@
 #include <new>
 #include <string>
 
-#include "engine/mesh.hpp"
+#include "engine/scenario/mesh.hpp"
 
 namespace {
 bool in_process() {

@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string>
 
-#include "engine/layout.hpp"
-#include "engine/scenario.hpp"
+#include "engine/layout/layout.hpp"
+#include "engine/scenario/scenario.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

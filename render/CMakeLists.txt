@@ -14,5 +14,5 @@ add_library(wire_render STATIC
   video_writer.cpp
 )
 target_link_libraries(wire_render
-  PUBLIC wire_options wire_engine
+  PUBLIC wire_options wire_policy
   PRIVATE PNG::PNG PkgConfig::OSMESA PkgConfig::STB PkgConfig::FFMPEG Threads::Threads)

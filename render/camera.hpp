@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "engine/sim_state.hpp"
+#include "engine/sim/sim_state.hpp"
 #include "render/mat4.hpp"
 
 namespace wire::render {

@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <memory>
 
-#include "engine/output_file.hpp"
-#include "engine/simulation.hpp"
+#include "engine/base/output_file.hpp"
+#include "engine/sim/simulation.hpp"
 #include "render/gl_context.hpp"
 #include "render/image.hpp"
 #include "render/png_io.hpp"

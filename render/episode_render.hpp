@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "engine/fn_ref.hpp"
-#include "engine/layout.hpp"
-#include "engine/metrics.hpp"
-#include "engine/policy.hpp"
-#include "engine/scenario.hpp"
+#include "engine/base/fn_ref.hpp"
+#include "engine/layout/layout.hpp"
+#include "engine/sim/metrics.hpp"
+#include "engine/policy/policy.hpp"
+#include "engine/scenario/scenario.hpp"
 #include "render/camera.hpp"
 
 namespace wire::render {

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "engine/geometry.hpp"
+#include "engine/base/geometry.hpp"
 
 namespace wire::render {
 

@@ -2,8 +2,8 @@
 // and G' drawn over them. For `wire graph` and the docs.
 #pragma once
 
-#include "engine/layout.hpp"
-#include "engine/scenario.hpp"
+#include "engine/layout/layout.hpp"
+#include "engine/scenario/scenario.hpp"
 #include "render/image.hpp"
 
 namespace wire::render {

@@ -4,7 +4,7 @@
 #include <array>
 #include <cmath>
 
-#include "engine/geometry.hpp"
+#include "engine/base/geometry.hpp"
 
 namespace wire::render {
 

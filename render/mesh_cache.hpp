@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/scenario.hpp"
+#include "engine/scenario/scenario.hpp"
 #include "render/triangle_batch.hpp"
 
 namespace wire::render {

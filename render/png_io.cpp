@@ -8,7 +8,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "engine/output_file.hpp"
+#include "engine/base/output_file.hpp"
 
 namespace wire::render {
 namespace {

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <cstdio>
 
-#include "engine/cargo.hpp"
-#include "engine/footprint.hpp"
-#include "engine/incidents.hpp"
-#include "engine/metrics.hpp"
+#include "engine/sim/cargo.hpp"
+#include "engine/scenario/footprint.hpp"
+#include "engine/sim/incidents.hpp"
+#include "engine/sim/metrics.hpp"
 #include "render/gl.hpp"
 #include "render/gl_context.hpp"
 #include "render/hud_font.hpp"

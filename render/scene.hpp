@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/layout.hpp"
-#include "engine/scenario.hpp"
-#include "engine/simulation.hpp"
+#include "engine/layout/layout.hpp"
+#include "engine/scenario/scenario.hpp"
+#include "engine/sim/simulation.hpp"
 #include "render/camera.hpp"
 #include "render/triangle_batch.hpp"
 

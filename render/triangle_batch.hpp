@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "engine/geometry.hpp"
-#include "engine/mesh.hpp"
+#include "engine/base/geometry.hpp"
+#include "engine/scenario/mesh.hpp"
 
 namespace wire::render {
 

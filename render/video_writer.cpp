@@ -16,7 +16,7 @@ extern "C" {
 #include <thread>
 #include <vector>
 
-#include "engine/output_file.hpp"
+#include "engine/base/output_file.hpp"
 #include "render/gl_context.hpp"
 
 namespace wire::render {

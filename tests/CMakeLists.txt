@@ -2,8 +2,8 @@ find_package(GTest REQUIRED)
 
 include(GoogleTest)
 
-# One test executable per source folder; tests/<folder>/<file>_test.cpp tests
-# <folder>/<file>.cpp.
+# One test executable per source folder (each engine layer is a folder);
+# tests/<folder>/<file>_test.cpp tests <folder>/<file>.cpp.
 function(wire_test_suite name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
@@ -12,34 +12,58 @@ function(wire_test_suite name)
 endfunction()
 
 add_library(wire_test_support STATIC support/test_files.cpp)
-target_link_libraries(wire_test_support PUBLIC wire_options wire_engine GTest::gtest)
+target_link_libraries(wire_test_support PUBLIC wire_options wire_layout GTest::gtest)
 target_include_directories(wire_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(wire_test_support PUBLIC WIRE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}")
 
-wire_test_suite(engine_tests
+wire_test_suite(engine_base_tests
   SOURCES
-    engine/env_test.cpp
-    engine/fire_test.cpp
-    engine/geometry_test.cpp
-    engine/graph_io_test.cpp
-    engine/hungarian_test.cpp
-    engine/incident_log_test.cpp
-    engine/incidents_test.cpp
-    engine/layout_test.cpp
-    engine/mesh_test.cpp
-    engine/op_graph_test.cpp
-    engine/output_file_test.cpp
-    engine/physics_world_test.cpp
-    engine/raster_test.cpp
-    engine/rng_test.cpp
-    engine/scenario_check_test.cpp
-    engine/scenario_files_test.cpp
-    engine/scenario_parse_test.cpp
-    engine/simulation_test.cpp
-    engine/skeleton_test.cpp
-    engine/vec_env_test.cpp
-    engine/yaml_guard_test.cpp
-  LIBS wire_engine nlohmann_json::nlohmann_json)
+    engine/base/geometry_test.cpp
+    engine/base/output_file_test.cpp
+    engine/base/rng_test.cpp
+  LIBS wire_base)
+
+wire_test_suite(engine_scenario_tests
+  SOURCES
+    engine/scenario/mesh_test.cpp
+    engine/scenario/scenario_check_test.cpp
+    engine/scenario/scenario_parse_test.cpp
+    engine/scenario/yaml_guard_test.cpp
+  LIBS wire_scenario)
+
+wire_test_suite(engine_layout_tests
+  SOURCES
+    engine/layout/graph_io_test.cpp
+    engine/layout/layout_test.cpp
+    engine/layout/op_graph_test.cpp
+    engine/layout/raster_test.cpp
+    engine/layout/scenario_files_test.cpp
+    engine/layout/skeleton_test.cpp
+  LIBS wire_layout nlohmann_json::nlohmann_json)
+
+wire_test_suite(engine_physics_tests
+  SOURCES
+    engine/physics/physics_world_test.cpp
+  LIBS wire_physics)
+
+wire_test_suite(engine_sim_tests
+  SOURCES
+    engine/sim/fire_test.cpp
+    engine/sim/incidents_test.cpp
+    engine/sim/simulation_test.cpp
+  LIBS wire_policy)
+
+wire_test_suite(engine_policy_tests
+  SOURCES
+    engine/policy/hungarian_test.cpp
+  LIBS wire_policy)
+
+wire_test_suite(engine_env_tests
+  SOURCES
+    engine/env/env_test.cpp
+    engine/env/incident_log_test.cpp
+    engine/env/vec_env_test.cpp
+  LIBS wire_env nlohmann_json::nlohmann_json)
 
 wire_test_suite(render_tests
   SOURCES
@@ -60,6 +84,6 @@ wire_test_suite(learning_tests
 
 wire_test_suite(tools_tests
   SOURCES tools/cli_test.cpp
-  LIBS wire_engine nlohmann_json::nlohmann_json)
+  LIBS wire_env nlohmann_json::nlohmann_json)
 target_compile_definitions(tools_tests PRIVATE WIRE_BINARY="$<TARGET_FILE:wire>")
 add_dependencies(tools_tests wire)

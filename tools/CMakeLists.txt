@@ -12,6 +12,6 @@ add_executable(wire
   progress.cpp
   version.cpp
 )
-target_link_libraries(wire PRIVATE wire_options wire_engine wire_learning wire_render CLI11::CLI11 yaml-cpp assimp::assimp nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(wire PRIVATE wire_options wire_env wire_learning wire_render CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 # build/wire, so the README's commands stay short.
 set_target_properties(wire PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

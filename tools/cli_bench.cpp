@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/error.hpp"
-#include "engine/output_file.hpp"
+#include "engine/base/error.hpp"
+#include "engine/base/output_file.hpp"
 #include "tools/bench_figures.hpp"
 #include "tools/commands.hpp"
 

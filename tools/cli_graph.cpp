@@ -4,10 +4,10 @@
 #include <memory>
 #include <string>
 
-#include "engine/graph_io.hpp"
-#include "engine/layout.hpp"
-#include "engine/output_file.hpp"
-#include "engine/scenario.hpp"
+#include "engine/layout/graph_io.hpp"
+#include "engine/layout/layout.hpp"
+#include "engine/base/output_file.hpp"
+#include "engine/scenario/scenario.hpp"
 #include "render/map_image.hpp"
 #include "render/png_io.hpp"
 #include "tools/commands.hpp"

@@ -3,9 +3,9 @@
 #include <memory>
 #include <string>
 
-#include "engine/incident_log.hpp"
-#include "engine/layout.hpp"
-#include "engine/scenario.hpp"
+#include "engine/env/incident_log.hpp"
+#include "engine/layout/layout.hpp"
+#include "engine/scenario/scenario.hpp"
 #include "tools/commands.hpp"
 #include "tools/progress.hpp"
 

@@ -3,9 +3,9 @@
 #include <memory>
 #include <string>
 
-#include "engine/layout.hpp"
-#include "engine/policy.hpp"
-#include "engine/scenario.hpp"
+#include "engine/layout/layout.hpp"
+#include "engine/policy/policy.hpp"
+#include "engine/scenario/scenario.hpp"
 #include "render/episode_render.hpp"
 #include "tools/commands.hpp"
 #include "tools/progress.hpp"

@@ -11,11 +11,11 @@
 #include <sstream>
 #include <thread>
 
-#include "engine/layout.hpp"
-#include "engine/output_file.hpp"
-#include "engine/policy.hpp"
-#include "engine/scenario.hpp"
-#include "engine/simulation.hpp"
+#include "engine/layout/layout.hpp"
+#include "engine/base/output_file.hpp"
+#include "engine/policy/policy.hpp"
+#include "engine/scenario/scenario.hpp"
+#include "engine/sim/simulation.hpp"
 #include "tools/commands.hpp"
 #include "tools/progress.hpp"
 

@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/graph_io.hpp"
-#include "engine/layout.hpp"
-#include "engine/scenario.hpp"
+#include "engine/layout/graph_io.hpp"
+#include "engine/layout/layout.hpp"
+#include "engine/scenario/scenario.hpp"
 #include "tools/commands.hpp"
 
 namespace wire::tools {

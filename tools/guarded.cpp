@@ -1,8 +1,8 @@
 #include <cstdio>
 #include <exception>
 
-#include "engine/error.hpp"
-#include "engine/output_file.hpp"
+#include "engine/base/error.hpp"
+#include "engine/base/output_file.hpp"
 #include "render/gl_context.hpp"
 #include "tools/commands.hpp"
 #include "tools/progress.hpp"

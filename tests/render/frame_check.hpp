@@ -5,7 +5,7 @@
 #include <map>
 #include <string>
 
-#include "engine/simulation.hpp"
+#include "engine/sim/simulation.hpp"
 #include "render/camera.hpp"
 #include "render/image.hpp"
 #include "render/scene.hpp"

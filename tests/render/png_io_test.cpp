@@ -4,7 +4,7 @@
 
 #include <fstream>
 
-#include "engine/output_file.hpp"
+#include "engine/base/output_file.hpp"
 #include "support/test_files.hpp"
 
 namespace wire::render {

@@ -8,8 +8,8 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "engine/fire.hpp"
-#include "engine/policy.hpp"
+#include "engine/sim/fire.hpp"
+#include "engine/policy/policy.hpp"
 #include "render/gl_context.hpp"
 #include "render/png_io.hpp"
 #include "render/frame_check.hpp"

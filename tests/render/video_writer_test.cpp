@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "engine/output_file.hpp"
+#include "engine/base/output_file.hpp"
 #include "render/frame_check.hpp"
 #include "render/gl_context.hpp"
 #include "support/test_files.hpp"

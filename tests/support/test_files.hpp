@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/error.hpp"
-#include "engine/layout.hpp"
-#include "engine/scenario.hpp"
+#include "engine/base/error.hpp"
+#include "engine/layout/layout.hpp"
+#include "engine/scenario/scenario.hpp"
 
 namespace wire::test {
 

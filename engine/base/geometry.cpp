@@ -1,0 +1,129 @@
+#include "engine/base/geometry.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace wire::engine {
+
+void Aabb2::add(Vec2 p) {
+  min = {std::min(min.x, p.x), std::min(min.y, p.y)};
+  max = {std::max(max.x, p.x), std::max(max.y, p.y)};
+}
+
+bool Aabb2::overlaps(const Aabb2& o) const {
+  return min.x < o.max.x && o.min.x < max.x && min.y < o.max.y && o.min.y < max.y;
+}
+
+Aabb2 ConvexPolygon::bounds() const {
+  Aabb2 box;
+  for (Vec2 p : points) box.add(p);
+  return box;
+}
+
+bool ConvexPolygon::contains(Vec2 p, double eps) const {
+  const size_t n = points.size();
+  if (n < 3) return false;
+  for (size_t i = 0; i < n; ++i) {
+    const Vec2 a = points[i], b = points[(i + 1) % n];
+    if (cross(b - a, p - a) < -eps * norm(b - a)) return false;
+  }
+  return true;
+}
+
+ConvexPolygon oriented_rect(Vec2 centre, Vec2 size, double yaw_rad) {
+  const double hx = 0.5 * size.x, hy = 0.5 * size.y;
+  ConvexPolygon poly;
+  for (Vec2 corner : {Vec2{-hx, -hy}, Vec2{hx, -hy}, Vec2{hx, hy}, Vec2{-hx, hy}})
+    poly.points.push_back(centre + rotate(corner, yaw_rad));
+  return poly;
+}
+
+ConvexPolygon convex_hull(std::vector<Vec2> pts) {
+  std::sort(pts.begin(), pts.end(), [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  ConvexPolygon hull;
+  if (pts.size() < 3) {
+    hull.points = pts;
+    return hull;
+  }
+  std::vector<Vec2> h(2 * pts.size());
+  size_t k = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && cross(h[k - 1] - h[k - 2], pts[i] - h[k - 2]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 1] - h[k - 2], pts[i - 1] - h[k - 2]) <= 0) --k;
+    h[k++] = pts[i - 1];
+  }
+  h.resize(k - 1);
+  hull.points = std::move(h);
+  return hull;
+}
+
+namespace {
+
+// Overlap of the projections of a and b on axis (not necessarily unit length).
+double projected_overlap(const std::vector<Vec2>& a, const std::vector<Vec2>& b, Vec2 axis) {
+  const double len = norm(axis);
+  if (len == 0) return std::numeric_limits<double>::infinity();
+  double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
+  for (Vec2 p : a) {
+    const double d = dot(p, axis);
+    amin = std::min(amin, d);
+    amax = std::max(amax, d);
+  }
+  for (Vec2 p : b) {
+    const double d = dot(p, axis);
+    bmin = std::min(bmin, d);
+    bmax = std::max(bmax, d);
+  }
+  return (std::min(amax, bmax) - std::max(amin, bmin)) / len;
+}
+
+double min_overlap_on_edges(const std::vector<Vec2>& poly, const std::vector<Vec2>& a,
+                            const std::vector<Vec2>& b) {
+  double best = std::numeric_limits<double>::infinity();
+  const size_t n = poly.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Vec2 e = poly[(i + 1) % n] - poly[i];
+    best = std::min(best, projected_overlap(a, b, {-e.y, e.x}));
+  }
+  return best;
+}
+
+}  // namespace
+
+double penetration(const ConvexPolygon& a, const ConvexPolygon& b) {
+  if (a.points.size() < 3 || b.points.size() < 3) return -1;
+  return std::min(min_overlap_on_edges(a.points, a.points, b.points),
+                  min_overlap_on_edges(b.points, a.points, b.points));
+}
+
+double point_segment_distance(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 d = b - a;
+  const double l2 = dot(d, d);
+  const double t = l2 > 0 ? std::clamp(dot(p - a, d) / l2, 0.0, 1.0) : 0.0;
+  return distance(p, a + t * d);
+}
+
+bool triangle_overlaps_box(const std::array<Vec2, 3>& tri, const Aabb2& box, double eps) {
+  const std::vector<Vec2> t(tri.begin(), tri.end());
+  const std::vector<Vec2> sq = {box.min, {box.max.x, box.min.y}, box.max, {box.min.x, box.max.y}};
+  // A triangle with no area is a vertical face seen from above: a wall of no
+  // thickness. It blocks every cell it touches, even along a cell's edge.
+  const bool flat = std::abs(cross(tri[1] - tri[0], tri[2] - tri[0])) < 1e-12;
+  const auto apart = [&](Vec2 axis) {
+    const double o = projected_overlap(t, sq, axis);
+    return flat ? o < -eps : o <= eps;
+  };
+  if (apart({1, 0}) || apart({0, 1})) return false;
+  for (int i = 0; i < 3; ++i) {
+    const Vec2 e = tri[(i + 1) % 3] - tri[i];
+    if (e.x == 0 && e.y == 0) continue;
+    if (apart({-e.y, e.x})) return false;
+  }
+  return true;
+}
+
+}  // namespace wire::engine

@@ -1,0 +1,157 @@
+#include "engine/layout/layout.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <limits>
+#include <map>
+#include <queue>
+#include <tuple>
+
+namespace wire::engine {
+namespace {
+
+std::string metres(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g m", v);
+  return buf;
+}
+
+// Responders may be larger than AGVs: they start at the depot and must be able
+// to get from there to the shelves.
+void check_responders(const Scenario& s, Layout& L) {
+  const ResponderDef& r = s.responders;
+  const double h = 0.5 * std::min(r.size.x, r.size.y);
+  std::vector<uint8_t> free = free_mask(L.raster, h);
+  const Grid& g = L.raster.grid;
+  const Station* depot = nullptr;
+  for (const Station& st : s.stations)
+    if (st.kind == StationKind::depot) {
+      depot = &st;
+      break;
+    }
+  const auto fail = [&](const std::string& msg) {
+    throw InputError(r.loc.line ? r.loc : SourceLoc{s.file, 0, 0}, "responders.size", msg);
+  };
+  const NodeId dn = L.gp.station_node[depot - s.stations.data()];
+  int x, y;
+  g.cell_of(L.gp.nodes[dn].pos, x, y);
+  const size_t start = g.index(x, y);
+  if (!free[start])
+    fail("responders (" + metres(2 * h) + " wide) do not fit at depot '" + depot->id + "': the nearest solid is " +
+         metres(L.raster.clearance[start]) + " from it");
+  // Flood the responders' floor from the depot (4-connected: no corner cutting).
+  L.responder_free.assign(free.size(), 0);
+  std::vector<size_t> stack{start};
+  L.responder_free[start] = 1;
+  while (!stack.empty()) {
+    const size_t i = stack.back();
+    stack.pop_back();
+    const int cx = g.cx(i), cy = g.cy(i);
+    const int nx[4] = {cx + 1, cx - 1, cx, cx}, ny[4] = {cy, cy, cy + 1, cy - 1};
+    for (int k = 0; k < 4; ++k) {
+      if (!g.inside(nx[k], ny[k])) continue;
+      const size_t j = g.index(nx[k], ny[k]);
+      if (free[j] && !L.responder_free[j]) {
+        L.responder_free[j] = 1;
+        stack.push_back(j);
+      }
+    }
+  }
+  L.responder_reachable.assign(L.gp.nodes.size(), 0);
+  bool any_shelf = s.shelves.empty();
+  for (size_t n = 0; n < L.gp.nodes.size(); ++n) {
+    g.cell_of(L.gp.nodes[n].pos, x, y);
+    L.responder_reachable[n] = L.responder_free[g.index(x, y)];
+    any_shelf |= L.responder_reachable[n] && !L.gp.nodes[n].shelves.empty();
+  }
+  if (!any_shelf)
+    fail("responders (" + metres(2 * h) + " wide) cannot reach any shelf from depot '" + depot->id +
+         "': every aisle is narrower than they are");
+}
+
+}  // namespace
+
+PhysicalGraph build_physical_graph(const Scenario& s, const OperationGraph& gp) {
+  PhysicalGraph G;
+  std::vector<double> approach(s.shelves.size(), 1e300);
+  for (const ShelfAccess& a : gp.access)
+    if (a.node == gp.shelf_node[a.shelf]) approach[a.shelf] = std::min(approach[a.shelf], a.approach);
+  std::vector<double> reach;  // per G node: distance from the area to its G' node
+  std::map<NodeId, std::vector<int>> at;
+  for (size_t i = 0; i < s.shelves.size(); ++i) {
+    const ShelfType& t = s.type_of(s.shelves[i]);
+    G.nodes.push_back({PhysNode::Kind::shelf, static_cast<int>(i), s.shelves[i].pos, double(t.goods()), gp.shelf_node[i]});
+    reach.push_back(approach[i]);
+    at[gp.shelf_node[i]].push_back(static_cast<int>(G.nodes.size() - 1));
+  }
+  for (size_t i = 0; i < s.stations.size(); ++i) {
+    const NodeId n = gp.station_node[i];
+    G.nodes.push_back({PhysNode::Kind::station, static_cast<int>(i), s.stations[i].pos, 0.0, n});
+    reach.push_back(distance(s.stations[i].pos, gp.nodes[n].pos));
+    at[n].push_back(static_cast<int>(G.nodes.size() - 1));
+  }
+  const auto connect = [&](int a, int b, double path) {
+    G.edges.push_back({std::min(a, b), std::max(a, b), reach[a] + path + reach[b]});
+  };
+  // Key areas are neighbours when a G' path joins their nodes through nodes
+  // that hold no key area, or when they share a node. Each node keeps its
+  // nearest few such neighbours: a corridor lined with access spurs would
+  // otherwise join every pair along it.
+  constexpr int kMaxNeighbours = 6;
+  std::vector<double> dist(gp.nodes.size(), std::numeric_limits<double>::infinity());
+  std::vector<NodeId> touched;
+  for (const auto& [src, areas] : at) {
+    for (size_t i = 0; i < areas.size(); ++i)
+      for (size_t j = i + 1; j < areas.size(); ++j) connect(areas[i], areas[j], 0.0);
+    using Item = std::pair<double, NodeId>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
+    for (NodeId t : touched) dist[t] = std::numeric_limits<double>::infinity();
+    touched.clear();
+    dist[src] = 0;
+    touched.push_back(src);
+    q.push({0, src});
+    int found = 0;
+    while (!q.empty() && found < kMaxNeighbours) {
+      const auto [d, n] = q.top();
+      q.pop();
+      if (d > dist[n]) continue;
+      if (n != src && at.count(n)) {
+        for (int a : areas)
+          for (int b : at.at(n)) connect(a, b, d);
+        ++found;
+        continue;
+      }
+      for (auto l = gp.links_begin(n); l != gp.links_end(n); ++l) {
+        const double nd = d + gp.edges[l->edge].length;
+        if (nd < dist[l->node]) {
+          if (dist[l->node] == std::numeric_limits<double>::infinity()) touched.push_back(l->node);
+          dist[l->node] = nd;
+          q.push({nd, l->node});
+        }
+      }
+    }
+  }
+  std::sort(G.edges.begin(), G.edges.end(), [](const PhysEdge& x, const PhysEdge& y) {
+    return std::tie(x.a, x.b, x.d) < std::tie(y.a, y.b, y.d);
+  });
+  // Parallel paths between the same pair: keep the shortest.
+  G.edges.erase(std::unique(G.edges.begin(), G.edges.end(),
+                            [](const PhysEdge& x, const PhysEdge& y) { return x.a == y.a && x.b == y.b; }),
+                G.edges.end());
+  return G;
+}
+
+Layout derive_layout(const Scenario& s) {
+  Layout L;
+  L.solids = build_solids(s);
+  L.raster = rasterise(s.floor.size, s.floor.raster, L.solids);
+  L.agv_half_width = s.fleet.half_width();
+  L.gp = build_operation_graph(s, L.solids, L.raster, L.agv_free);
+  L.g = build_physical_graph(s, L.gp);
+  check_responders(s, L);
+  return L;
+}
+
+}  // namespace wire::engine

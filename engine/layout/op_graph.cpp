@@ -1,0 +1,117 @@
+#include "engine/layout/op_graph.hpp"
+
+#include <algorithm>
+#include <functional>
+#include <limits>
+#include <queue>
+
+namespace wire::engine {
+
+void OperationGraph::build_adjacency() {
+  offsets_.assign(nodes.size() + 1, 0);
+  for (const OpEdge& e : edges) {
+    ++offsets_[e.a + 1];
+    ++offsets_[e.b + 1];
+  }
+  for (size_t i = 0; i < nodes.size(); ++i) offsets_[i + 1] += offsets_[i];
+  links_.resize(offsets_.back());
+  std::vector<int32_t> fill(offsets_.begin(), offsets_.end() - 1);
+  for (size_t e = 0; e < edges.size(); ++e) {
+    links_[fill[edges[e].a]++] = {edges[e].b, static_cast<EdgeId>(e)};
+    links_[fill[edges[e].b]++] = {edges[e].a, static_cast<EdgeId>(e)};
+  }
+}
+
+namespace {
+
+using Item = std::pair<double, NodeId>;
+
+void dijkstra(const OperationGraph& g, NodeId from, NodeId stop_at, OperationGraph::NodeFilter node_ok,
+              OperationGraph::EdgeFilter edge_ok, std::vector<double>& dist, std::vector<NodeId>& prev) {
+  dist.assign(g.nodes.size(), std::numeric_limits<double>::infinity());
+  prev.assign(g.nodes.size(), kNoNode);
+  // The heap's storage is kept between calls (searches run every step).
+  thread_local std::vector<Item> heap;
+  heap.clear();
+  const auto cmp = std::greater<Item>();
+  const auto push = [&](Item it) {
+    heap.push_back(it);
+    std::push_heap(heap.begin(), heap.end(), cmp);
+  };
+  dist[from] = 0;
+  push({0, from});
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), cmp);
+    const auto [d, n] = heap.back();
+    heap.pop_back();
+    if (d > dist[n]) continue;
+    if (n == stop_at) return;
+    for (auto l = g.links_begin(n); l != g.links_end(n); ++l) {
+      if ((edge_ok && !edge_ok(l->edge)) || (node_ok && !node_ok(l->node))) continue;
+      const double nd = d + g.edges[l->edge].length;
+      if (nd < dist[l->node] || (nd == dist[l->node] && n < prev[l->node])) {
+        dist[l->node] = nd;
+        prev[l->node] = n;
+        push({nd, l->node});
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void OperationGraph::distances_from(NodeId from, std::vector<double>& out, NodeFilter node_ok) const {
+  thread_local std::vector<NodeId> prev;
+  dijkstra(*this, from, kNoNode, node_ok, nullptr, out, prev);
+}
+
+std::vector<double> OperationGraph::distances_from(NodeId from, NodeFilter node_ok) const {
+  std::vector<double> dist;
+  distances_from(from, dist, node_ok);
+  return dist;
+}
+
+void OperationGraph::shortest_path(NodeId from, NodeId to, std::vector<NodeId>& path, NodeFilter node_ok,
+                                   EdgeFilter edge_ok) const {
+  path.clear();
+  if (from == to) {
+    path.push_back(from);
+    return;
+  }
+  thread_local std::vector<double> dist;
+  thread_local std::vector<NodeId> prev;
+  dijkstra(*this, from, to, node_ok, edge_ok, dist, prev);
+  if (prev[to] == kNoNode) return;
+  for (NodeId n = to; n != kNoNode; n = prev[n]) path.push_back(n);
+  std::reverse(path.begin(), path.end());
+}
+
+std::vector<NodeId> OperationGraph::shortest_path(NodeId from, NodeId to, NodeFilter node_ok, EdgeFilter edge_ok) const {
+  std::vector<NodeId> path;
+  shortest_path(from, to, path, node_ok, edge_ok);
+  return path;
+}
+
+int OperationGraph::components() const {
+  std::vector<int> seen(nodes.size(), 0);
+  int count = 0;
+  std::vector<NodeId> stack;
+  for (size_t s = 0; s < nodes.size(); ++s) {
+    if (seen[s]) continue;
+    ++count;
+    seen[s] = 1;
+    stack.push_back(static_cast<NodeId>(s));
+    while (!stack.empty()) {
+      const NodeId n = stack.back();
+      stack.pop_back();
+      for (auto l = links_begin(n); l != links_end(n); ++l)
+        if (!seen[l->node]) {
+          seen[l->node] = 1;
+          stack.push_back(l->node);
+        }
+    }
+  }
+  return count;
+}
+
+}  // namespace wire::engine

@@ -1,0 +1,91 @@
+// G' = (V', E'), the operation graph (paper Def. 2): the motion areas of the
+// devices, derived from the free floor, with the loss slot f(t) of each node.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/base/fn_ref.hpp"
+#include "engine/base/geometry.hpp"
+
+namespace wire::engine {
+
+using NodeId = int32_t;
+using EdgeId = int32_t;
+inline constexpr NodeId kNoNode = -1;
+
+// What a node is for; a node may be several at once (an access point at an
+// aisle intersection).
+enum NodeRole : uint8_t {
+  kJunction = 1,  // corridors meet
+  kDeadEnd = 2,   // a corridor ends
+  kAccess = 4,    // in front of one or more shelf faces
+  kStation = 8,   // at a station
+  kWaypoint = 16  // splits a loop or a parallel corridor so G' stays simple
+};
+
+// A face of a shelf that an AGV can reach, and from where.
+struct ShelfAccess {
+  int shelf = 0;
+  int face = 0;            // 0 +x, 1 +y, 2 -x, 3 -y in the shelf's own frame
+  NodeId node = kNoNode;
+  double approach = 0;     // m from the face to the node
+};
+
+struct OpNode {
+  Vec2 pos;
+  uint8_t roles = 0;
+  std::string zone;          // id: the motion area it belongs to (rack, shelf or station id; "aisle")
+  int station = -1;          // index into Scenario::stations when kStation
+  std::vector<int> shelves;  // shelves reachable from here
+  double w = 0;              // goods stored at the shelves whose primary access this is
+  double f = 0;              // f(t): loss value so far (the engine fills it in)
+};
+
+struct OpEdge {
+  NodeId a = kNoNode, b = kNoNode;
+  double length = 0;         // m along `path`
+  std::vector<Vec2> path;    // from a to b, through free floor
+};
+
+class OperationGraph {
+ public:
+  std::vector<OpNode> nodes;
+  std::vector<OpEdge> edges;
+  std::vector<ShelfAccess> access;      // every reachable face
+  std::vector<NodeId> shelf_node;       // primary access node per shelf
+  std::vector<NodeId> station_node;     // node per station
+
+  // Call after nodes and edges are final.
+  void build_adjacency();
+  // (neighbour, edge) pairs of n.
+  struct Link {
+    NodeId node;
+    EdgeId edge;
+  };
+  const Link* links_begin(NodeId n) const { return links_.data() + offsets_[n]; }
+  const Link* links_end(NodeId n) const { return links_.data() + offsets_[n + 1]; }
+  int degree(NodeId n) const { return offsets_[n + 1] - offsets_[n]; }
+
+  // Which nodes and edges a search may use (empty: all).
+  using NodeFilter = FnRef<bool(NodeId)>;
+  using EdgeFilter = FnRef<bool(EdgeId)>;
+  // Shortest path lengths from `from` to every node (infinity when unreachable).
+  std::vector<double> distances_from(NodeId from, NodeFilter node_ok = nullptr) const;
+  void distances_from(NodeId from, std::vector<double>& out, NodeFilter node_ok = nullptr) const;
+  // Node sequence of a shortest path, empty when there is none. Ties are
+  // broken by node id, so paths never depend on heap order.
+  std::vector<NodeId> shortest_path(NodeId from, NodeId to, NodeFilter node_ok = nullptr,
+                                    EdgeFilter edge_ok = nullptr) const;
+  void shortest_path(NodeId from, NodeId to, std::vector<NodeId>& out, NodeFilter node_ok = nullptr,
+                     EdgeFilter edge_ok = nullptr) const;
+  // Number of connected components.
+  int components() const;
+
+ private:
+  std::vector<int32_t> offsets_;
+  std::vector<Link> links_;
+};
+
+}  // namespace wire::engine

@@ -1,0 +1,240 @@
+#include "engine/physics/physics_world.hpp"
+
+#include <btBulletDynamicsCommon.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+namespace wire::engine {
+
+double BodyState::yaw() const {
+  const double x = rot[0], y = rot[1], z = rot[2], w = rot[3];
+  return std::atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
+}
+
+struct PhysicsWorld::Impl {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+
+  struct Body {
+    std::unique_ptr<btRigidBody> body;
+    std::unique_ptr<btMotionState> motion;
+    double dormant_mass = 0;  // > 0: a dynamic body held static until woken
+  };
+  std::vector<Body> bodies;  // by BodyId; removed ones are empty
+  std::map<std::array<float, 3>, std::unique_ptr<btBoxShape>> boxes;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;  // compounds, meshes
+  struct MeshData {
+    std::vector<btScalar> vertices;
+    std::vector<int> indices;
+    std::unique_ptr<btTriangleIndexVertexArray> array;
+    std::unique_ptr<btBvhTriangleMeshShape> shape;
+  };
+  std::map<const TriMesh*, MeshData> meshes;
+  std::vector<std::shared_ptr<const TriMesh>> mesh_owners;
+
+  btBoxShape* box(Vec3 size) {
+    const std::array<float, 3> key{static_cast<float>(size.x), static_cast<float>(size.y), static_cast<float>(size.z)};
+    auto& s = boxes[key];
+    if (!s) s = std::make_unique<btBoxShape>(btVector3(key[0] * 0.5f, key[1] * 0.5f, key[2] * 0.5f));
+    return s.get();
+  }
+
+  BodyId add(btCollisionShape* shape, double mass, const btTransform& tr, int flags = 0) {
+    btVector3 inertia(0, 0, 0);
+    if (mass > 0) shape->calculateLocalInertia(static_cast<btScalar>(mass), inertia);
+    auto motion = std::make_unique<btDefaultMotionState>(tr);
+    btRigidBody::btRigidBodyConstructionInfo info(static_cast<btScalar>(mass), motion.get(), shape, inertia);
+    info.m_friction = 0.6f;
+    info.m_restitution = 0.1f;
+    auto body = std::make_unique<btRigidBody>(info);
+    body->setCollisionFlags(body->getCollisionFlags() | flags);
+    world.addRigidBody(body.get());
+    bodies.push_back({std::move(body), std::move(motion)});
+    return static_cast<BodyId>(bodies.size() - 1);
+  }
+
+  btRigidBody& get(BodyId id) const {
+    if (id < 0 || static_cast<size_t>(id) >= bodies.size() || !bodies[id].body)
+      throw std::logic_error("PhysicsWorld: no body " + std::to_string(id));
+    return *bodies[id].body;
+  }
+};
+
+namespace {
+
+btTransform pose(Vec3 c, double yaw_rad) {
+  btTransform t;
+  t.setIdentity();
+  t.setOrigin(btVector3(static_cast<btScalar>(c.x), static_cast<btScalar>(c.y), static_cast<btScalar>(c.z)));
+  t.setRotation(btQuaternion(btVector3(0, 0, 1), static_cast<btScalar>(yaw_rad)));
+  return t;
+}
+
+}  // namespace
+
+PhysicsWorld::PhysicsWorld(const PhysicsSettings& settings) : impl_(std::make_unique<Impl>()), dt_(1.0 / settings.rate) {
+  impl_->world.setGravity(btVector3(0, 0, static_cast<btScalar>(-settings.gravity)));
+  impl_->world.getSolverInfo().m_numIterations = settings.solver_iterations;
+  // Static bodies never move: recomputing their bounds every step is wasted work.
+  impl_->world.setForceUpdateAllAabbs(false);
+}
+
+PhysicsWorld::~PhysicsWorld() {
+  for (auto& b : impl_->bodies)
+    if (b.body) impl_->world.removeRigidBody(b.body.get());
+}
+
+BodyId PhysicsWorld::add_floor(Vec2 size) {
+  // A slab, not btStaticPlaneShape: boxes dropped on the plane sometimes end
+  // up inside it and never sleep.
+  const double t = 0.2, margin = 2.0;
+  btBoxShape* shape = impl_->box({size.x + 2 * margin, size.y + 2 * margin, t});
+  return impl_->add(shape, 0, pose({0.5 * size.x, 0.5 * size.y, -0.5 * t}, 0));
+}
+
+BodyId PhysicsWorld::add_static_parts(const std::vector<BoxPart>& parts, Vec2 pos, double yaw_deg) {
+  auto compound = std::make_unique<btCompoundShape>(false, static_cast<int>(parts.size()));
+  for (const BoxPart& p : parts) compound->addChildShape(pose(p.centre, 0), impl_->box(p.size));
+  btCompoundShape* raw = compound.get();
+  impl_->shapes.push_back(std::move(compound));
+  return impl_->add(raw, 0, pose({pos.x, pos.y, 0}, deg_to_rad(yaw_deg)));
+}
+
+BodyId PhysicsWorld::add_static_mesh(std::shared_ptr<const TriMesh> mesh, Vec2 pos, double yaw_deg) {
+  Impl::MeshData& md = impl_->meshes[mesh.get()];
+  if (!md.shape) {
+    impl_->mesh_owners.push_back(mesh);
+    const double cx = 0.5 * (mesh->min.x + mesh->max.x), cy = 0.5 * (mesh->min.y + mesh->max.y);
+    for (const Vec3& v : mesh->vertices) {
+      md.vertices.push_back(static_cast<btScalar>(v.x - cx));
+      md.vertices.push_back(static_cast<btScalar>(v.y - cy));
+      md.vertices.push_back(static_cast<btScalar>(v.z - mesh->min.z));
+    }
+    for (const auto& t : mesh->triangles)
+      for (uint32_t i : t) md.indices.push_back(static_cast<int>(i));
+    md.array = std::make_unique<btTriangleIndexVertexArray>(
+        static_cast<int>(mesh->triangles.size()), md.indices.data(), 3 * static_cast<int>(sizeof(int)),
+        static_cast<int>(mesh->vertices.size()), md.vertices.data(), 3 * static_cast<int>(sizeof(btScalar)));
+    md.shape = std::make_unique<btBvhTriangleMeshShape>(md.array.get(), true);
+  }
+  return impl_->add(md.shape.get(), 0, pose({pos.x, pos.y, 0}, deg_to_rad(yaw_deg)));
+}
+
+BodyId PhysicsWorld::add_kinematic_box(Vec3 size, Vec3 centre, double yaw_rad) {
+  const BodyId id = impl_->add(impl_->box(size), 0, pose(centre, yaw_rad), btCollisionObject::CF_KINEMATIC_OBJECT);
+  impl_->get(id).setActivationState(DISABLE_DEACTIVATION);
+  return id;
+}
+
+BodyId PhysicsWorld::add_dynamic_box(Vec3 size, double mass, Vec3 centre, double yaw_rad, bool asleep) {
+  // Bullet integrates every non-static body each step, sleeping or not; a
+  // body that is asleep is therefore kept static (costing nothing) until woken.
+  const BodyId id = impl_->add(impl_->box(size), asleep ? 0.0 : mass, pose(centre, yaw_rad));
+  btRigidBody& b = impl_->get(id);
+  b.setCcdMotionThreshold(static_cast<btScalar>(0.25 * std::min({size.x, size.y, size.z})));
+  b.setCcdSweptSphereRadius(static_cast<btScalar>(0.2 * std::min({size.x, size.y, size.z})));
+  if (asleep) impl_->bodies[id].dormant_mass = mass;
+  return id;
+}
+
+void PhysicsWorld::wake(BodyId id) {
+  btRigidBody& b = impl_->get(id);
+  double& m = impl_->bodies[id].dormant_mass;
+  if (m > 0) {
+    impl_->world.removeRigidBody(&b);
+    btVector3 inertia(0, 0, 0);
+    b.getCollisionShape()->calculateLocalInertia(static_cast<btScalar>(m), inertia);
+    b.setMassProps(static_cast<btScalar>(m), inertia);
+    b.updateInertiaTensor();
+    m = 0;
+    impl_->world.addRigidBody(&b);
+  }
+  b.activate(true);
+}
+
+void PhysicsWorld::settle(BodyId id) {
+  btRigidBody& b = impl_->get(id);
+  if (b.isStaticOrKinematicObject() || b.getActivationState() != ISLAND_SLEEPING) return;
+  impl_->world.removeRigidBody(&b);
+  impl_->bodies[id].dormant_mass = 1.0 / b.getInvMass();
+  b.setMassProps(0, btVector3(0, 0, 0));
+  b.setLinearVelocity(btVector3(0, 0, 0));
+  b.setAngularVelocity(btVector3(0, 0, 0));
+  impl_->world.addRigidBody(&b);
+}
+
+void PhysicsWorld::remove(BodyId id) {
+  btRigidBody& b = impl_->get(id);
+  impl_->world.removeRigidBody(&b);
+  impl_->bodies[id] = {};
+}
+
+bool PhysicsWorld::exists(BodyId id) const {
+  return id >= 0 && static_cast<size_t>(id) < impl_->bodies.size() && impl_->bodies[id].body != nullptr;
+}
+
+void PhysicsWorld::set_kinematic_pose(BodyId id, Vec3 centre, double yaw_rad) {
+  btRigidBody& b = impl_->get(id);
+  const btTransform t = pose(centre, yaw_rad);
+  b.getMotionState()->setWorldTransform(t);
+}
+
+void PhysicsWorld::set_velocity(BodyId id, Vec3 lin, Vec3 ang) {
+  wake(id);
+  btRigidBody& b = impl_->get(id);
+  b.setLinearVelocity(btVector3(static_cast<btScalar>(lin.x), static_cast<btScalar>(lin.y), static_cast<btScalar>(lin.z)));
+  b.setAngularVelocity(btVector3(static_cast<btScalar>(ang.x), static_cast<btScalar>(ang.y), static_cast<btScalar>(ang.z)));
+}
+
+void PhysicsWorld::step() {
+  impl_->world.stepSimulation(static_cast<btScalar>(dt_), 1, static_cast<btScalar>(dt_));
+  ++steps_;
+}
+
+BodyState PhysicsWorld::state(BodyId id) const {
+  const btRigidBody& b = impl_->get(id);
+  btTransform t;
+  if (b.isKinematicObject()) b.getMotionState()->getWorldTransform(t);
+  else t = b.getWorldTransform();
+  BodyState s;
+  const btVector3& o = t.getOrigin();
+  const btQuaternion q = t.getRotation();
+  s.pos = {o.x(), o.y(), o.z()};
+  s.rot = {q.x(), q.y(), q.z(), q.w()};
+  const btVector3& v = b.getLinearVelocity();
+  const btVector3& w = b.getAngularVelocity();
+  s.lin_vel = {v.x(), v.y(), v.z()};
+  s.ang_vel = {w.x(), w.y(), w.z()};
+  s.asleep = b.getActivationState() == ISLAND_SLEEPING || impl_->bodies[id].dormant_mass > 0;
+  return s;
+}
+
+BodyId PhysicsWorld::first_non_finite() const {
+  for (size_t i = 0; i < impl_->bodies.size(); ++i) {
+    const auto& b = impl_->bodies[i].body;
+    if (!b || b->isStaticObject()) continue;
+    const btVector3& o = b->getWorldTransform().getOrigin();
+    const btVector3& v = b->getLinearVelocity();
+    if (!std::isfinite(o.x()) || !std::isfinite(o.y()) || !std::isfinite(o.z()) || !std::isfinite(v.x()) ||
+        !std::isfinite(v.y()) || !std::isfinite(v.z()) || std::abs(o.z()) > 1e4)
+      return static_cast<BodyId>(i);
+  }
+  return kNoBody;
+}
+
+size_t PhysicsWorld::body_count() const { return static_cast<size_t>(impl_->world.getNumCollisionObjects()); }
+
+size_t PhysicsWorld::active_count() const {
+  size_t n = 0;
+  for (const auto& b : impl_->bodies)
+    if (b.body && !b.body->isStaticOrKinematicObject() && b.body->isActive()) ++n;
+  return n;
+}
+
+}  // namespace wire::engine

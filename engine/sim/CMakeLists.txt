@@ -1,0 +1,13 @@
+# wire_sim: one episode: operations, incidents, fire, responders, metrics over the episode state.
+add_library(wire_sim STATIC
+  cargo.cpp
+  fire.cpp
+  incidents.cpp
+  metrics.cpp
+  motion.cpp
+  operations.cpp
+  responders.cpp
+  sim_context.cpp
+  simulation.cpp
+)
+target_link_libraries(wire_sim PUBLIC wire_layout wire_physics)

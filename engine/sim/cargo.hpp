@@ -1,0 +1,27 @@
+// Goods as Bullet bodies: asleep on their shelf's level boards until an
+// operation takes them, a fire destroys them or a shelf anomaly throws them.
+#pragma once
+
+#include "engine/physics/physics_world.hpp"
+#include "engine/sim/sim_context.hpp"
+#include "engine/sim/sim_state.hpp"
+
+namespace wire::engine {
+
+// Where slot `slot` of shelf `shelf` holds its box (floor coordinates).
+Vec3 cargo_slot_position(const SimContext& c, int shelf, int slot);
+
+// Static shelf bodies and their goods (asleep), for a fresh world.
+void build_shelves(const SimContext& c, SimState& st, PhysicsWorld& world);
+
+// Takes up to n goods off a shelf (top levels first); returns how many.
+int take_shelf_goods(SimState& st, PhysicsWorld& world, int shelf, int n);
+
+// Puts n goods on a shelf, in free slots while there are any.
+void put_shelf_goods(const SimContext& c, SimState& st, PhysicsWorld& world, int shelf, int n);
+
+// The static boxes a shelf is built of in its own frame: one board per level
+// and four posts (also used where a mesh gives the shelf its look).
+std::vector<BoxPart> shelf_parts(const SimContext& c, int shelf_type, bool posts);
+
+}  // namespace wire::engine

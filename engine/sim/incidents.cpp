@@ -1,0 +1,326 @@
+#include "engine/sim/incidents.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/sim/fire.hpp"
+#include "engine/sim/motion.hpp"
+
+namespace wire::engine {
+
+const char* to_string(IncidentState s) {
+  switch (s) {
+    case IncidentState::scheduled: return "scheduled";
+    case IncidentState::no_impact: return "no_impact";
+    case IncidentState::open: return "open";
+    case IncidentState::resolved: return "resolved";
+    case IncidentState::failed: return "failed";
+  }
+  return "?";
+}
+
+std::array<double, 3> severity(const SeverityModel& m, const std::array<double, 3>& x) {
+  std::array<double, 3> u{};
+  for (int k = 0; k < 3; ++k) u[k] = m.alpha[k] + m.beta[k][0] * x[0] + m.beta[k][1] * x[1] + m.beta[k][2] * x[2];
+  const double top = std::max({u[0], u[1], u[2]});
+  double sum = 0;
+  for (double& v : u) sum += v = std::exp(v - top);
+  for (double& v : u) v /= sum;
+  return u;
+}
+
+namespace {
+
+double thermal_margin(const SimContext& c, double T) {
+  const double ign = c.s.fire.ignition_temperature;
+  return (T - ign) / (ign - c.k.ambient);
+}
+
+double carried_mass(const SimContext& c, const SimState& st, const Agv& a) {
+  if (a.task == kNone || a.carrying == 0) return 0;
+  const Task& t = st.tasks[a.task];
+  return a.carrying * c.s.type_of(c.s.shelves[t.shelf]).good_mass;
+}
+
+// The shelf face that opens onto its primary access node.
+Vec2 shelf_front(const SimContext& c, int shelf, Vec2* normal) {
+  const Shelf& sh = c.s.shelves[shelf];
+  const Vec3 size = c.s.type_of(sh).size;
+  int face = 1;
+  double best = 1e300;
+  for (const ShelfAccess& a : c.L.gp.access)
+    if (a.shelf == shelf && a.node == c.L.gp.shelf_node[shelf] && a.approach < best) {
+      best = a.approach;
+      face = a.face;
+    }
+  const Vec2 n_local = face == 0 ? Vec2{1, 0} : face == 1 ? Vec2{0, 1} : face == 2 ? Vec2{-1, 0} : Vec2{0, -1};
+  const double yaw = deg_to_rad(sh.yaw);
+  if (normal) *normal = rotate(n_local, yaw);
+  return sh.pos + rotate(Vec2{n_local.x * 0.5 * size.x, n_local.y * 0.5 * size.y}, yaw);
+}
+
+// Mass of the incident's cargo still lying on free floor (boxes that came to
+// rest on a shelf are back in storage).
+double fallen_mass(const PhysicsWorld& world, const SimContext& c, const Incident& inc) {
+  double m = 0;
+  const double unit = c.s.type_of(c.s.shelves[inc.shelf]).good_mass;
+  for (BodyId b : inc.cargo)
+    if (cargo_in_the_way(c, world, b)) m += unit;
+  return m;
+}
+
+double max_temperature(const SimContext& c, const SimState& st, const Incident& inc) {
+  double T = c.k.ambient;
+  if (inc.cell >= 0) {
+    T = std::max(T, st.fire.cluster[inc.cell] >= 0 ? c.k.flame_temperature : double(st.fire.temperature[inc.cell]));
+  }
+  if (inc.shelf >= 0 && inc.type == IncidentType::fire)
+    for (uint32_t i : c.shelf_cells[inc.shelf])
+      T = std::max(T, st.fire.cluster[i] >= 0 ? c.k.flame_temperature : double(st.fire.temperature[i]));
+  return T;
+}
+
+void open_incident(SimState& st, Incident& inc) {
+  inc.state = IncidentState::open;
+  ++st.counters.incidents_open;
+  st.vf_ever[inc.node] = 1;
+}
+
+}  // namespace
+
+bool cargo_in_the_way(const SimContext& c, const PhysicsWorld& world, BodyId b) {
+  if (!world.exists(b)) return false;
+  const BodyState s = world.state(b);
+  const Grid& g = c.L.raster.grid;
+  int x, y;
+  return !(g.cell_of({s.pos.x, s.pos.y}, x, y) && c.L.raster.solid(g.index(x, y)));
+}
+
+Vec2 incident_position(const SimContext& c, const SimState& st, const Incident& inc) {
+  if (inc.agv >= 0) return st.agvs[inc.agv].pos;
+  if (inc.type == IncidentType::fire && inc.cluster >= 0 && st.fire.clusters[inc.cluster].alive)
+    return st.fire.clusters[inc.cluster].centre;
+  if (inc.shelf >= 0) return shelf_front(c, inc.shelf, nullptr);
+  return c.L.gp.nodes[inc.node].pos;
+}
+
+std::array<double, 3> explanatory(const SimContext& c, const SimState& st, const PhysicsWorld& world, const Incident& inc) {
+  std::array<double, 3> x{0, 0, 0};
+  switch (inc.type) {
+    case IncidentType::device_failure: {
+      const Agv& a = st.agvs[inc.agv];
+      // Abnormal until repaired: X keeps the speed the device failed at.
+      x[0] = inc.work >= c.s.incidents.response_time ? 0.0 : inc.onset_speed;
+      x[1] = carried_mass(c, st, a) / 10;
+      x[2] = thermal_margin(c, temperature_at(c, st, a.pos));
+      break;
+    }
+    case IncidentType::shelf_anomaly:
+      x[1] = fallen_mass(world, c, inc) / 10;
+      x[2] = thermal_margin(c, temperature_at(c, st, c.s.shelves[inc.shelf].pos));
+      break;
+    case IncidentType::fire: {
+      const double T = max_temperature(c, st, inc);
+      const bool burning = T >= c.k.flame_temperature;
+      if (inc.agv >= 0) {
+        x[0] = burning ? inc.onset_speed : 0.0;
+        x[1] = burning ? carried_mass(c, st, st.agvs[inc.agv]) / 10 : 0.0;
+      }
+      x[2] = thermal_margin(c, T);
+      break;
+    }
+  }
+  return x;
+}
+
+void schedule_incidents(const SimContext& c, SimState& st, Rng& rng) {
+  const IncidentsDef& d = c.s.incidents;
+  st.incidents.clear();
+  const double sum = d.weights[0] + d.weights[1] + d.weights[2];
+  if (sum <= 0) return;
+  for (int i = 0; i < d.count; ++i) {
+    Incident inc;
+    inc.type = static_cast<IncidentType>(rng.categorical(d.weights.data(), 3));
+    inc.onset = rng.uniform(d.onset[0], d.onset[1]);
+    st.incidents.push_back(inc);
+  }
+  std::stable_sort(st.incidents.begin(), st.incidents.end(), [](const Incident& a, const Incident& b) { return a.onset < b.onset; });
+  st.counters.incidents_drawn = static_cast<int>(st.incidents.size());
+}
+
+void start_due_incidents(const SimContext& c, SimState& st, PhysicsWorld& world, Rng& rng) {
+  const size_t drawn = static_cast<size_t>(st.counters.incidents_drawn);
+  for (size_t id = 0; id < drawn; ++id) {
+    Incident& inc = st.incidents[id];
+    if (inc.state != IncidentState::scheduled || inc.onset > st.time) continue;
+    // The device or shelf it strikes.
+    std::vector<AgvId> moving, working;
+    for (size_t a = 0; a < st.agvs.size(); ++a) {
+      if (st.agvs[a].failed) continue;
+      working.push_back(static_cast<AgvId>(a));
+      if (st.agvs[a].speed > 0.1) moving.push_back(static_cast<AgvId>(a));
+    }
+    const auto pick = [&](const std::vector<AgvId>& v) { return v[static_cast<size_t>(rng.uniform_int(0, static_cast<int64_t>(v.size()) - 1))]; };
+    if (inc.type == IncidentType::shelf_anomaly || (inc.type == IncidentType::fire && working.empty())) {
+      std::vector<int> stocked;
+      for (size_t s = 0; s < st.shelf_goods.size(); ++s)
+        if (st.shelf_goods[s] > 0 && !st.shelf_cargo[s].empty()) stocked.push_back(static_cast<int>(s));
+      if (stocked.empty()) {
+        inc.state = IncidentState::no_impact;
+        ++st.counters.incidents_no_impact;
+        continue;
+      }
+      inc.shelf = stocked[static_cast<size_t>(rng.uniform_int(0, static_cast<int64_t>(stocked.size()) - 1))];
+      inc.node = c.L.gp.shelf_node[inc.shelf];
+    } else {
+      if (working.empty()) {
+        inc.state = IncidentState::no_impact;
+        ++st.counters.incidents_no_impact;
+        continue;
+      }
+      inc.agv = moving.empty() ? pick(working) : pick(moving);
+      const Agv& a = st.agvs[inc.agv];
+      inc.onset_speed = a.speed;
+      inc.node = nearest_node(c, a.place);
+    }
+    const Grid& g = c.L.raster.grid;
+    if (inc.type == IncidentType::fire) {
+      int x, y;
+      const Vec2 at = inc.agv >= 0 ? st.agvs[inc.agv].pos : c.s.shelves[inc.shelf].pos;
+      g.cell_of(at, x, y);
+      inc.cell = static_cast<int>(g.index(std::clamp(x, 0, g.nx - 1), std::clamp(y, 0, g.ny - 1)));
+    }
+    // Severity at onset: a fire is judged as just ignited (at ignition temperature).
+    inc.x = explanatory(c, st, world, inc);
+    if (inc.type == IncidentType::fire) inc.x[2] = std::max(inc.x[2], 0.0);
+    if (inc.type == IncidentType::shelf_anomaly) {
+      // The mass about to fall is what is at stake.
+      const int n = std::min<int>(st.shelf_goods[inc.shelf], static_cast<int>(st.shelf_cargo[inc.shelf].size()));
+      inc.x[1] = n * c.s.type_of(c.s.shelves[inc.shelf]).good_mass / 10;
+    }
+    inc.p = severity(c.s.incidents.severity[static_cast<int>(inc.type)], inc.x);
+    if (!has_impact(inc.p)) {
+      inc.state = IncidentState::no_impact;
+      ++st.counters.incidents_no_impact;
+      continue;
+    }
+    switch (inc.type) {
+      case IncidentType::device_failure: {
+        Agv& a = st.agvs[inc.agv];
+        a.failed = true;  // stops where it is; its reservations make it an obstacle
+        a.speed = 0;
+        break;
+      }
+      case IncidentType::shelf_anomaly: {
+        // Cargo really falls: a part of the shelf's goods is thrown off toward
+        // the aisle its access point is in, and Bullet does the rest.
+        auto& slots = st.shelf_cargo[inc.shelf];
+        const int n = static_cast<int>(slots.size());
+        const int k = static_cast<int>(rng.uniform_int(std::max(1, (n + 3) / 4), n));
+        Vec2 normal;
+        shelf_front(c, inc.shelf, &normal);
+        for (int i = 0; i < k; ++i) {
+          const size_t pick_i = static_cast<size_t>(rng.uniform_int(0, static_cast<int64_t>(slots.size()) - 1));
+          const BodyId b = slots[pick_i].body;
+          slots.erase(slots.begin() + static_cast<long>(pick_i));
+          --st.shelf_goods[inc.shelf];
+          const double v = rng.uniform(1.0, 2.2);
+          const Vec2 side = rotate(normal, rng.uniform(-0.5, 0.5));
+          world.set_velocity(b, {side.x * v, side.y * v, rng.uniform(0.0, 0.6)},
+                             {rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2)});
+          inc.cargo.push_back(b);
+          st.floor_cargo.push_back({b, c.s.shelves[inc.shelf].shelf_type});
+        }
+        inc.x[1] = k * c.s.type_of(c.s.shelves[inc.shelf]).good_mass / 10;
+        break;
+      }
+      case IncidentType::fire: {
+        if (inc.agv >= 0) {
+          Agv& a = st.agvs[inc.agv];
+          a.failed = true;  // a burning AGV halts
+          a.speed = 0;
+          inc.cluster = ignite(c, st, static_cast<size_t>(inc.cell), c.k.agv_fuel);
+        } else {
+          inc.cluster = ignite(c, st, static_cast<size_t>(inc.cell), 0);
+        }
+        break;
+      }
+    }
+    open_incident(st, inc);
+  }
+}
+
+void chain_fires(const SimContext& c, SimState& st, const PhysicsWorld& world, const std::vector<size_t>& ignited) {
+  for (size_t cell : ignited) {
+    const int32_t shelf = st.fire.shelf[cell];
+    if (shelf < 0) continue;
+    const NodeId node = c.L.gp.shelf_node[shelf];
+    const bool covered = std::any_of(st.incidents.begin(), st.incidents.end(), [&](const Incident& i) {
+      return i.state == IncidentState::open && i.type == IncidentType::fire &&
+             (i.node == node || (i.shelf == shelf));
+    });
+    if (covered) continue;
+    Incident inc;
+    inc.type = IncidentType::fire;
+    inc.onset = st.time;
+    inc.node = node;
+    inc.shelf = shelf;
+    inc.chain = true;
+    inc.cell = static_cast<int>(cell);
+    inc.cluster = st.fire.cluster[cell];
+    inc.x = explanatory(c, st, world, inc);
+    inc.p = severity(c.s.incidents.severity[static_cast<int>(IncidentType::fire)], inc.x);
+    ++st.counters.chain_fires;
+    st.incidents.push_back(inc);
+    open_incident(st, st.incidents.back());
+  }
+}
+
+void update_incidents(const SimContext& c, SimState& st, const PhysicsWorld& world, double dt) {
+  for (size_t id = 0; id < st.incidents.size(); ++id) {
+    Incident& inc = st.incidents[id];
+    if (inc.state != IncidentState::open) continue;
+    inc.responders_present = 0;
+    for (const Responder& r : st.responders)
+      if (r.working_on == static_cast<IncidentId>(id)) ++inc.responders_present;
+    if (inc.responders_present > 0) inc.responded = true;
+    // t_m = CT / n: n responders do n responder-seconds of work per second.
+    if (inc.type == IncidentType::device_failure) inc.work += inc.responders_present * dt;
+    if (inc.type == IncidentType::fire && inc.cluster >= 0 && !st.fire.clusters[inc.cluster].alive) {
+      // Burning cells of the node's shelves may belong to another cluster now.
+      inc.cluster = -1;
+      if (inc.shelf >= 0)
+        for (uint32_t i : c.shelf_cells[inc.shelf])
+          if (st.fire.cluster[i] >= 0) inc.cluster = st.fire.cluster[i];
+    }
+    if (inc.type == IncidentType::device_failure && inc.work < c.s.incidents.response_time) continue;
+    inc.x = explanatory(c, st, world, inc);
+    inc.p = severity(c.s.incidents.severity[static_cast<int>(inc.type)], inc.x);
+    // Handled (Def. 8) when P(I) is largest again after a response; a fire
+    // that burns itself out has not been handled.
+    if (!has_impact(inc.p) && inc.responded) {
+      inc.state = IncidentState::resolved;
+      inc.resolved_at = st.time;
+      --st.counters.incidents_open;
+      ++st.counters.incidents_resolved;
+      st.pending.succ += c.s.reward.r_s;
+      if (inc.agv >= 0 && inc.type == IncidentType::device_failure) st.agvs[inc.agv].failed = false;
+    }
+  }
+}
+
+void finish_incidents(const SimContext& c, SimState& st) {
+  for (Incident& inc : st.incidents) {
+    if (inc.state == IncidentState::scheduled) {
+      inc.state = IncidentState::no_impact;  // its onset lies beyond the episode
+      continue;
+    }
+    if (inc.state != IncidentState::open) continue;
+    inc.state = IncidentState::failed;
+    --st.counters.incidents_open;
+    ++st.counters.incidents_failed;
+    st.pending.succ -= c.s.reward.r_s;
+  }
+}
+
+}  // namespace wire::engine

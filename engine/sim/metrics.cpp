@@ -1,0 +1,71 @@
+#include "engine/sim/metrics.hpp"
+
+namespace wire::engine {
+
+EpisodeMetrics compute_metrics(const SimContext& c, const SimState& st) {
+  EpisodeMetrics m;
+  const EpisodeCounters& k = st.counters;
+  m.reward = k.reward;  // the team reward: every responder receives the same
+  // n_O is the number of operations per device, so that sum n_i / (n_O N) is
+  // the share of all operations completed (the paper reports 92.7%, which the
+  // total count in place of n_O would cap at 1/N).
+  const double total = static_cast<double>(st.tasks.size());
+  m.rate_s = total > 0 ? k.ops_done / total : 1.0;
+  int n_vf = 0, n_vf_done = 0;
+  std::vector<int> open_or_failed(c.L.gp.nodes.size(), 0);
+  for (const Incident& inc : st.incidents)
+    if (inc.state == IncidentState::open || inc.state == IncidentState::failed) open_or_failed[inc.node] = 1;
+  for (size_t n = 0; n < st.vf_ever.size(); ++n) {
+    if (!st.vf_ever[n]) continue;
+    ++n_vf;
+    if (!open_or_failed[n]) ++n_vf_done;
+  }
+  m.rate_f = c.L.gp.nodes.empty() ? 0.0 : static_cast<double>(n_vf) / c.L.gp.nodes.size();
+  m.rate_sf = n_vf > 0 ? static_cast<double>(n_vf_done) / n_vf : 1.0;
+  m.loss = k.loss_value;
+  m.ops_done = k.ops_done;
+  m.ops_on_time = k.ops_on_time;
+  m.ops_late = k.ops_late;
+  m.ops_missed = k.ops_missed;
+  for (const Incident& inc : st.incidents)
+    if (inc.state == IncidentState::open || inc.state == IncidentState::resolved || inc.state == IncidentState::failed)
+      ++m.incidents;
+  m.incidents_resolved = k.incidents_resolved;
+  m.incidents_failed = k.incidents_failed;
+  m.incidents_no_impact = k.incidents_no_impact;
+  m.chain_fires = k.chain_fires;
+  m.safe_distance_breaches = k.safe_distance_breaches;
+  m.safe_distance_seconds = k.safe_distance_seconds;
+  m.deadline_violations = k.deadline_violations;
+  m.resource_exhaustions = k.resource_exhaustions;
+  m.agv_contacts = k.agv_contacts;
+  m.sim_time = st.time;
+  m.blew_up = st.blew_up ? 1 : 0;
+  return m;
+}
+
+std::vector<std::pair<std::string, double>> metric_list(const EpisodeMetrics& m) {
+  return {{"reward", m.reward},
+          {"rate_s", m.rate_s},
+          {"rate_f", m.rate_f},
+          {"rate_sf", m.rate_sf},
+          {"loss", m.loss},
+          {"ops_done", m.ops_done},
+          {"ops_on_time", m.ops_on_time},
+          {"ops_late", m.ops_late},
+          {"ops_missed", m.ops_missed},
+          {"incidents", m.incidents},
+          {"incidents_resolved", m.incidents_resolved},
+          {"incidents_failed", m.incidents_failed},
+          {"incidents_no_impact", m.incidents_no_impact},
+          {"chain_fires", m.chain_fires},
+          {"safe_distance_breaches", m.safe_distance_breaches},
+          {"safe_distance_seconds", m.safe_distance_seconds},
+          {"deadline_violations", m.deadline_violations},
+          {"resource_exhaustions", m.resource_exhaustions},
+          {"agv_contacts", m.agv_contacts},
+          {"sim_time", m.sim_time},
+          {"blew_up", m.blew_up}};
+}
+
+}  // namespace wire::engine

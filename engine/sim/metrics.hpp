@@ -1,0 +1,35 @@
+// The paper's evaluation indices (eqs. 3.18-3.21), exactly as written, plus
+// the losses, late operations and constraint violations of an episode.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/sim/sim_context.hpp"
+#include "engine/sim/sim_state.hpp"
+
+namespace wire::engine {
+
+struct EpisodeMetrics {
+  double reward = 0;    // R (eq. 3.18): mean over responders of their episode reward
+  double rate_s = 0;    // eq. 3.19: sum n_i / (n_O N), n_O operations per device
+  double rate_f = 0;    // eq. 3.20: n_vf / n_V, nodes ever in V^f over |V'|
+  double rate_sf = 0;   // eq. 3.21: n'_vf / n_vf, nodes whose incidents were all handled
+  double loss = 0;      // value of goods destroyed
+  double ops_done = 0, ops_on_time = 0, ops_late = 0, ops_missed = 0;
+  double incidents = 0, incidents_resolved = 0, incidents_failed = 0, incidents_no_impact = 0, chain_fires = 0;
+  double safe_distance_breaches = 0, safe_distance_seconds = 0;  // eq. 3.3
+  double deadline_violations = 0;                                 // eq. 3.2
+  double resource_exhaustions = 0;
+  double agv_contacts = 0;
+  double sim_time = 0;
+  double blew_up = 0;
+};
+
+EpisodeMetrics compute_metrics(const SimContext& c, const SimState& st);
+
+// (name, value) in a fixed order, for tables, JSON and CSV.
+std::vector<std::pair<std::string, double>> metric_list(const EpisodeMetrics& m);
+
+}  // namespace wire::engine

@@ -1,0 +1,25 @@
+#include "engine/sim/motion.hpp"
+
+
+namespace wire::engine {
+
+Vec2 place_position(const SimContext& c, const GraphPlace& p, double* heading) {
+  if (p.at_node()) return c.L.gp.nodes[p.from].pos;
+  return c.edge_point(p.edge, p.from, p.along, heading);
+}
+
+NodeId nearest_node(const SimContext& c, const GraphPlace& p) {
+  if (p.at_node()) return p.from;
+  return p.along <= 0.5 * c.edge_length(p.edge) ? p.from : p.to;
+}
+
+std::vector<NodeId> plan_route(const SimContext& c, NodeId from, NodeId to, OperationGraph::NodeFilter node_ok,
+                               OperationGraph::EdgeFilter edge_ok) {
+  return c.L.gp.shortest_path(from, to, node_ok, edge_ok);
+}
+
+std::vector<double> route_distances(const SimContext& c, NodeId from, OperationGraph::NodeFilter node_ok) {
+  return c.L.gp.distances_from(from, node_ok);
+}
+
+}  // namespace wire::engine

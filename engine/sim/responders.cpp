@@ -1,0 +1,241 @@
+#include "engine/sim/responders.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/sim/incidents.hpp"
+#include "engine/sim/motion.hpp"
+
+namespace wire::engine {
+namespace {
+
+double body_z(const SimContext& c) { return 0.5 * c.s.responders.size.z + 0.01; }
+
+Vec2 station_pos(const SimContext& c, int i) { return c.s.stations[i].pos; }
+
+bool near_depot(const SimContext& c, Vec2 p) {
+  for (const Station& s : c.s.stations)
+    if (s.kind == StationKind::depot && distance(s.pos, p) <= c.k.depot_range) return true;
+  return false;
+}
+
+bool in_drop_zone(const SimContext& c, Vec2 p) {
+  for (int i : c.drop_stations)
+    if (distance(station_pos(c, i), p) <= c.k.depot_range) return true;
+  return false;
+}
+
+// The nearest burning cell of a cluster to p, as a distance; `within` stops
+// the search early (anything closer will do).
+double distance_to_fire(const SimContext& c, const SimState& st, int cluster, Vec2 p, double within) {
+  const FireCluster& f = st.fire.clusters[cluster];
+  const Grid& g = c.L.raster.grid;
+  // No cell of the cluster lies nearer than its centre less its extent.
+  const double extent = g.cell * std::sqrt(2.0 * std::max(1, f.cells));
+  if (distance(f.centre, p) - extent > within) return 1e300;
+  double best = 1e300;
+  for (uint32_t i : st.fire.burning)
+    if (st.fire.cluster[i] == cluster) {
+      best = std::min(best, distance(g.centre(i), p));
+      if (best <= within) break;
+    }
+  return best;
+}
+
+// The open incident a respond at p would work on (repair or spray), if any.
+IncidentId respond_target(const SimContext& c, const SimState& st, const Responder& r) {
+  IncidentId best = kNone;
+  double best_d = 1e300;
+  for (size_t i = 0; i < st.incidents.size(); ++i) {
+    const Incident& inc = st.incidents[i];
+    if (inc.state != IncidentState::open) continue;
+    double d = 1e300;
+    if (inc.type == IncidentType::device_failure) {
+      if (inc.work >= c.s.incidents.response_time) continue;  // repaired, waiting for conditions
+      d = distance(st.agvs[inc.agv].pos, r.pos);
+      if (d > c.k.respond_range) continue;
+    } else if (inc.type == IncidentType::fire) {
+      if (r.extinguishant <= 0 || inc.cluster < 0 || !st.fire.clusters[inc.cluster].alive) continue;
+      d = distance_to_fire(c, st, inc.cluster, r.pos, c.k.spray_range);
+      if (d > c.k.spray_range) continue;
+    } else {
+      continue;  // fallen cargo is cleared by pickup
+    }
+    if (d < best_d) {
+      best_d = d;
+      best = static_cast<IncidentId>(i);
+    }
+  }
+  return best;
+}
+
+BodyId pickup_target(const SimContext& c, const SimState& st, const PhysicsWorld& world, const Responder& r) {
+  BodyId best = kNoBody;
+  double best_d = c.k.pickup_range;
+  for (const auto& fc : st.floor_cargo) {
+    const BodyId b = fc.body;
+    if (!world.exists(b)) continue;
+    const BodyState bs = world.state(b);
+    const double d = distance({bs.pos.x, bs.pos.y}, r.pos);
+    if (d <= best_d) {
+      best_d = d;
+      best = b;
+    }
+  }
+  return best;
+}
+
+void move_body(const SimContext& c, Responder& r, PhysicsWorld& world) {
+  double heading = r.yaw;
+  r.pos = place_position(c, r.place, &heading);
+  if (!r.place.at_node()) r.yaw = heading;
+  world.set_kinematic_pose(r.body, {r.pos.x, r.pos.y, body_z(c)}, r.yaw);
+}
+
+}  // namespace
+
+void place_responders(const SimContext& c, SimState& st, PhysicsWorld& world) {
+  st.responders.assign(c.s.responders.count, Responder{});
+  for (Responder& r : st.responders) {
+    r.place = {c.depot_node, c.depot_node, -1, 0};
+    r.pos = c.L.gp.nodes[c.depot_node].pos;
+    r.extinguishant = c.s.responders.extinguishant;
+    r.body = world.add_kinematic_box(c.s.responders.size, {r.pos.x, r.pos.y, body_z(c)}, 0);
+  }
+}
+
+ActionOptions action_options(const SimContext& c, const SimState& st, const PhysicsWorld& world, ResponderId id) {
+  ActionOptions o;
+  action_options(c, st, world, id, o);
+  return o;
+}
+
+void action_options(const SimContext& c, const SimState& st, const PhysicsWorld& world, ResponderId id, ActionOptions& o) {
+  const Responder& r = st.responders[id];
+  o.moves.clear();
+  o.respond = kNone;
+  o.pickup = kNoBody;
+  if (r.place.at_node()) {
+    for (auto l = c.L.gp.links_begin(r.place.from); l != c.L.gp.links_end(r.place.from); ++l)
+      if (c.L.responder_reachable[l->node]) o.moves.push_back(l->node);
+  } else {
+    o.moves.push_back(r.place.from);
+    o.moves.push_back(r.place.to);
+  }
+  o.respond = respond_target(c, st, r);
+  if (r.carrying < c.s.responders.carry_capacity) o.pickup = pickup_target(c, st, world, r);
+  o.drop = r.carrying > 0;
+  o.at_drop_zone = in_drop_zone(c, r.pos);
+}
+
+void begin_decision(const SimContext& c, SimState& st, PhysicsWorld& world, const std::vector<ResponderAction>& actions) {
+  for (size_t i = 0; i < st.responders.size(); ++i) {
+    Responder& r = st.responders[i];
+    ResponderAction a = i < actions.size() ? actions[i] : ResponderAction{};
+    thread_local ActionOptions o;
+    action_options(c, st, world, static_cast<ResponderId>(i), o);
+    switch (a.kind) {
+      case ActionKind::move:
+        if (std::find(o.moves.begin(), o.moves.end(), a.target) == o.moves.end()) a = {};
+        break;
+      case ActionKind::respond:
+        if (o.respond == kNone) a = {};
+        break;
+      case ActionKind::pickup:
+        if (r.carrying >= c.s.responders.carry_capacity) {
+          ++st.counters.resource_exhaustions;  // asked to carry more than it can
+          ++r.exhaustions;
+          a = {};
+        } else if (o.pickup == kNoBody) {
+          a = {};
+        } else {
+          const auto it = std::find_if(st.floor_cargo.begin(), st.floor_cargo.end(),
+                                       [&](const SimState::FloorCargo& f) { return f.body == o.pickup; });
+          r.carried_types.push_back(it->type);
+          st.floor_cargo.erase(it);
+          world.remove(o.pickup);
+          ++r.carrying;
+          for (Incident& inc : st.incidents)
+            if (std::find(inc.cargo.begin(), inc.cargo.end(), o.pickup) != inc.cargo.end()) inc.responded = true;
+        }
+        break;
+      case ActionKind::drop:
+        if (!o.drop) {
+          a = {};
+        } else if (!o.at_drop_zone) {
+          // Put down here: the boxes are back on the floor, where they may block again.
+          for (int k = 0; k < r.carrying; ++k) {
+            const int type = r.carried_types[k];
+            const Vec3 size = c.cargo_size[type];
+            const Vec2 at = r.pos + rotate({0.6, 0.4 * (k - 0.5 * (r.carrying - 1))}, r.yaw);
+            const BodyId b = world.add_dynamic_box(size, c.s.shelf_types[type].good_mass,
+                                                   {at.x, at.y, 0.5 * size.z + 0.02}, r.yaw, false);
+            st.floor_cargo.push_back({b, type});
+          }
+        }
+        r.carrying = 0;  // at a drop zone: delivered
+        r.carried_types.clear();
+        break;
+      case ActionKind::stay: break;
+    }
+    r.action = a;
+  }
+}
+
+void drive_responders(const SimContext& c, SimState& st, PhysicsWorld& world, double dt) {
+  const double vmax = c.s.responders.max_speed, acc = c.k.responder_accel;
+  for (size_t i = 0; i < st.responders.size(); ++i) {
+    Responder& r = st.responders[i];
+    r.working_on = kNone;
+    r.spraying = false;
+    if (r.action.kind == ActionKind::move) {
+      const NodeId target = r.action.target;
+      if (r.place.at_node()) {
+        if (r.place.from != target) {
+          const EdgeId e = c.edge_between(r.place.from, target);
+          if (e >= 0) r.place = {r.place.from, target, e, 0};
+        }
+      } else if (target == r.place.from) {
+        // Turn back along the same edge.
+        r.place = {r.place.to, r.place.from, r.place.edge, c.edge_length(r.place.edge) - r.place.along};
+      }
+      if (!r.place.at_node()) {
+        r.speed = approach(r.speed, vmax, acc, dt);
+        r.place.along += r.speed * dt;
+        if (r.place.along >= c.edge_length(r.place.edge)) r.place = {r.place.to, r.place.to, -1, 0};
+      } else {
+        r.speed = 0;
+      }
+      move_body(c, r, world);
+    } else {
+      // Any other action: brake to a stop where it is.
+      r.speed = approach(r.speed, 0.0, 4 * acc, dt);
+      if (!r.place.at_node() && r.speed > 0) {
+        r.place.along += r.speed * dt;
+        if (r.place.along >= c.edge_length(r.place.edge)) r.place = {r.place.to, r.place.to, -1, 0};
+        move_body(c, r, world);
+      }
+    }
+    if (r.action.kind == ActionKind::respond) {
+      const IncidentId id = respond_target(c, st, r);
+      if (id != kNone) {
+        r.working_on = id;
+        Incident& inc = st.incidents[id];
+        if (inc.type == IncidentType::fire) {
+          st.fire.clusters[inc.cluster].suppressed_by += 1;
+          r.extinguishant -= dt;
+          r.spraying = true;
+          if (r.extinguishant <= 0) {
+            r.extinguishant = 0;
+            ++st.counters.resource_exhaustions;
+            ++r.exhaustions;
+          }
+        }
+      }
+    }
+    if (!r.spraying && near_depot(c, r.pos))
+      r.extinguishant = std::min(c.s.responders.extinguishant, r.extinguishant + c.k.refill_rate * dt);
+  }
+}
+
+}  // namespace wire::engine

@@ -1,0 +1,152 @@
+#include "engine/sim/sim_context.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace wire::engine {
+SimContext::SimContext(const Scenario& sc, const Layout& lay) : s(sc), L(lay) {
+  const OperationGraph& gp = L.gp;
+  edge_arc.resize(gp.edges.size());
+  for (size_t e = 0; e < gp.edges.size(); ++e) {
+    const auto& path = gp.edges[e].path;
+    auto& arc = edge_arc[e];
+    arc.assign(path.size(), 0.0);
+    for (size_t i = 1; i < path.size(); ++i) arc[i] = arc[i - 1] + distance(path[i - 1], path[i]);
+  }
+
+  // Two AGVs whose centres are closer than their footprints' diagonal may touch.
+  const Vec3 f = s.fleet.size;
+  agv_clearance = std::hypot(f.x, f.y) + 0.1;
+  node_conflicts.resize(gp.nodes.size());
+  for (size_t a = 0; a < gp.nodes.size(); ++a)
+    for (size_t b = a + 1; b < gp.nodes.size(); ++b)
+      if (distance(gp.nodes[a].pos, gp.nodes[b].pos) < agv_clearance) {
+        node_conflicts[a].push_back(static_cast<NodeId>(b));
+        node_conflicts[b].push_back(static_cast<NodeId>(a));
+      }
+  edge_near_nodes.resize(gp.edges.size());
+  for (size_t e = 0; e < gp.edges.size(); ++e) {
+    const OpEdge& ed = gp.edges[e];
+    for (size_t n = 0; n < gp.nodes.size(); ++n) {
+      if (static_cast<NodeId>(n) == ed.a || static_cast<NodeId>(n) == ed.b) continue;
+      const Vec2 p = gp.nodes[n].pos;
+      double d = 1e300;
+      for (size_t i = 1; i < ed.path.size(); ++i) d = std::min(d, point_segment_distance(p, ed.path[i - 1], ed.path[i]));
+      if (d < agv_clearance) edge_near_nodes[e].push_back(static_cast<NodeId>(n));
+    }
+  }
+  node_near_edges.resize(gp.nodes.size());
+  for (size_t e = 0; e < gp.edges.size(); ++e)
+    for (NodeId n : edge_near_nodes[e]) node_near_edges[n].push_back(static_cast<EdgeId>(e));
+
+  // Parking: chargers first, then places few routes pass through (a sampled
+  // count of shortest paths between shelves and stations), spread apart so
+  // parked AGVs never touch.
+  std::vector<NodeId> order;
+  for (size_t i = 0; i < s.stations.size(); ++i)
+    if (s.stations[i].kind == StationKind::charger) order.push_back(gp.station_node[i]);
+  std::vector<NodeId> key;
+  for (size_t n = 0; n < gp.nodes.size(); ++n)
+    if (gp.nodes[n].roles & (kAccess | kStation)) key.push_back(static_cast<NodeId>(n));
+  std::vector<double> through(gp.nodes.size(), 0.0);
+  const size_t stride = std::max<size_t>(1, key.size() / 48);
+  for (size_t k = 0; k < key.size(); k += stride) {
+    const std::vector<double> dist = gp.distances_from(key[k]);
+    // Walk each key node back to the source along a shortest path.
+    for (NodeId t : key) {
+      if (!std::isfinite(dist[t])) continue;
+      NodeId cur = t;
+      for (size_t guard = 0; guard < gp.nodes.size() && cur != key[k]; ++guard) {
+        NodeId best = kNoNode;
+        for (auto l = gp.links_begin(cur); l != gp.links_end(cur); ++l)
+          if (std::abs(dist[l->node] + gp.edges[l->edge].length - dist[cur]) < 1e-9 && (best == kNoNode || l->node < best))
+            best = l->node;
+        if (best == kNoNode) break;
+        if (best != key[k]) through[best] += 1;
+        cur = best;
+      }
+    }
+  }
+  std::vector<NodeId> rest(gp.nodes.size());
+  std::iota(rest.begin(), rest.end(), 0);
+  // Dead ends first, then corridor nodes serving no shelf, then shelves'
+  // access points, then junctions (a parked AGV there stands in every way
+  // through it), stations last; fewest routes first within each.
+  const auto penalty = [&](NodeId n) {
+    const OpNode& node = gp.nodes[n];
+    int rank = gp.degree(n) <= 1 ? 0 : gp.degree(n) == 2 ? 1 : 3;
+    if (rank == 1 && (node.roles & kAccess)) rank = 2;
+    if (node.roles & kStation) rank = 4;
+    return rank * 1e9 + through[n];
+  };
+  std::stable_sort(rest.begin(), rest.end(), [&](NodeId a, NodeId b) { return penalty(a) < penalty(b); });
+  order.insert(order.end(), rest.begin(), rest.end());
+  std::vector<uint8_t> taken(gp.nodes.size(), 0);
+  for (NodeId n : order) {
+    if (static_cast<int>(parking.size()) >= s.fleet.count) break;
+    if (taken[n]) continue;
+    parking.push_back(n);
+    taken[n] = 1;
+    for (NodeId m : node_conflicts[n]) taken[m] = 1;
+  }
+  for (NodeId n : order) {  // more AGVs than spread-out places: share what is left
+    if (static_cast<int>(parking.size()) >= s.fleet.count) break;
+    if (std::find(parking.begin(), parking.end(), n) == parking.end()) parking.push_back(n);
+  }
+
+  // Cargo on each level's board: goods_per_level boxes side by side.
+  for (const ShelfType& t : s.shelf_types) {
+    std::vector<double> tops;
+    for (int k = 0; k < t.levels; ++k) tops.push_back(0.08 + k * (t.size.z - 0.08) / t.levels + 0.04);
+    level_tops.push_back(tops);
+    const int n = std::max(1, t.goods_per_level);
+    const double gap = (t.size.z - 0.08) / t.levels - 0.04;
+    const Vec3 size{0.8 * t.size.x / n, 0.7 * t.size.y, std::min(0.6 * gap, 0.45)};
+    cargo_size.push_back(size);
+    std::vector<CargoSlot> slots;
+    for (int k = 0; k < t.levels; ++k)
+      for (int i = 0; i < t.goods_per_level; ++i)
+        slots.push_back({{(i + 0.5) * t.size.x / n - 0.5 * t.size.x, 0.0, tops[k] + 0.5 * size.z + 0.002}});
+    cargo_slots.push_back(std::move(slots));
+  }
+  shelf_cells.resize(s.shelves.size());
+  for (size_t i = 0; i < L.raster.owner.size(); ++i) {
+    const int32_t o = L.raster.owner[i];
+    if (o >= 0 && L.solids[o].kind == SolidKind::shelf) shelf_cells[L.solids[o].index].push_back(static_cast<uint32_t>(i));
+  }
+
+  for (size_t i = 0; i < s.stations.size(); ++i) {
+    if (s.stations[i].kind == StationKind::depot && depot_node == kNoNode) depot_node = gp.station_node[i];
+    if (s.stations[i].kind == StationKind::drop_zone) drop_stations.push_back(static_cast<int>(i));
+  }
+  if (drop_stations.empty())
+    for (size_t i = 0; i < s.stations.size(); ++i)
+      if (s.stations[i].kind == StationKind::depot) drop_stations.push_back(static_cast<int>(i));
+  for (const Shelf& sh : s.shelves) total_goods_value += s.type_of(sh).goods() * s.type_of(sh).good_value;
+}
+
+Vec2 SimContext::edge_point(EdgeId e, NodeId from, double along, double* heading) const {
+  const OpEdge& ed = L.gp.edges[e];
+  const auto& arc = edge_arc[e];
+  const double len = arc.back();
+  double t = std::clamp(from == ed.a ? along : len - along, 0.0, len);
+  size_t i = static_cast<size_t>(std::upper_bound(arc.begin(), arc.end(), t) - arc.begin());
+  i = std::clamp<size_t>(i, 1, arc.size() - 1);
+  const Vec2 a = ed.path[i - 1], b = ed.path[i];
+  const double seg = arc[i] - arc[i - 1];
+  const double u = seg > 0 ? (t - arc[i - 1]) / seg : 0.0;
+  if (heading) {
+    const Vec2 d = from == ed.a ? b - a : a - b;
+    *heading = std::atan2(d.y, d.x);
+  }
+  return a + u * (b - a);
+}
+
+EdgeId SimContext::edge_between(NodeId a, NodeId b) const {
+  for (auto l = L.gp.links_begin(a); l != L.gp.links_end(a); ++l)
+    if (l->node == b) return l->edge;
+  return -1;
+}
+
+}  // namespace wire::engine

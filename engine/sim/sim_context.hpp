@@ -1,0 +1,80 @@
+// What the systems of an episode need from the scenario and layout, computed
+// once per scenario: edge geometry, reservation conflicts, parking places,
+// cargo slots, fire constants. Constant for every episode.
+#pragma once
+
+#include <vector>
+
+#include "engine/layout/layout.hpp"
+#include "engine/scenario/scenario.hpp"
+
+namespace wire::engine {
+
+// Fire and physics constants wire chooses where the paper and format are silent
+// (docs/model.md).
+struct ModelConstants {
+  double ambient = 20;                 // C
+  double flame_temperature = 800;      // C of a burning cell
+  double heat_of_combustion = 20000;   // kJ/kg of goods
+  double agv_fuel = 300000;            // kJ: an AGV on fire (battery, plastics)
+  double radiative_fraction = 0.35;    // chi_r
+  double heat_transfer = 0.04;         // kW/(m^2 K): target surface losses
+  double heating_tau = 8;              // s: how fast a cell follows its heat flux
+  double fire_dt = 0.25;               // s between fire-field updates (growth, decay, fuel)
+  int heating_every = 4;               // heating and ignition every this many updates (1 s)
+  double extinguished_hrr = 1.0;       // kW: below this a suppressed fire is out
+  double agv_accel = 1.0;              // m/s^2
+  double responder_accel = 2.0;        // m/s^2
+  double handling_base = 2.0;          // s per load or unload
+  double handling_per_good = 1.0;      // s per unit
+  double respond_range = 2.0;          // m: a responder at a device or cargo
+  double spray_range = 3.5;            // m from a burning cell
+  double pickup_range = 2.0;           // m
+  double refill_rate = 20;             // s of extinguishant per s at the depot
+  double depot_range = 2.0;            // m
+  double blocking_period = 0.5;        // s between fallen-cargo blocking updates
+  double dispatch_period = 0.5;        // s between dispatch rounds
+  double replan_wait = 3.0;            // s an AGV waits before re-routing
+  double spur_queue_distance = 10.0;   // m: within this of a busy dead-end goal, wait
+  double give_way_wait = 20.0;
+  double jam_wait = 40.0;              // s: still stuck, a random step aside         // s an AGV waits before stepping out of its blocker's way
+};
+
+struct CargoSlot {
+  Vec3 centre;  // in the shelf's frame: footprint centre at the origin, z up
+};
+
+struct SimContext {
+  const Scenario& s;
+  const Layout& L;
+  ModelConstants k;
+
+  // Edge geometry: cumulative arclength at each path point.
+  std::vector<std::vector<double>> edge_arc;
+  // Reservation conflicts (docs/model.md): nodes within the AGV clearance of a
+  // node, and nodes within it of an edge's inner part.
+  std::vector<std::vector<NodeId>> node_conflicts;
+  std::vector<std::vector<NodeId>> edge_near_nodes;
+  std::vector<std::vector<EdgeId>> node_near_edges;  // the inverse of edge_near_nodes
+  double agv_clearance = 0;  // m: centres closer than this may touch
+  std::vector<NodeId> parking;  // one per AGV
+
+  // Cargo: size and slots per shelf type (levels x goods_per_level).
+  std::vector<Vec3> cargo_size;
+  std::vector<std::vector<CargoSlot>> cargo_slots;
+  std::vector<std::vector<double>> level_tops;  // z of each level's board top
+  std::vector<std::vector<uint32_t>> shelf_cells;  // raster cells of each shelf
+
+  NodeId depot_node = kNoNode;
+  std::vector<int> drop_stations;  // drop zones, or the depot when there are none
+  double total_goods_value = 0;
+
+  SimContext(const Scenario& s, const Layout& L);
+
+  // Position and heading at `along` metres on edge e driven from node `from`.
+  Vec2 edge_point(EdgeId e, NodeId from, double along, double* heading = nullptr) const;
+  double edge_length(EdgeId e) const { return L.gp.edges[e].length; }
+  EdgeId edge_between(NodeId a, NodeId b) const;
+};
+
+}  // namespace wire::engine

@@ -1,0 +1,216 @@
+// The changing state of one episode, as plain data. The scenario and layout
+// are constant; systems are functions over this state (operations.cpp,
+// incidents.cpp, fire.cpp, responders.cpp, metrics.cpp).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/base/geometry.hpp"
+#include "engine/layout/op_graph.hpp"
+#include "engine/physics/physics_world.hpp"
+#include "engine/scenario/scenario.hpp"
+
+namespace wire::engine {
+
+using AgvId = int32_t;
+using ResponderId = int32_t;
+using TaskId = int32_t;
+using IncidentId = int32_t;
+inline constexpr int32_t kNone = -1;
+
+// Where a body driven along G' is: at a node, or on an edge from `from` to `to`.
+struct GraphPlace {
+  NodeId from = kNoNode;
+  NodeId to = kNoNode;     // == from when standing at a node
+  EdgeId edge = -1;        // the edge being driven, -1 at a node
+  double along = 0;        // m driven along the edge from `from`
+  bool at_node() const { return edge < 0; }
+};
+
+// --- operations (paper Def. 3) ------------------------------------------------
+
+// ω(t) per task.
+enum class TaskStatus : uint8_t { pending, in_progress, done, late_done, missed };
+const char* to_string(TaskStatus s);
+
+struct Task {
+  bool inbound = true;
+  int shelf = 0;               // the storage location; v'_i is its access node
+  NodeId node = kNoNode;       // v'_i
+  int station = 0;             // inbound: source station; outbound: ga_i
+  NodeId station_node = kNoNode;
+  int goods = 1;               // num_i
+  double release = 0;          // s
+  double expected = 0;         // t_e: s, from path lengths, speed and handling
+  double deadline = 0;         // t_d
+  double started = -1;         // when an AGV took it (t_n counts from here)
+  double finished = -1;
+  AgvId agv = kNone;
+  TaskStatus status = TaskStatus::pending;
+  bool deadline_counted = false;  // its deadline has been judged (reward, violations)
+  double spent(double now) const { return started < 0 ? 0 : (finished >= 0 ? finished : now) - started; }
+};
+
+enum class AgvMode : uint8_t { idle, to_pickup, loading, to_dropoff, unloading, parking, stopped };
+const char* to_string(AgvMode m);
+
+struct Agv {
+  BodyId body = kNoBody;
+  Vec2 pos;
+  double yaw = 0;
+  double speed = 0;          // m/s along its path
+  GraphPlace place;
+  std::vector<NodeId> route;  // nodes still to visit (front = next)
+  NodeId goal = kNoNode;
+  AgvMode mode = AgvMode::idle;
+  TaskId task = kNone;
+  int carrying = 0;           // goods on board
+  double dwell = 0;           // s left loading/unloading
+  double waited = 0;          // s blocked waiting for a reservation
+  bool failed = false;        // a device failure or fire stopped it (incident type a/c)
+  bool held_from = false;     // still holds the node it left
+  bool sidestep = false;      // stepping out of another AGV's way, then plan again
+  bool moving = false;        // on its way (holds the edge it drives)
+  bool waiting_claim = false; // waiting for its goal, held or claimed by another
+  double goal_since = 0;      // s: when it set out for its goal
+  bool next_ready = false;    // holds the way on past this edge: drive through
+  NodeId home = kNoNode;      // where it parks when idle
+};
+
+// --- fire field -----------------------------------------------------------------
+
+struct FireCluster {
+  double ignited = 0;       // s
+  double growth_time = 0;   // s of t-squared growth so far: Q = alpha t^2
+  double hrr = 0;           // kW now
+  double suppressed_by = 0; // responders spraying it this step
+  bool alive = true;
+  Vec2 centre;              // HRR-weighted centre of its burning cells
+  int cells = 0;
+};
+
+struct FireField {
+  // Per raster cell (hot, dense): fuel energy left, temperature, cluster.
+  std::vector<float> fuel;          // kJ
+  std::vector<float> fuel_initial;  // kJ, for burnt fractions
+  std::vector<float> temperature;   // C
+  std::vector<int32_t> cluster;     // burning cluster, -1 when not burning
+  std::vector<int32_t> shelf;       // shelf index whose goods the cell holds, -1 for floor
+  std::vector<uint32_t> fuel_cells; // cells that can burn (shelf cells and device cells)
+  std::vector<uint32_t> burning;    // cells burning now
+  std::vector<FireCluster> clusters;
+  double next_update = 0;           // s
+  double total_hrr = 0;             // kW
+  bool warm = false;                // some fuel cell is above ambient
+  int64_t updates = 0;              // field updates so far
+};
+
+// --- incidents (paper Defs. 4, 5, 8) ---------------------------------------------
+
+enum class IncidentState : uint8_t { scheduled, no_impact, open, resolved, failed };
+const char* to_string(IncidentState s);
+
+struct Incident {
+  IncidentType type = IncidentType::device_failure;
+  double onset = 0;               // St
+  NodeId node = kNoNode;          // Loc
+  IncidentState state = IncidentState::scheduled;
+  bool chain = false;             // a fire that reached a new node
+  AgvId agv = kNone;              // device failures and equipment fires
+  int shelf = -1;                 // shelf anomalies (and shelf fires)
+  int cluster = -1;               // fires
+  int cell = -1;                  // fires: where it started (an equipment fire's cell)
+  double onset_speed = 0;         // device failures: X's speed until repaired
+  std::array<double, 3> x{};      // X = [speed, load, environment] (docs/model.md)
+  std::array<double, 3> p{};      // P_Type(I), P_Type(II), P_Type(III)
+  double work = 0;                // device failures: responder-seconds done
+  bool responded = false;         // a responder has worked on it (handled needs a response)
+  int responders_present = 0;
+  double resolved_at = -1;
+  std::vector<BodyId> cargo;      // shelf anomalies: the bodies that fell
+};
+
+// --- responders ---------------------------------------------------------------------
+
+// The primitive actions of eq. 3.11: stay; move toward a G' neighbour; respond
+// (U_s: repair a stopped device, suppress a fire); pick up / drop cargo (U_c).
+enum class ActionKind : uint8_t { stay, move, respond, pickup, drop };
+struct ResponderAction {
+  ActionKind kind = ActionKind::stay;
+  NodeId target = kNoNode;  // for move: a neighbour of the current node (or an end of the current edge)
+};
+
+struct Responder {
+  BodyId body = kNoBody;
+  Vec2 pos;
+  double yaw = 0;
+  double speed = 0;
+  GraphPlace place;
+  ResponderAction action;
+  double extinguishant = 0;     // s of spraying left
+  int carrying = 0;             // cargo units on board
+  std::vector<int> carried_types;    // shelf type of each unit carried
+  IncidentId working_on = kNone;
+  bool spraying = false;
+  int exhaustions = 0;          // times its tank ran dry or it was asked to carry too much
+};
+
+// --- metrics ------------------------------------------------------------------------
+
+struct EpisodeCounters {
+  double reward = 0;           // team reward so far (every responder gets it)
+  double loss_value = 0;       // value of goods destroyed
+  int ops_done = 0, ops_on_time = 0, ops_late = 0, ops_missed = 0;
+  int incidents_drawn = 0, incidents_no_impact = 0, incidents_open = 0, incidents_resolved = 0, incidents_failed = 0;
+  int chain_fires = 0;
+  double safe_distance_seconds = 0;  // responder-device pairs closer than d, integrated
+  int safe_distance_breaches = 0;    // times a pair went inside d
+  int deadline_violations = 0;       // eq. 3.2 judged at each deadline
+  int resource_exhaustions = 0;      // extinguishant ran out, or a pickup found the responder full
+  int agv_contacts = 0;              // AGV pairs closer than their footprints (should stay 0)
+  double min_agv_gap = 1e9;          // m between AGV footprints, smallest seen
+};
+
+// Reward terms earned since the last decision (eq. 3.12 before weighting).
+struct PendingReward {
+  double succ = 0;  // +r_s per incident handled, -r_s per incident failed
+  double work = 0;  // +r_w per operation done in time, -r_w per deadline missed
+};
+
+struct SimState {
+  double time = 0;
+  PendingReward pending;
+  int64_t step = 0;
+  std::vector<Task> tasks;
+  std::vector<Agv> agvs;
+  std::vector<Responder> responders;
+  std::vector<Incident> incidents;
+  std::vector<int> shelf_goods;        // w_i now
+  std::vector<double> node_loss;       // f(t) per G' node, value destroyed in its area
+  std::vector<uint8_t> node_blocked;   // fallen cargo covers the node
+  std::vector<uint8_t> edge_blocked;
+  std::vector<NodeId> node_holder;     // AGV reservation per node (-1 free)
+  std::vector<AgvId> edge_holder;
+  double next_deadlock_check = 0;
+  struct SlotBody {
+    int slot;
+    BodyId body;
+  };
+  std::vector<std::vector<SlotBody>> shelf_cargo;  // cargo bodies still on each shelf, by slot
+  struct FloorCargo {
+    BodyId body;
+    int type;  // shelf type it came from (size, mass)
+  };
+  std::vector<FloorCargo> floor_cargo;  // cargo bodies off their shelves
+  FireField fire;
+  EpisodeCounters counters;
+  std::vector<uint8_t> vf_ever;        // node ever in V^f (n_vf)
+  std::vector<std::vector<std::pair<int, int>>> near_pairs;  // scratch
+  bool blew_up = false;                // physics went non-finite; the episode ended
+  std::string blow_up_message;
+};
+
+}  // namespace wire::engine

@@ -1,0 +1,176 @@
+#include "engine/sim/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "engine/sim/cargo.hpp"
+#include "engine/sim/fire.hpp"
+#include "engine/sim/incidents.hpp"
+#include "engine/sim/operations.hpp"
+
+namespace wire::engine {
+
+Simulation::Simulation(const Scenario& s, const Layout& L) : ctx_(s, L) {
+  substeps_ = std::max(1, static_cast<int>(std::lround(s.episode.decision_interval * s.episode.physics_rate)));
+  reset(s.seed);
+}
+
+Simulation::~Simulation() = default;
+
+void Simulation::reset(uint64_t seed) {
+  const Scenario& s = ctx_.s;
+  const Layout& L = ctx_.L;
+  world_ = std::make_unique<PhysicsWorld>(PhysicsSettings{s.episode.physics_rate, 10, 9.81});
+  st_ = SimState{};
+  rng_.reseed(seed);
+  Rng task_rng = rng_.fork(1), incident_rng = rng_.fork(2);
+  const size_t nn = L.gp.nodes.size(), ne = L.gp.edges.size();
+  st_.node_loss.assign(nn, 0);
+  st_.node_blocked.assign(nn, 0);
+  st_.edge_blocked.assign(ne, 0);
+  st_.node_holder.assign(nn, kNone);
+  st_.edge_holder.assign(ne, kNone);
+  st_.vf_ever.assign(nn, 0);
+
+  world_->add_floor(s.floor.size);
+  build_shelves(ctx_, st_, *world_);
+  for (const Obstacle& o : s.obstacles) {
+    if (o.mesh) world_->add_static_mesh(o.mesh->mesh, o.pos, o.yaw);
+    else world_->add_static_parts({{{0, 0, 0.5 * o.size.z}, o.size}}, o.pos, o.yaw);
+  }
+  place_agvs(ctx_, st_, *world_);
+  place_responders(ctx_, st_, *world_);
+  init_fire(ctx_, st_);
+  generate_tasks(ctx_, st_, task_rng);
+  schedule_incidents(ctx_, st_, incident_rng);
+  pair_close_.assign(st_.responders.size() * st_.agvs.size(), 0);
+  done_ = false;
+  next_dispatch_ = next_fire_ = next_block_ = 0;
+  last_loss_frac_ = 0;
+}
+
+double Simulation::step(const std::vector<ResponderAction>& actions) { return step(actions, nullptr); }
+
+double Simulation::step(const std::vector<ResponderAction>& actions, FnRef<void()> each_physics_step) {
+  if (done_) return 0;
+  begin_decision(ctx_, st_, *world_, actions);
+  for (int i = 0; i < substeps_ && !done_; ++i) {
+    physics_step();
+    if (each_physics_step) each_physics_step();
+  }
+  if (!done_ && st_.time >= ctx_.s.episode.duration - 1e-9) finish();
+
+  // eq. 3.12 with R_loss = -grad f * exp(-f), f the share of the warehouse's
+  // goods value destroyed, in percent (docs/model.md).
+  const RewardDef& rw = ctx_.s.reward;
+  const double f = ctx_.total_goods_value > 0 ? 100.0 * st_.counters.loss_value / ctx_.total_goods_value : 0.0;
+  const double r_loss = -(f - last_loss_frac_) * std::exp(-f);
+  last_loss_frac_ = f;
+  const double r = rw.alpha * st_.pending.succ + rw.beta * st_.pending.work + rw.gamma * r_loss;
+  st_.pending = {};
+  st_.counters.reward += r;
+  return r;
+}
+
+void Simulation::physics_step() {
+  const double dt = world_->time_step();
+  drive_responders(ctx_, st_, *world_, dt);
+  drive_agvs(ctx_, st_, *world_, dt);
+  world_->step();
+  ++st_.step;
+  st_.time = static_cast<double>(st_.step) * dt;
+
+  start_due_incidents(ctx_, st_, *world_, rng_);
+  if (st_.time >= next_dispatch_) {
+    dispatch_tasks(ctx_, st_);
+    judge_deadlines(ctx_, st_, false);
+    next_dispatch_ += ctx_.k.dispatch_period;
+  }
+  if (st_.time >= next_fire_) {
+    ignited_.clear();
+    step_fire(ctx_, st_, *world_, ctx_.k.fire_dt, ignited_);
+    chain_fires(ctx_, st_, *world_, ignited_);
+    update_incidents(ctx_, st_, *world_, ctx_.k.fire_dt);
+    next_fire_ += ctx_.k.fire_dt;
+  }
+  if (st_.time >= next_block_) {
+    update_blocking();
+    next_block_ += ctx_.k.blocking_period;
+    // A NaN or a blow-up ends the episode with a report, not a crash.
+    const BodyId bad = world_->first_non_finite();
+    if (bad != kNoBody) {
+      st_.blew_up = true;
+      st_.blow_up_message = "physics blew up at step " + std::to_string(st_.step) + " (t = " +
+                            std::to_string(st_.time) + " s): body " + std::to_string(bad) +
+                            " has a non-finite or runaway pose";
+      finish();
+      return;
+    }
+  }
+  count_distances(dt);
+}
+
+void Simulation::update_blocking() {
+  const Grid& g = ctx_.L.raster.grid;
+  std::fill(st_.node_blocked.begin(), st_.node_blocked.end(), 0);
+  std::fill(st_.edge_blocked.begin(), st_.edge_blocked.end(), 0);
+  const OperationGraph& gp = ctx_.L.gp;
+  for (const auto& fc : st_.floor_cargo) {
+    if (!world_->exists(fc.body)) continue;
+    const BodyState b = world_->state(fc.body);
+    if (b.asleep) world_->settle(fc.body);  // at rest: no more cost per step
+    const Vec2 p{b.pos.x, b.pos.y};
+    int x, y;
+    if (b.pos.z > 1.0 || !g.cell_of(p, x, y) || ctx_.L.raster.solid(g.index(x, y))) continue;  // still on a shelf
+    const Vec3 sz = ctx_.cargo_size[fc.type];
+    const double reach = ctx_.L.agv_half_width + 0.5 * std::hypot(sz.x, sz.y);
+    for (size_t n = 0; n < gp.nodes.size(); ++n)
+      if (distance(gp.nodes[n].pos, p) < reach) st_.node_blocked[n] = 1;
+    for (size_t e = 0; e < gp.edges.size(); ++e) {
+      const auto& path = gp.edges[e].path;
+      for (size_t k = 1; k < path.size(); ++k)
+        if (point_segment_distance(p, path[k - 1], path[k]) < reach) {
+          st_.edge_blocked[e] = 1;
+          break;
+        }
+    }
+  }
+}
+
+void Simulation::count_distances(double dt) {
+  // eq. 3.3: every responder keeps d from every device (AGV).
+  const double d = ctx_.s.responders.safe_distance;
+  const size_t na = st_.agvs.size(), nr = st_.responders.size();
+  for (size_t i = 0; i < nr; ++i) {
+    const Vec2 p = st_.responders[i].pos;
+    for (size_t j = 0; j < na; ++j) {
+      const Vec2 q = st_.agvs[j].pos;
+      uint8_t& close = pair_close_[i * na + j];
+      const bool now = distance(p, q) < d;
+      if (now) st_.counters.safe_distance_seconds += dt;
+      if (now && !close) ++st_.counters.safe_distance_breaches;
+      close = now;
+    }
+  }
+  // AGVs never touch under the reservations: check footprints.
+  const Vec2 fs{ctx_.s.fleet.size.x, ctx_.s.fleet.size.y};
+  const double reach = std::hypot(fs.x, fs.y);
+  for (size_t i = 0; i < na; ++i)
+    for (size_t j = i + 1; j < na; ++j) {
+      const double cd = distance(st_.agvs[i].pos, st_.agvs[j].pos);
+      if (cd > reach) continue;
+      const double depth = penetration(oriented_rect(st_.agvs[i].pos, fs, st_.agvs[i].yaw),
+                                       oriented_rect(st_.agvs[j].pos, fs, st_.agvs[j].yaw));
+      st_.counters.min_agv_gap = std::min(st_.counters.min_agv_gap, -depth);
+      if (depth > 1e-3) ++st_.counters.agv_contacts;
+    }
+}
+
+void Simulation::finish() {
+  judge_deadlines(ctx_, st_, true);
+  finish_incidents(ctx_, st_);
+  done_ = true;
+}
+
+}  // namespace wire::engine

@@ -1,0 +1,65 @@
+// One episode of the warehouse: the Bullet world and every system over the
+// episode state, stepped one decision interval at a time. Reset rebuilds the
+// world from the scenario, so the same seed gives a bit-identical episode.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "engine/base/fn_ref.hpp"
+#include "engine/sim/metrics.hpp"
+#include "engine/physics/physics_world.hpp"
+#include "engine/sim/responders.hpp"
+#include "engine/base/rng.hpp"
+#include "engine/sim/sim_context.hpp"
+#include "engine/sim/sim_state.hpp"
+
+namespace wire::engine {
+
+class Simulation {
+ public:
+  // Keeps references: the scenario and layout must outlive the simulation.
+  Simulation(const Scenario& s, const Layout& L);
+  ~Simulation();
+
+  // A fresh episode: world rebuilt, tasks and incidents drawn from `seed`.
+  void reset(uint64_t seed);
+
+  // Applies the responders' actions and advances one decision interval
+  // (episode.decision_interval of physics steps at episode.physics_rate).
+  // Returns the team reward of the interval (eq. 3.12).
+  double step(const std::vector<ResponderAction>& actions);
+  // The same, calling `each_physics_step` after every physics step (video
+  // frames between decisions); it must not change the simulation.
+  double step(const std::vector<ResponderAction>& actions, FnRef<void()> each_physics_step);
+
+  bool done() const { return done_; }
+  const SimState& state() const { return st_; }
+  const SimContext& context() const { return ctx_; }
+  const PhysicsWorld& world() const { return *world_; }
+  ActionOptions options(ResponderId r) const { return action_options(ctx_, st_, *world_, r); }
+  EpisodeMetrics metrics() const { return compute_metrics(ctx_, st_); }
+  int substeps() const { return substeps_; }
+  // Fault injection for tests (a NaN, a lost body); not for normal use.
+  PhysicsWorld& physics_for_testing() { return *world_; }
+  SimState& state_for_testing() { return st_; }
+
+ private:
+  void physics_step();
+  void update_blocking();
+  void count_distances(double dt);
+  void finish();
+
+  SimContext ctx_;
+  std::unique_ptr<PhysicsWorld> world_;
+  SimState st_;
+  Rng rng_;
+  int substeps_ = 60;
+  bool done_ = false;
+  double next_dispatch_ = 0, next_fire_ = 0, next_block_ = 0;
+  double last_loss_frac_ = 0;
+  std::vector<uint8_t> pair_close_;  // responder x AGV pairs inside d
+  std::vector<size_t> ignited_;      // scratch
+};
+
+}  // namespace wire::engine

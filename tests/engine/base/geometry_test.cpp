@@ -1,0 +1,47 @@
+#include "engine/base/geometry.hpp"
+
+#include <gtest/gtest.h>
+
+namespace wire::engine {
+namespace {
+
+TEST(Geometry, OrientedRectCorners) {
+  const ConvexPolygon r = oriented_rect({1, 2}, {2, 1}, deg_to_rad(90));
+  const Aabb2 b = r.bounds();
+  EXPECT_NEAR(b.min.x, 0.5, 1e-12);
+  EXPECT_NEAR(b.max.x, 1.5, 1e-12);
+  EXPECT_NEAR(b.min.y, 1.0, 1e-12);
+  EXPECT_NEAR(b.max.y, 3.0, 1e-12);
+  EXPECT_TRUE(r.contains({1, 2.9}));
+  EXPECT_FALSE(r.contains({1.6, 2}));
+}
+
+TEST(Geometry, PenetrationOfBoxes) {
+  const ConvexPolygon a = oriented_rect({0, 0}, {2, 2}, 0);
+  EXPECT_NEAR(penetration(a, oriented_rect({1.5, 0}, {2, 2}, 0)), 0.5, 1e-12);
+  EXPECT_NEAR(penetration(a, oriented_rect({2, 0}, {2, 2}, 0)), 0.0, 1e-12);  // touching
+  EXPECT_LT(penetration(a, oriented_rect({3, 0}, {2, 2}, 0)), 0);
+  // A diamond whose corner pokes 0.1 into the box along the diagonal axis.
+  const double h = std::sqrt(0.5);
+  const ConvexPolygon d = oriented_rect({1 + h - 0.1, 0}, {1, 1}, deg_to_rad(45));
+  EXPECT_NEAR(penetration(a, d), 0.1, 1e-9);
+}
+
+TEST(Geometry, ConvexHullDropsInteriorAndCollinearPoints) {
+  const ConvexPolygon h = convex_hull({{0, 0}, {1, 0}, {2, 0}, {2, 2}, {0, 2}, {1, 1}, {0, 1}});
+  ASSERT_EQ(h.points.size(), 4u);
+  EXPECT_TRUE(h.contains({1, 1}));
+}
+
+TEST(Geometry, TriangleOverBox) {
+  const Aabb2 box{{0, 0}, {1, 1}};
+  EXPECT_TRUE(triangle_overlaps_box({Vec2{0.5, 0.5}, Vec2{3, 0.5}, Vec2{0.5, 3}}, box, 1e-9));
+  EXPECT_FALSE(triangle_overlaps_box({Vec2{1.2, 1.2}, Vec2{3, 1.2}, Vec2{1.2, 3}}, box, 1e-9));
+  // Diagonal edge passing the box's corner outside.
+  EXPECT_FALSE(triangle_overlaps_box({Vec2{1.5, 0}, Vec2{3, 0}, Vec2{3, 3}}, box, 1e-9));
+  // A vertical wall seen from above is a segment; it still blocks what it crosses.
+  EXPECT_TRUE(triangle_overlaps_box({Vec2{-1, 0.5}, Vec2{2, 0.5}, Vec2{2, 0.5}}, box, 1e-9));
+}
+
+}  // namespace
+}  // namespace wire::engine

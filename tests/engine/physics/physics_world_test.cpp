@@ -1,0 +1,113 @@
+// The Bullet world against analytic results: free fall, rest, no tunnelling.
+#include "engine/physics/physics_world.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace wire::engine {
+namespace {
+
+TEST(PhysicsWorld, FreeFallLandsOnTimeAndRestsOnTheFloor) {
+  for (double h : {0.5, 1.2, 2.4, 6.0}) {
+    PhysicsWorld w(PhysicsSettings{60, 10, 9.81});
+    w.add_floor({10, 10});
+    const Vec3 size{0.3, 0.3, 0.25};
+    const BodyId b = w.add_dynamic_box(size, 8.0, {5, 5, h + 0.5 * size.z}, 0.0, false);
+    const double expected = std::sqrt(2 * h / 9.81);
+    double landed = -1;
+    for (int i = 0; i < 60 * 6; ++i) {
+      w.step();
+      const BodyState s = w.state(b);
+      if (landed < 0 && s.pos.z - 0.5 * size.z <= 0.005) landed = w.steps() * w.time_step();
+    }
+    ASSERT_GT(landed, 0) << "never reached the floor from " << h << " m";
+    EXPECT_NEAR(landed, expected, 2 * w.time_step()) << "h = " << h;
+    const BodyState s = w.state(b);
+    EXPECT_NEAR(s.pos.z, 0.5 * size.z, 0.01) << "not resting on the floor (h = " << h << ")";
+    EXPECT_LT(std::hypot(s.lin_vel.x, s.lin_vel.y, s.lin_vel.z), 0.01);
+    EXPECT_TRUE(s.asleep) << "still moving 6 s after a drop from " << h << " m";
+  }
+}
+
+TEST(PhysicsWorld, ManyBoxesDroppedAllSleepOnTopOfTheSlab) {
+  PhysicsWorld w(PhysicsSettings{60, 10, 9.81});
+  w.add_floor({20, 20});
+  std::vector<BodyId> boxes;
+  for (int i = 0; i < 100; ++i)
+    boxes.push_back(w.add_dynamic_box({0.3, 0.25, 0.2}, 8.0, {1.0 + (i % 10) * 1.8, 1.0 + (i / 10) * 1.8, 0.5 + 0.02 * (i % 7)},
+                                      0.3 * i, false));
+  for (int i = 0; i < 60 * 8; ++i) w.step();
+  for (BodyId b : boxes) {
+    const BodyState s = w.state(b);
+    EXPECT_GT(s.pos.z, 0.09) << "inside the floor";
+    EXPECT_TRUE(s.asleep);
+  }
+}
+
+TEST(PhysicsWorld, BoxFallingOnAShelfBoardStopsOnIt) {
+  PhysicsWorld w(PhysicsSettings{60, 10, 9.81});
+  w.add_floor({10, 10});
+  // One board whose top is at 0.9 m.
+  w.add_static_parts({{{0, 0, 0.88}, {1.2, 1.0, 0.04}}}, {5, 5}, 0);
+  const BodyId b = w.add_dynamic_box({0.3, 0.3, 0.25}, 8.0, {5, 5, 2.0}, 0, false);
+  for (int i = 0; i < 60 * 4; ++i) w.step();
+  EXPECT_NEAR(w.state(b).pos.z, 0.9 + 0.125, 0.01);
+}
+
+TEST(PhysicsWorld, BodiesAddedAsleepStayPutUntilWoken) {
+  PhysicsWorld w(PhysicsSettings{60, 10, 9.81});
+  w.add_floor({10, 10});
+  const BodyId b = w.add_dynamic_box({0.3, 0.3, 0.25}, 8.0, {5, 5, 1.5}, 0, true);
+  for (int i = 0; i < 60; ++i) w.step();
+  EXPECT_NEAR(w.state(b).pos.z, 1.5, 1e-9);
+  EXPECT_TRUE(w.state(b).asleep);
+  EXPECT_EQ(w.active_count(), 0u);
+  w.set_velocity(b, {1, 0, 0}, {0, 0, 0});
+  for (int i = 0; i < 120; ++i) w.step();
+  EXPECT_LT(w.state(b).pos.z, 0.2);
+  EXPECT_GT(w.state(b).pos.x, 5.2);
+}
+
+TEST(PhysicsWorld, KinematicBodiesGoWhereTheyAreSent) {
+  PhysicsWorld w(PhysicsSettings{60, 10, 9.81});
+  w.add_floor({10, 10});
+  const BodyId k = w.add_kinematic_box({0.9, 0.7, 0.35}, {1, 1, 0.18}, 0);
+  w.set_kinematic_pose(k, {3, 4, 0.18}, M_PI / 2);
+  w.step();
+  const BodyState s = w.state(k);
+  EXPECT_NEAR(s.pos.x, 3, 1e-6);
+  EXPECT_NEAR(s.pos.y, 4, 1e-6);
+  EXPECT_NEAR(s.yaw(), M_PI / 2, 1e-6);
+}
+
+TEST(PhysicsWorld, NonFiniteBodiesAreFound) {
+  PhysicsWorld w(PhysicsSettings{60, 10, 9.81});
+  w.add_floor({10, 10});
+  w.add_dynamic_box({0.3, 0.3, 0.3}, 1.0, {2, 2, 0.15}, 0, false);
+  const BodyId bad = w.add_dynamic_box({0.3, 0.3, 0.3}, 1.0, {5, 5, 0.15}, 0, false);
+  EXPECT_EQ(w.first_non_finite(), kNoBody);
+  w.set_velocity(bad, {std::nan(""), 0, 0}, {0, 0, 0});
+  w.step();
+  EXPECT_EQ(w.first_non_finite(), bad);
+}
+
+TEST(PhysicsWorld, RebuiltWorldsStepIdentically) {
+  const auto run = [] {
+    PhysicsWorld w(PhysicsSettings{60, 10, 9.81});
+    w.add_floor({10, 10});
+    std::vector<BodyId> b;
+    for (int i = 0; i < 20; ++i) b.push_back(w.add_dynamic_box({0.3, 0.2, 0.25}, 5.0, {2.0 + 0.1 * i, 5, 0.3 + 0.3 * i}, 0.1 * i, false));
+    for (int i = 0; i < 200; ++i) w.step();
+    std::vector<double> out;
+    for (BodyId id : b) {
+      const BodyState s = w.state(id);
+      out.insert(out.end(), {s.pos.x, s.pos.y, s.pos.z, s.rot[0], s.rot[3]});
+    }
+    return out;
+  };
+  EXPECT_EQ(run(), run());
+}
+
+}  // namespace
+}  // namespace wire::engine

@@ -1,0 +1,170 @@
+// Whole episodes: operations without incidents, baselines against idle,
+// determinism, and a physics blow-up ending an episode cleanly.
+#include "engine/sim/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "engine/layout/graph_io.hpp"
+#include "engine/policy/policy.hpp"
+#include "support/test_files.hpp"
+
+namespace wire::engine {
+namespace {
+
+EpisodeMetrics run_episode(const Scenario& s, const Layout& L, PolicyKind kind, uint64_t seed) {
+  Simulation sim(s, L);
+  sim.reset(seed);
+  HeuristicPolicy p(kind);
+  while (!sim.done()) sim.step(p.act(sim));
+  return sim.metrics();
+}
+
+std::string without_incidents(const std::string& file, int ops, double duration) {
+  std::ifstream in(test::repo_path("scenarios/" + file));
+  std::string t((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto set = [&](const std::string& block, const std::string& key, const std::string& value) {
+    const size_t b = t.find("\n" + block + ":");
+    const size_t k = t.find("  " + key + ":", b);
+    const size_t e = t.find('\n', k);
+    t.replace(k, e - k, "  " + key + ": " + value);
+  };
+  set("incidents", "count", "0");
+  set("operations", "count", std::to_string(ops));
+  set("episode", "duration", std::to_string(duration));
+  return t;
+}
+
+TEST(Simulation, WithoutIncidentsEveryTaskFinishesAndAgvsNeverTouch) {
+  for (const char* file : {"layout-a-3x6.yaml", "layout-b-3x6.yaml", "layout-c-3x6.yaml"}) {
+    const Scenario s = test::parse(without_incidents(file, 20, 900), test::repo_path(std::string("scenarios/") + file));
+    const Layout L = derive_layout(s);
+    for (uint64_t seed : {1, 2, 3}) {
+      Simulation sim(s, L);
+      sim.reset(seed);
+      HeuristicPolicy p(PolicyKind::idle);
+      while (!sim.done()) sim.step(p.act(sim));
+      const EpisodeMetrics m = sim.metrics();
+      EXPECT_EQ(m.ops_done, 20) << file << " seed " << seed;
+      EXPECT_EQ(m.agv_contacts, 0) << file << " seed " << seed;
+      EXPECT_GE(sim.state().counters.min_agv_gap, 0.0) << file << " seed " << seed;
+      EXPECT_EQ(m.blew_up, 0);
+    }
+  }
+}
+
+TEST(Simulation, SameSeedSameEpisode) {
+  const Scenario s = load_scenario(test::repo_path("scenarios/layout-a-3x6.yaml"));
+  const Layout L = derive_layout(s);
+  const auto a = metric_list(run_episode(s, L, PolicyKind::greedy, 7));
+  const auto b = metric_list(run_episode(s, L, PolicyKind::greedy, 7));
+  const auto c = metric_list(run_episode(s, L, PolicyKind::greedy, 8));
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  // Reset on one simulation object gives the same as a fresh one.
+  Simulation sim(s, L);
+  HeuristicPolicy p(PolicyKind::greedy);
+  for (int round = 0; round < 2; ++round) {
+    sim.reset(7);
+    p.reset();
+    while (!sim.done()) sim.step(p.act(sim));
+    EXPECT_EQ(metric_list(sim.metrics()), a) << "round " << round;
+  }
+}
+
+TEST(Simulation, GoldenHashOfAWholeEpisode) {
+  // Every decision's state of a fixed episode, bit for bit: positions, fire
+  // field, incidents; then the metrics.
+  const Scenario s = load_scenario(test::repo_path("scenarios/layout-a-2x4.yaml"));
+  const Layout L = derive_layout(s);
+  Simulation sim(s, L);
+  sim.reset(11);
+  HeuristicPolicy p(PolicyKind::greedy);
+  p.reset();
+  test::Hasher h;
+  while (!sim.done()) {
+    sim.step(p.act(sim));
+    const SimState& st = sim.state();
+    h.add(st.time);
+    for (const Agv& a : st.agvs) h.add(a.pos), h.add(a.yaw);
+    for (const Responder& r : st.responders) h.add(r.pos), h.add(r.yaw), h.add(r.extinguishant), h.add(r.carrying);
+    for (const Incident& i : st.incidents) h.add(i.state), h.add(i.node), h.add(i.work);
+    h.add_all(st.fire.temperature);
+    h.add_all(st.fire.fuel);
+  }
+  for (const auto& [name, m] : metric_list(sim.metrics())) h.add(m);
+  test::expect_golden_hash("simulation.layout-a-2x4.greedy.seed11", h.value());
+}
+
+TEST(Simulation, BaselinesBeatIdleByAWideMargin) {
+  for (const char* file : {"layout-a-3x6.yaml", "layout-b-3x6.yaml", "layout-c-3x6.yaml"}) {
+    const Scenario s = load_scenario(test::repo_path(std::string("scenarios/") + file));
+    const Layout L = derive_layout(s);
+    const int episodes = 8;
+    double sf[3] = {0, 0, 0}, f[3] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k)
+      for (int e = 0; e < episodes; ++e) {
+        const EpisodeMetrics m = run_episode(s, L, static_cast<PolicyKind>(k), 100 + e);
+        sf[k] += m.rate_sf / episodes;
+        f[k] += m.rate_f / episodes;
+      }
+    for (int k : {1, 2}) {
+      EXPECT_GT(sf[k], sf[0] + 0.3) << file << " " << to_string(static_cast<PolicyKind>(k)) << " rate_sf";
+      EXPECT_LT(f[k], 0.7 * f[0]) << file << " " << to_string(static_cast<PolicyKind>(k)) << " rate_f";
+    }
+  }
+}
+
+TEST(Simulation, AFiniteEpisodeLength) {
+  const Scenario s = test::parse(test::minimal_scenario("episode: {duration: 10, decision_interval: 0.5, physics_rate: 100}\n"));
+  const Layout L = derive_layout(s);
+  Simulation sim(s, L);
+  EXPECT_EQ(sim.substeps(), 50);
+  int steps = 0;
+  while (!sim.done()) {
+    sim.step({});
+    ++steps;
+  }
+  EXPECT_EQ(steps, 20);
+  EXPECT_NEAR(sim.state().time, 10.0, 1e-9);
+}
+
+TEST(Simulation, NonFinitePhysicsEndsTheEpisodeWithAReport) {
+  const Scenario s = test::parse(test::minimal_scenario());
+  const Layout L = derive_layout(s);
+  Simulation sim(s, L);
+  sim.step({});
+  // Throw a good off its shelf with a NaN velocity.
+  const BodyId b = sim.state().shelf_cargo[0].front().body;
+  sim.physics_for_testing().set_velocity(b, {std::nan(""), 0, 0}, {0, 0, 0});
+  for (int i = 0; i < 5 && !sim.done(); ++i) sim.step({});
+  EXPECT_TRUE(sim.done());
+  EXPECT_TRUE(sim.state().blew_up);
+  EXPECT_NE(sim.state().blow_up_message.find("body " + std::to_string(b)), std::string::npos)
+      << sim.state().blow_up_message;
+  EXPECT_NE(sim.state().blow_up_message.find("step "), std::string::npos);
+  EXPECT_EQ(sim.metrics().blew_up, 1);
+}
+
+TEST(Simulation, MetricsFollowThePapersFormulas) {
+  const Scenario s = load_scenario(test::repo_path("scenarios/layout-a-2x4.yaml"));
+  const Layout L = derive_layout(s);
+  Simulation sim(s, L);
+  HeuristicPolicy p(PolicyKind::greedy);
+  while (!sim.done()) sim.step(p.act(sim));
+  const SimState& st = sim.state();
+  const EpisodeMetrics m = sim.metrics();
+  int done = 0;
+  for (const Task& t : st.tasks) done += t.status == TaskStatus::done || t.status == TaskStatus::late_done;
+  EXPECT_DOUBLE_EQ(m.rate_s, static_cast<double>(done) / st.tasks.size());
+  int n_vf = 0;
+  for (uint8_t v : st.vf_ever) n_vf += v;
+  EXPECT_DOUBLE_EQ(m.rate_f, static_cast<double>(n_vf) / L.gp.nodes.size());
+  EXPECT_GE(m.rate_sf, 0.0);
+  EXPECT_LE(m.rate_sf, 1.0);
+  EXPECT_EQ(m.incidents, m.incidents_resolved + m.incidents_failed);
+}
+
+}  // namespace
+}  // namespace wire::engine
