@@ -12,6 +12,7 @@
 #include "engine/sim/cargo.hpp"
 #include "engine/layout/layout.hpp"
 #include "engine/scenario/scenario.hpp"
+#include "engine/sim/model.hpp"
 #include "engine/sim/sim_context.hpp"
 
 namespace wire::bench {
@@ -19,8 +20,9 @@ namespace wire::bench {
 using namespace wire::engine;
 
 struct Fixture {
-  Scenario s = load_scenario(WIRE_SOURCE_DIR "/scenarios/layout-a-3x6.yaml");
-  Layout L = derive_layout(s);
+  ModelPtr model = Model::load(WIRE_SOURCE_DIR "/scenarios/layout-a-3x6.yaml");
+  const Scenario& s = model->scenario;
+  const Layout& L = model->layout;
 };
 // Layout A 3x6, loaded once.
 inline Fixture& fx() {
@@ -35,7 +37,7 @@ class BareWorld {
  public:
   BareWorld() {
     const Scenario& s = fx().s;
-    const SimContext c(s, fx().L);
+    const SimContext& c = fx().model->context;
     world_.setGravity(btVector3(0, 0, -9.81f));
     world_.getSolverInfo().m_numIterations = 10;
     world_.setForceUpdateAllAabbs(false);

@@ -32,7 +32,7 @@ BENCHMARK(BM_BareBullet)->Unit(benchmark::kMicrosecond);
 // wire's Bullet world of a reset episode, stepped with its AGVs moved the
 // same way (no systems): the wrapper's overhead.
 void BM_EngineWorld(benchmark::State& state) {
-  Simulation sim(fx().s, fx().L);
+  Simulation sim(fx().model);
   PhysicsWorld& w = sim.physics_for_testing();
   std::vector<BodyId> movers;
   for (const Agv& a : sim.state().agvs) movers.push_back(a.body);
@@ -54,7 +54,7 @@ BENCHMARK(BM_EngineWorld)->Unit(benchmark::kMicrosecond);
 // The whole simulation: operations, incidents, fire, responders (greedy), one
 // decision (60 physics steps) per iteration; episodes reset when done.
 void BM_SimulationGreedy(benchmark::State& state) {
-  Simulation sim(fx().s, fx().L);
+  Simulation sim(fx().model);
   HeuristicPolicy policy(PolicyKind::greedy);
   uint64_t seed = 1;
   long decisions = 0;
@@ -84,7 +84,7 @@ void BM_EpisodeMemory(benchmark::State& state) {
   fx();
   std::vector<std::unique_ptr<Simulation>> sims;
   const long before = resident_kib();
-  for (auto _ : state) sims.push_back(std::make_unique<Simulation>(fx().s, fx().L));
+  for (auto _ : state) sims.push_back(std::make_unique<Simulation>(fx().model));
   const long after = resident_kib();
   state.counters["MiB/episode"] = (after - before) / 1024.0 / static_cast<double>(sims.size());
 }

@@ -8,11 +8,15 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <unistd.h>
 #include <new>
 
 #include "bench/bare_world.hpp"
 #include "engine/env/env.hpp"
 #include "engine/base/rng.hpp"
+#include "engine/env/env_buffers.hpp"
 #include "engine/env/vec_env.hpp"
 
 namespace {
@@ -34,28 +38,6 @@ using namespace wire::engine;
 using wire::bench::BareWorld;
 using wire::bench::fx;
 
-struct Buffers {
-  std::vector<float> obs, rewards, costs;
-  std::vector<uint8_t> masks, dones;
-  std::vector<int32_t> actions;
-  Buffers(size_t envs, size_t agents, size_t obs_size, size_t n_actions)
-      : obs(envs * agents * obs_size),
-        rewards(envs * agents),
-        costs(envs * agents * kCostKinds),
-        masks(envs * agents * n_actions),
-        dones(envs * agents),
-        actions(envs * agents) {}
-};
-
-void random_allowed(Rng& rng, const std::vector<uint8_t>& masks, size_t n_actions, std::vector<int32_t>& out) {
-  for (size_t i = 0; i < out.size(); ++i) {
-    int32_t pick = 0, seen = 0;
-    for (size_t k = 0; k < n_actions; ++k)
-      if (masks[i * n_actions + k] && rng.uniform_int(0, seen++) == 0) pick = static_cast<int32_t>(k);
-    out[i] = pick;
-  }
-}
-
 void BM_BareBulletBound(benchmark::State& state) {
   BareWorld w;
   long i = 0;
@@ -66,17 +48,17 @@ void BM_BareBulletBound(benchmark::State& state) {
 BENCHMARK(BM_BareBulletBound)->Unit(benchmark::kMicrosecond);
 
 void BM_EnvRandomActions(benchmark::State& state) {
-  Env env(fx().s, fx().L);
-  Buffers b(1, env.n_agents(), env.obs_size(), env.n_actions());
-  env.reset(1, b.obs.data(), b.masks.data());
+  Env env(fx().model);
+  EnvStorage b(env.shapes());
+  env.reset(1, b.obs());
   Rng rng(3);
   uint64_t seed = 1;
   long steps = 0, allocs = 0, counted = 0;
   for (auto _ : state) {
-    if (env.done()) env.reset(++seed, b.obs.data(), b.masks.data());
-    random_allowed(rng, b.masks, env.n_actions(), b.actions);
+    if (env.done()) env.reset(++seed, b.obs());
+    random_allowed_actions(rng, b.mask, env.n_actions(), b.actions);
     const long before = g_allocations.load();
-    env.step(b.actions.data(), b.obs.data(), b.masks.data(), b.rewards.data(), b.costs.data(), b.dones.data());
+    env.step(b.actions, b.obs(), b.out());
     if (steps > 50) {  // steady state: past the first decisions of the run
       allocs += g_allocations.load() - before;
       ++counted;
@@ -91,19 +73,49 @@ BENCHMARK(BM_EnvRandomActions)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 void BM_VecEnv(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   const int envs = 4;
-  VecEnv v(fx().s, fx().L, envs, threads);
-  Buffers b(envs, v.n_agents(), v.obs_size(), v.n_actions());
-  v.reset(1, b.obs.data(), b.masks.data());
+  VecEnv v(fx().model, envs, threads);
+  EnvStorage b(v.shapes(), envs);
+  v.reset(1, b.obs());
   Rng rng(3);
   long steps = 0;
   for (auto _ : state) {
-    random_allowed(rng, b.masks, v.n_actions(), b.actions);
-    v.step(b.actions.data(), b.obs.data(), b.masks.data(), b.rewards.data(), b.costs.data(), b.dones.data());
+    random_allowed_actions(rng, b.mask, v.n_actions(), b.actions);
+    v.step(b.actions, b.vec());
     steps += envs;
   }
   state.counters["decisions/s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_VecEnv)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(4.0)->UseRealTime();
+
+long resident_kib() {
+  std::ifstream in("/proc/self/statm");
+  long pages = 0, rss = 0;
+  in >> pages >> rss;
+  return rss * (sysconf(_SC_PAGESIZE) / 1024);
+}
+
+// Memory of a VecEnv's environments: the first (with what every later one
+// shares: nothing, the model is built before) and each of the 2nd..8th. The
+// Model is shared, so each later one costs only its episode state and world.
+void BM_VecEnvMemory(benchmark::State& state) {
+  const int envs = 8;
+  fx();
+  double first = 0, rest = 0;
+  for (auto _ : state) {
+    std::vector<std::unique_ptr<Env>> made;
+    const long before = resident_kib();
+    made.push_back(std::make_unique<Env>(fx().model));
+    const long one = resident_kib();
+    for (int e = 1; e < envs; ++e) made.push_back(std::make_unique<Env>(fx().model));
+    const long all = resident_kib();
+    first = (one - before) / 1024.0;
+    rest = (all - one) / 1024.0 / (envs - 1);
+  }
+  state.counters["MiB first env"] = first;
+  state.counters["MiB each of envs 2..8"] = rest;
+  state.counters["share of first"] = first > 0 ? rest / first : 0.0;
+}
+BENCHMARK(BM_VecEnvMemory)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -38,9 +38,9 @@ int threads() {
 }
 
 struct World {
-  engine::Scenario s = engine::load_scenario(std::string(WIRE_SOURCE_DIR) + "/scenarios/layout-a-3x6.yaml");
-  engine::Layout L = engine::derive_layout(s);
-  engine::Simulation sim{s, L};
+  engine::ModelPtr model = engine::Model::load(std::string(WIRE_SOURCE_DIR) + "/scenarios/layout-a-3x6.yaml");
+  const engine::Scenario& s = model->scenario;
+  engine::Simulation sim{model};
   World() {
     sim.reset(7);
     engine::HeuristicPolicy p(engine::PolicyKind::greedy);
@@ -65,7 +65,7 @@ void report(benchmark::State& state, size_t triangles) {
 render::FrameGeometry capture(int w, int h) {
   World& wd = world();
   auto ctx = render::make_gl_context({w, h, threads()});
-  render::SceneRenderer scene(wd.s, wd.L, {false, true, "bench", true});
+  render::SceneRenderer scene(wd.model, {false, true, "bench", true});
   render::Camera cam({render::CameraKind::iso, 0}, wd.s.floor.size, double(w) / h);
   scene.draw(wd.sim, cam, w, h);
   return scene.last_frame_geometry();
@@ -126,7 +126,7 @@ void wire_scene(benchmark::State& state, bool encode) {
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
   World& wd = world();
   auto ctx = render::make_gl_context({w, h, threads()});
-  render::SceneRenderer scene(wd.s, wd.L, {false, true, "bench"});
+  render::SceneRenderer scene(wd.model, {false, true, "bench"});
   render::Camera cam({render::CameraKind::iso, 0}, wd.s.floor.size, double(w) / h);
   std::unique_ptr<render::VideoWriter> video;
   if (encode) video = std::make_unique<render::VideoWriter>(tmp_video(), render::VideoOptions{w, h, 30});
@@ -155,7 +155,7 @@ void BM_WireEpisodeVideo(benchmark::State& state) {
   job.render_threads = threads();
   job.video = tmp_video();
   render::RenderReport r;
-  for (auto _ : state) r = render::render_episode(wd.s, wd.L, job);
+  for (auto _ : state) r = render::render_episode(wd.model, job);
   std::filesystem::remove(tmp_video());
   state.counters["fps"] = r.frames / r.wall_s;
   state.counters["x_real_time"] = r.sim_time / r.wall_s;

@@ -30,8 +30,8 @@ std::string title(const engine::Scenario& s, const RenderJob& job) {
 
 }  // namespace
 
-RenderReport render_episode(const engine::Scenario& s, const engine::Layout& L, const RenderJob& job,
-                            RenderProgress progress) {
+RenderReport render_episode(const engine::ModelPtr& model, const RenderJob& job, RenderProgress progress) {
+  const engine::Scenario& s = model->scenario;
   check_job(s, job);
   const auto start = std::chrono::steady_clock::now();
   if (!job.frames_dir.empty()) engine::make_output_dir(job.frames_dir);
@@ -40,11 +40,11 @@ RenderReport render_episode(const engine::Scenario& s, const engine::Layout& L, 
   if (!job.video.empty())
     video = std::make_unique<VideoWriter>(job.video, VideoOptions{job.width, job.height, job.fps, job.encode_threads, job.crf});
 
-  engine::Simulation sim(s, L);
+  engine::Simulation sim(model);
   sim.reset(job.seed);
   engine::HeuristicPolicy policy(job.policy);
   policy.reset();
-  SceneRenderer scene(s, L, {job.graph_overlay, job.hud, title(s, job)});
+  SceneRenderer scene(model, {job.graph_overlay, job.hud, title(s, job)});
   Camera cam(job.camera, s.floor.size, static_cast<double>(job.width) / job.height);
 
   const double span = job.duration > 0 ? std::min(job.duration, s.episode.duration) : s.episode.duration;
@@ -89,14 +89,14 @@ RenderReport render_episode(const engine::Scenario& s, const engine::Layout& L, 
   return rep;
 }
 
-RenderReport render_still(const engine::Scenario& s, const engine::Layout& L, const RenderJob& job,
-                          const std::string& png_path) {
+RenderReport render_still(const engine::ModelPtr& model, const RenderJob& job, const std::string& png_path) {
+  const engine::Scenario& s = model->scenario;
   check_job(s, job);
   const auto start = std::chrono::steady_clock::now();
   auto ctx = make_gl_context({job.width, job.height, job.render_threads});
-  engine::Simulation sim(s, L);
+  engine::Simulation sim(model);
   sim.reset(job.seed);
-  SceneRenderer scene(s, L, {job.graph_overlay, job.hud, s.name});
+  SceneRenderer scene(model, {job.graph_overlay, job.hud, s.name});
   Camera cam(job.camera, s.floor.size, static_cast<double>(job.width) / job.height);
   cam.update(sim.state(), 0);
   scene.draw(sim, cam, job.width, job.height);

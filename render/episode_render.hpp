@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "engine/base/fn_ref.hpp"
-#include "engine/layout/layout.hpp"
+#include "engine/sim/model.hpp"
 #include "engine/sim/metrics.hpp"
 #include "engine/policy/policy.hpp"
 #include "engine/scenario/scenario.hpp"
@@ -50,11 +50,9 @@ using RenderProgress = engine::FnRef<bool(double, int)>;
 
 // Throws RenderError, engine::OutputError (and InputError for a camera naming
 // a responder the scenario does not have).
-RenderReport render_episode(const engine::Scenario& s, const engine::Layout& L, const RenderJob& job,
-                            RenderProgress progress = nullptr);
+RenderReport render_episode(const engine::ModelPtr& model, const RenderJob& job, RenderProgress progress = nullptr);
 
 // The layout at the start of an episode, as a PNG (the pictures in docs/).
-RenderReport render_still(const engine::Scenario& s, const engine::Layout& L, const RenderJob& job,
-                          const std::string& png_path);
+RenderReport render_still(const engine::ModelPtr& model, const RenderJob& job, const std::string& png_path);
 
 }  // namespace wire::render

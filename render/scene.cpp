@@ -99,8 +99,9 @@ uint64_t fnv(uint64_t h, uint64_t v) {
 }  // namespace
 
 struct SceneRenderer::Impl {
-  const engine::Scenario& s;
-  const engine::Layout& L;
+  engine::ModelPtr model;
+  const engine::Scenario& s;  // model->scenario
+  const engine::Layout& L;    // model->layout
   SceneOptions opt;
   MeshCache meshes;
   std::vector<std::string> warnings;
@@ -116,7 +117,7 @@ struct SceneRenderer::Impl {
   size_t triangles = 0;
   double shelf_top = 0;  // m: the tallest shelf
 
-  Impl(const engine::Scenario& sc, const engine::Layout& l, const SceneOptions& o) : s(sc), L(l), opt(o) {
+  Impl(engine::ModelPtr m, const SceneOptions& o) : model(std::move(m)), s(model->scenario), L(model->layout), opt(o) {
     for (const auto& t : s.shelf_types) shelf_top = std::max(shelf_top, t.size.z);
   }
 
@@ -450,8 +451,8 @@ struct SceneRenderer::Impl {
   }
 };
 
-SceneRenderer::SceneRenderer(const engine::Scenario& s, const engine::Layout& L, const SceneOptions& opt)
-    : impl_(std::make_unique<Impl>(s, L, opt)) {}
+SceneRenderer::SceneRenderer(engine::ModelPtr model, const SceneOptions& opt)
+    : impl_(std::make_unique<Impl>(std::move(model), opt)) {}
 
 SceneRenderer::~SceneRenderer() = default;
 

@@ -55,9 +55,8 @@ Rgba heat(double temperature);
 
 class SceneRenderer {
  public:
-  // Needs a current GL context for its whole life; keeps references to the
-  // scenario and layout.
-  SceneRenderer(const engine::Scenario& s, const engine::Layout& L, const SceneOptions& opt = {});
+  // Needs a current GL context for its whole life; shares the model.
+  explicit SceneRenderer(engine::ModelPtr model, const SceneOptions& opt = {});
   ~SceneRenderer();
   SceneRenderer(const SceneRenderer&) = delete;
   SceneRenderer& operator=(const SceneRenderer&) = delete;

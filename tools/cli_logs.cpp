@@ -4,7 +4,7 @@
 #include <string>
 
 #include "engine/env/incident_log.hpp"
-#include "engine/layout/layout.hpp"
+#include "engine/sim/model.hpp"
 #include "engine/scenario/scenario.hpp"
 #include "tools/commands.hpp"
 #include "tools/progress.hpp"
@@ -39,11 +39,11 @@ void add_logs(CLI::App& app, Action& action) {
   gen->callback([&action, a] {
     action = [a] {
       const engine::Scenario s = engine::load_scenario(a->file);
-      const engine::Layout L = engine::derive_layout(s);
+      const engine::ModelPtr model = engine::Model::make(s);
       install_interrupt_handler();
       Progress progress("logs " + s.name, a->episodes);
       const engine::LogManifest m = engine::generate_logs(
-          s, L, a->policy, a->episodes, a->seed_given ? a->seed : s.seed, a->out, [&](int done) {
+          model, a->policy, a->episodes, a->seed_given ? a->seed : s.seed, a->out, [&](int done) {
             progress.update(done);
             if (interrupted()) throw Interrupted{};
           });

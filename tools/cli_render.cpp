@@ -3,7 +3,7 @@
 #include <memory>
 #include <string>
 
-#include "engine/layout/layout.hpp"
+#include "engine/sim/model.hpp"
 #include "engine/policy/policy.hpp"
 #include "engine/scenario/scenario.hpp"
 #include "render/episode_render.hpp"
@@ -49,7 +49,7 @@ int run_render(const RenderArgs& a) {
   }
   const engine::Scenario s = engine::load_scenario(a.file);
   for (const std::string& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  const engine::Layout L = engine::derive_layout(s);
+  const engine::ModelPtr model = engine::Model::make(s);
   if (job.camera.kind == render::CameraKind::follow && job.camera.responder >= s.responders.count) {
     std::fprintf(stderr, "wire render: --camera %s: %s has %d responders (follow:0 to follow:%d)\n", a.camera.c_str(),
                  a.file.c_str(), s.responders.count, s.responders.count - 1);
@@ -67,7 +67,7 @@ int run_render(const RenderArgs& a) {
   job.crf = a.crf;
 
   if (!a.still.empty()) {
-    const render::RenderReport r = render::render_still(s, L, job, a.still);
+    const render::RenderReport r = render::render_still(model, job, a.still);
     print_warnings(r);
     std::printf("%s: still %dx%d (%s camera) written to %s in %.2f s\n", s.name.c_str(), job.width, job.height,
                 a.camera.c_str(), a.still.c_str(), r.wall_s);
@@ -78,7 +78,7 @@ int run_render(const RenderArgs& a) {
   install_interrupt_handler();
   const double span = job.duration > 0 ? std::min(job.duration, s.episode.duration) : s.episode.duration;
   Progress progress("render " + s.name, static_cast<long>(std::ceil(span)));
-  const render::RenderReport r = render::render_episode(s, L, job, [&](double t, int frames) {
+  const render::RenderReport r = render::render_episode(model, job, [&](double t, int frames) {
     progress.update(static_cast<long>(t), std::to_string(frames) + " frames");
     return interrupted();
   });

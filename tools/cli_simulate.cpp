@@ -11,8 +11,8 @@
 #include <sstream>
 #include <thread>
 
-#include "engine/layout/layout.hpp"
 #include "engine/base/output_file.hpp"
+#include "engine/base/rng.hpp"
 #include "engine/policy/policy.hpp"
 #include "engine/scenario/scenario.hpp"
 #include "engine/sim/simulation.hpp"
@@ -32,11 +32,6 @@ struct SimulateArgs {
   std::string out;
   int threads = 1;
 };
-
-uint64_t episode_seed(uint64_t base, int episode) {
-  engine::Rng r(base ^ (0x9E3779B97F4A7C15ull * static_cast<uint64_t>(episode + 1)));
-  return r.next();
-}
 
 struct Stat {
   double mean = 0, std = 0;
@@ -66,7 +61,7 @@ std::string number(double v) {
 int run_simulate(const SimulateArgs& a) {
   const engine::Scenario s = engine::load_scenario(a.file);
   for (const std::string& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  const engine::Layout L = engine::derive_layout(s);
+  const engine::ModelPtr model = engine::Model::make(s);
   const engine::PolicyKind kind = engine::parse_policy(a.policy);
   const uint64_t base = a.seed_given ? a.seed : s.seed;
   if (!a.out.empty()) engine::make_output_dir(a.out);
@@ -81,10 +76,10 @@ int run_simulate(const SimulateArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   std::string failure;
   auto worker = [&] {
-    engine::Simulation sim(s, L);
+    engine::Simulation sim(model);
     engine::HeuristicPolicy policy(kind);
     for (int e; (e = next.fetch_add(1)) < a.episodes && !interrupted();) {
-      sim.reset(episode_seed(base, e));
+      sim.reset(engine::episode_seed(base, 0, e));
       policy.reset();
       while (!sim.done() && !interrupted()) {
         sim.step(policy.act(sim));
@@ -146,7 +141,7 @@ int run_simulate(const SimulateArgs& a) {
     for (const auto& n : names) csv << ',' << n;
     csv << '\n';
     for (int e : kept) {
-      csv << e << ',' << episode_seed(base, e);
+      csv << e << ',' << engine::episode_seed(base, 0, e);
       for (const auto& [n, v] : engine::metric_list(results[e])) csv << ',' << number(v);
       csv << '\n';
     }

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <utility>
 
 namespace wire::engine {
 namespace {
@@ -42,23 +43,46 @@ void produce_file_atomic(const std::string& path, const std::function<void(const
   }
 }
 
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_(temp_name(path_)) {
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw OutputError("cannot write " + path_ + ": " + std::strerror(errno));
+}
+
+AtomicFile::~AtomicFile() {
+  if (fd_ >= 0) ::close(fd_);
+  if (!committed_) ::unlink(tmp_.c_str());
+}
+
+void AtomicFile::fail(int err) {
+  throw OutputError("cannot write " + path_ + ": " + std::strerror(err));
+}
+
+void AtomicFile::write(const void* data, size_t n) {
+  const char* p = static_cast<const char*>(data);
+  size_t done = 0;
+  while (done < n) {
+    const ssize_t k = ::write(fd_, p + done, n - done);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) fail(k < 0 ? errno : ENOSPC);
+    done += static_cast<size_t>(k);
+  }
+}
+
+void AtomicFile::commit() {
+  if (::fsync(fd_) != 0) fail(errno);
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) fail(errno);
+  std::error_code ec;
+  std::filesystem::rename(tmp_, path_, ec);
+  if (ec) throw OutputError("cannot write " + path_ + ": " + ec.message());
+  committed_ = true;
+}
+
 void write_file_atomic(const std::string& path, const std::string& content) {
-  produce_file_atomic(path, [&](const std::string& tmp) {
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) throw OutputError("cannot write " + path + ": " + std::strerror(errno));
-    size_t done = 0;
-    while (done < content.size()) {
-      const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) {
-        const int err = errno;
-        ::close(fd);
-        throw OutputError("cannot write " + path + ": " + std::strerror(err));
-      }
-      done += static_cast<size_t>(n);
-    }
-    if (::close(fd) != 0) throw OutputError("cannot write " + path + ": " + std::strerror(errno));
-  });
+  AtomicFile f(path);
+  f.write(content.data(), content.size());
+  f.commit();
 }
 
 void make_output_dir(const std::string& dir) {

@@ -77,4 +77,13 @@ class Rng {
   uint64_t s_[4];
 };
 
+// The seed of episode `episode` of environment `env` under a run's `seed`:
+// the one rule `wire simulate` (env 0), `wire logs generate` (env 0) and
+// VecEnv (env e) share, so VecEnv's environment 0 replays `wire simulate`.
+inline uint64_t episode_seed(uint64_t seed, int env, int episode) {
+  uint64_t key = seed ^ (0x9E3779B97F4A7C15ull * static_cast<uint64_t>(episode + 1));
+  if (env > 0) key ^= 0xC2B2AE3D27D4EB4Full * static_cast<uint64_t>(env);
+  return Rng(key).next();
+}
+
 }  // namespace wire::engine

@@ -1,6 +1,7 @@
 # wire_env: the multi-agent environment (Env, VecEnv) and incident logs: what learners see.
 add_library(wire_env STATIC
   env.cpp
+  env_buffers.cpp
   incident_log.cpp
   vec_env.cpp
 )

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "engine/sim/fire.hpp"
 #include "engine/sim/incidents.hpp"
@@ -23,55 +24,144 @@ constexpr int kEpisodeFeatures = 6;
 
 }  // namespace
 
-Env::Env(const Scenario& s, const Layout& L, const EnvConfig& cfg)
-    : s_(s), L_(L), cfg_(cfg), sim_(s, L), n_agents_(s.responders.count) {
-  act_.stay = 0;
-  act_.move0 = 1;
-  act_.respond = 1 + cfg_.max_moves;
-  act_.pickup = act_.respond + 1;
-  act_.drop = act_.pickup + 1;
-  act_.count = act_.drop + 1;
-  vector_size_ = kAgentFeatures + static_cast<size_t>(kIncidentFeatures) * cfg_.max_incidents + act_.count;
-  state_size_ = vector_size_ * n_agents_ + kEpisodeFeatures;
-  actions_.resize(n_agents_);
-  options_.resize(n_agents_);
-  exhaust_before_.resize(n_agents_);
-  tank_before_.resize(n_agents_);
-  relaxed_.resize(n_agents_);
-  violations_.assign(n_agents_, {0, 0, 0});
+ActionLayout::ActionLayout(int max_moves) {
+  stay = 0;
+  move0 = 1;
+  moves = max_moves;
+  respond = move0 + moves;
+  pickup = respond + 1;
+  drop = pickup + 1;
+  count = drop + 1;
 }
 
-void Env::reset(uint64_t seed, float* obs, uint8_t* masks) {
-  sim_.reset(seed);
-  violations_.assign(n_agents_, {0, 0, 0});
-  observe(obs, masks);
+bool ActionLayout::allowed(int k, const ActionOptions& o) const {
+  if (k == stay) return true;
+  if (k >= move0 && k < move0 + moves) return k - move0 < static_cast<int>(o.moves.size());
+  if (k == respond) return o.respond != kNone;
+  if (k == pickup) return o.pickup != kNoBody;
+  if (k == drop) return o.drop;
+  return false;
 }
 
-StepInfo Env::step(const int32_t* a, float* obs, uint8_t* masks, float* rewards, float* costs, uint8_t* dones) {
-  for (int i = 0; i < n_agents_; ++i) {
-    const ActionOptions& o = options_[i];
-    const int k = a[i];
-    ResponderAction ra;
-    if (k >= act_.move0 && k < act_.move0 + cfg_.max_moves && k - act_.move0 < static_cast<int>(o.moves.size()))
-      ra = {ActionKind::move, o.moves[k - act_.move0]};
-    else if (k == act_.respond)
-      ra = {ActionKind::respond, kNoNode};
-    else if (k == act_.pickup)
-      ra = {ActionKind::pickup, kNoNode};
-    else if (k == act_.drop)
-      ra = {ActionKind::drop, kNoNode};
-    actions_[i] = ra;  // anything else, or not allowed now, is stay (the simulation checks again)
+ResponderAction ActionLayout::decode(int k, const ActionOptions& o) const {
+  if (!allowed(k, o)) return {};
+  if (k >= move0 && k < move0 + moves) return {ActionKind::move, o.moves[k - move0]};
+  if (k == respond) return {ActionKind::respond, kNoNode};
+  if (k == pickup) return {ActionKind::pickup, kNoNode};
+  if (k == drop) return {ActionKind::drop, kNoNode};
+  return {};
+}
+
+int32_t ActionLayout::encode(const ResponderAction& a, const ActionOptions& o) const {
+  int32_t k = stay;
+  switch (a.kind) {
+    case ActionKind::move:
+      for (int m = 0; m < moves && m < static_cast<int>(o.moves.size()); ++m)
+        if (o.moves[m] == a.target) k = move0 + m;
+      break;
+    case ActionKind::respond: k = respond; break;
+    case ActionKind::pickup: k = pickup; break;
+    case ActionKind::drop: k = drop; break;
+    case ActionKind::stay: break;
   }
-  for (int i = 0; i < n_agents_; ++i) {
+  return allowed(k, o) ? k : stay;
+}
+
+void ActionLayout::mask(const ActionOptions& o, uint8_t* out) const {
+  for (int k = 0; k < count; ++k) out[k] = allowed(k, o) ? 1 : 0;
+}
+
+namespace {
+
+template <class T>
+void check_span(std::span<T> s, size_t expected, const char* call, const char* name, const char* shape) {
+  if (s.size() != expected)
+    throw ShapeError(std::string(call) + ": " + name + " has " + std::to_string(s.size()) + " elements, expected " +
+                     std::to_string(expected) + " (" + shape + ")");
+}
+
+const EnvConfig& checked(const EnvConfig& c) {
+  check_env_config(c);
+  return c;
+}
+
+}  // namespace
+
+void random_allowed_actions(Rng& rng, std::span<const uint8_t> masks, int n_actions, std::span<int32_t> out) {
+  for (size_t i = 0; i < out.size(); ++i) {
+    int32_t pick = 0, seen = 0;
+    for (int k = 0; k < n_actions; ++k)
+      if (masks[i * n_actions + k] && rng.uniform_int(0, seen++) == 0) pick = k;
+    out[i] = pick;
+  }
+}
+
+Env::Env(ModelPtr model) : Env(model, model->scenario.env) {}
+
+Env::Env(ModelPtr model, const EnvConfig& cfg)
+    : model_(std::move(model)),
+      s_(model_->scenario),
+      L_(model_->layout),
+      cfg_(checked(cfg)),
+      sim_(model_),
+      act_(cfg_.max_moves) {
+  const int na = s_.responders.count;
+  shapes_.agents = na;
+  shapes_.actions = act_.count;
+  shapes_.grid = cfg_.grid;
+  shapes_.grid_size = static_cast<size_t>(cfg_.grid) * cfg_.grid * kGridChannels;
+  shapes_.vector_size = kAgentFeatures + static_cast<size_t>(kIncidentFeatures) * cfg_.max_incidents + act_.count;
+  shapes_.state_size = shapes_.vector_size * na + kEpisodeFeatures;
+  shapes_.nodes = L_.gp.nodes.size();
+  actions_.resize(na);
+  options_.resize(na);
+  exhaust_before_.resize(na);
+  tank_before_.resize(na);
+  relaxed_.resize(na);
+  violations_.assign(na, {0, 0, 0});
+}
+
+void Env::check(const ObsBuffers& obs, const char* what) const {
+  const size_t na = n_agents();
+  check_span(obs.grid, na * grid_size(), what, "grid", "agents x channels x n x n");
+  check_span(obs.vector, na * vector_size(), what, "vector", "agents x vector_size");
+  check_span(obs.mask, na * n_actions(), what, "mask", "agents x actions");
+}
+
+void Env::check(const StepBuffers& out, const char* what) const {
+  const size_t na = n_agents();
+  check_span(out.reward, na, what, "reward", "agents");
+  check_span(out.cost, na * kCostKinds, what, "cost", "agents x cost kinds");
+}
+
+void Env::reset(uint64_t seed, const ObsBuffers& obs) {
+  check(obs, "Env::reset");
+  sim_.reset(seed);
+  violations_.assign(n_agents(), {0, 0, 0});
+  observe(obs);
+}
+
+StepInfo Env::step(std::span<const int32_t> a, const ObsBuffers& obs, const StepBuffers& out) {
+  check_span(a, n_agents(), "Env::step", "actions", "agents");
+  check(obs, "Env::step");
+  check(out, "Env::step");
+  const int na = n_agents();
+  for (int i = 0; i < na; ++i)
+    if (a[i] < 0 || a[i] >= act_.count)
+      throw ShapeError("Env::step: action " + std::to_string(a[i]) + " of agent " + std::to_string(i) +
+                       " is out of range 0.." + std::to_string(act_.count - 1));
+  for (int i = 0; i < na; ++i) {
+    actions_[i] = act_.decode(a[i], options_[i]);  // not allowed now: stay (the simulation checks again)
     exhaust_before_[i] = sim_.state().responders[i].exhaustions;
     tank_before_[i] = sim_.state().responders[i].extinguishant;
   }
   StepInfo info;
   info.team_reward = sim_.step(actions_);
-  for (int i = 0; i < n_agents_; ++i) rewards[i] = static_cast<float>(info.team_reward);
+  for (int i = 0; i < na; ++i) out.reward[i] = static_cast<float>(info.team_reward);
+  float* costs = out.cost.data();
   compute_costs(costs);
   // Resource: extinguishant sprayed (as a share of a full tank) and exhaustions.
-  for (int i = 0; i < n_agents_; ++i) {
+  for (int i = 0; i < na; ++i) {
     const Responder& r = sim_.state().responders[i];
     const double used = std::max(0.0, tank_before_[i] - r.extinguishant);
     costs[i * kCostKinds + kCostResource] =
@@ -79,41 +169,38 @@ StepInfo Env::step(const int32_t* a, float* obs, uint8_t* masks, float* rewards,
     for (int k = 0; k < kCostKinds; ++k)
       if (costs[i * kCostKinds + k] > 0) ++violations_[i][k];
   }
-  info.done = sim_.done();
   info.time = sim_.state().time;
   info.blew_up = sim_.state().blew_up;
+  info.truncated = sim_.done();  // the time limit, or a blow-up; no state ends an episode early
+  info.terminated = false;
   info.incidents_open = sim_.state().counters.incidents_open;
-  for (int i = 0; i < n_agents_; ++i) dones[i] = info.done ? 1 : 0;
-  observe(obs, masks);
+  observe(obs);
   return info;
 }
 
-StepInfo Env::step_relaxed(const float* probs, float* obs, uint8_t* masks, float* rewards, float* costs, uint8_t* dones) {
-  std::vector<int32_t>& a = relaxed_;
-  std::fill(a.begin(), a.end(), act_.stay);
+StepInfo Env::step_relaxed(std::span<const float> probs, const ObsBuffers& obs, const StepBuffers& out) {
+  check_span(probs, static_cast<size_t>(n_agents()) * n_actions(), "Env::step_relaxed", "probs", "agents x actions");
   // The masks of the current observation are those options_ hold.
-  for (int i = 0; i < n_agents_; ++i) {
-    const ActionOptions& o = options_[i];
+  for (int i = 0; i < n_agents(); ++i) {
     float best = -1e30f;
+    relaxed_[i] = act_.stay;
     for (int k = 0; k < act_.count; ++k) {
-      bool allowed = k == act_.stay || (k >= act_.move0 && k < act_.move0 + cfg_.max_moves &&
-                                        k - act_.move0 < static_cast<int>(o.moves.size()));
-      allowed |= (k == act_.respond && o.respond != kNone) || (k == act_.pickup && o.pickup != kNoBody) ||
-                 (k == act_.drop && o.drop);
       const float p = probs[static_cast<size_t>(i) * act_.count + k];
-      if (allowed && p > best) {
+      if (act_.allowed(k, options_[i]) && p > best) {
         best = p;
-        a[i] = k;
+        relaxed_[i] = k;
       }
     }
   }
-  return step(a.data(), obs, masks, rewards, costs, dones);
+  return step(relaxed_, obs, out);
 }
 
-void Env::observe(float* obs, uint8_t* masks) {
-  for (int i = 0; i < n_agents_; ++i) {
+void Env::observe(const ObsBuffers& obs) {
+  for (int i = 0; i < n_agents(); ++i) {
     action_options(sim_.context(), sim_.state(), sim_.world(), i, options_[i]);
-    observe_agent(i, obs + static_cast<size_t>(i) * obs_size(), masks + static_cast<size_t>(i) * act_.count);
+    observe_agent(i, obs.grid.data() + static_cast<size_t>(i) * grid_size(),
+                  obs.vector.data() + static_cast<size_t>(i) * vector_size(),
+                  obs.mask.data() + static_cast<size_t>(i) * act_.count, ws_);
   }
 }
 
@@ -132,13 +219,12 @@ void Env::stamp(float* grid, Vec2 centre, Vec2 p, double radius, int ch, float v
     }
 }
 
-void Env::observe_agent(int i, float* obs, uint8_t* mask) const {
+void Env::observe_grid(int i, float* grid) const {
   const SimContext& c = sim_.context();
   const SimState& st = sim_.state();
   const Responder& me = st.responders[i];
   const int n = cfg_.grid;
   const double half = 0.5 * (n - 1);
-  float* grid = obs;
   std::fill(grid, grid + grid_size(), 0.0f);
   const Grid& g = L_.raster.grid;
   const double ign = s_.fire.ignition_temperature, amb = c.k.ambient;
@@ -166,7 +252,7 @@ void Env::observe_agent(int i, float* obs, uint8_t* mask) const {
   for (const Agv& a : st.agvs)
     if (distance(a.pos, me.pos) < reach + agv_r) stamp(grid, me.pos, a.pos, agv_r, a.failed ? kChAgvStopped : kChAgvMoving, 1);
   const double resp_r = 0.5 * std::hypot(s_.responders.size.x, s_.responders.size.y);
-  for (int j = 0; j < n_agents_; ++j)
+  for (int j = 0; j < n_agents(); ++j)
     if (j != i && distance(st.responders[j].pos, me.pos) < reach + resp_r)
       stamp(grid, me.pos, st.responders[j].pos, resp_r, kChResponder, 1);
   for (const auto& fc : st.floor_cargo) {
@@ -185,9 +271,15 @@ void Env::observe_agent(int i, float* obs, uint8_t* mask) const {
     if (L_.responder_reachable[k] && std::abs(p.x - me.pos.x) < reach && std::abs(p.y - me.pos.y) < reach)
       stamp(grid, me.pos, p, 0.0, kChNode, 1);
   }
+}
 
-  // Vector part.
-  float* v = obs + grid_size();
+// The vector part, and the mask (in the vector part and in `mask`); a null
+// grid or mask is skipped.
+void Env::observe_agent(int i, float* grid, float* v, uint8_t* mask, EnvWorkspace& ws) const {
+  if (grid) observe_grid(i, grid);
+  const SimContext& c = sim_.context();
+  const SimState& st = sim_.state();
+  const Responder& me = st.responders[i];
   const Vec2 fs = s_.floor.size;
   const NodeId node = nearest_node(c, me.place);
   v[0] = static_cast<float>(me.pos.x / fs.x);
@@ -201,44 +293,43 @@ void Env::observe_agent(int i, float* obs, uint8_t* mask) const {
   v[8] = me.place.at_node() ? 1.0f : 0.0f;
   // Open incidents, nearest by path first.
   const auto reachable = [&](NodeId x) { return L_.responder_reachable[x] != 0; };
-  L_.gp.distances_from(node, node_dist_, reachable);
-  incident_order_.clear();
+  std::vector<double>& node_dist = ws.node_dist;
+  std::vector<int32_t>& order = ws.incident_order;
+  L_.gp.distances_from(node, node_dist, reachable);
+  order.clear();
   for (size_t k = 0; k < st.incidents.size(); ++k)
-    if (st.incidents[k].state == IncidentState::open) incident_order_.push_back(static_cast<int32_t>(k));
-  std::stable_sort(incident_order_.begin(), incident_order_.end(), [&](int32_t a, int32_t b) {
-    return node_dist_[st.incidents[a].node] < node_dist_[st.incidents[b].node];
+    if (st.incidents[k].state == IncidentState::open) order.push_back(static_cast<int32_t>(k));
+  std::stable_sort(order.begin(), order.end(), [&](int32_t a, int32_t b) {
+    return node_dist[st.incidents[a].node] < node_dist[st.incidents[b].node];
   });
   float* iv = v + kAgentFeatures;
   std::fill(iv, iv + static_cast<size_t>(kIncidentFeatures) * cfg_.max_incidents, 0.0f);
-  for (int k = 0; k < cfg_.max_incidents && k < static_cast<int>(incident_order_.size()); ++k) {
-    const Incident& inc = st.incidents[incident_order_[k]];
+  for (int k = 0; k < cfg_.max_incidents && k < static_cast<int>(order.size()); ++k) {
+    const Incident& inc = st.incidents[order[k]];
     float* f = iv + static_cast<size_t>(k) * kIncidentFeatures;
     const Vec2 p = incident_position(c, st, inc);
     const Vec2 d = p - me.pos;
     const double len = norm(d);
-    const double dist = node_dist_[inc.node];
+    const double dist = node_dist[inc.node];
     f[0] = 1;
     f[1 + static_cast<int>(inc.type)] = 1;
     f[4] = static_cast<float>(std::isfinite(dist) ? dist / (fs.x + fs.y) : 2.0);
     f[5] = static_cast<float>(len > 0 ? d.x / len : 0.0);
     f[6] = static_cast<float>(len > 0 ? d.y / len : 0.0);
     f[7] = static_cast<float>(1.0 - inc.p[0]);
-    f[8] = static_cast<float>(static_cast<double>(inc.responders_present) / n_agents_);
+    f[8] = static_cast<float>(static_cast<double>(inc.responders_present) / n_agents());
     f[9] = static_cast<float>((st.time - inc.onset) / s_.episode.duration);
   }
-  // The mask, in the observation and in its own buffer.
-  const ActionOptions& o = options_[i];
-  std::fill(mask, mask + act_.count, 0);
-  mask[act_.stay] = 1;
-  for (int k = 0; k < cfg_.max_moves && k < static_cast<int>(o.moves.size()); ++k) mask[act_.move0 + k] = 1;
-  mask[act_.respond] = o.respond != kNone;
-  mask[act_.pickup] = o.pickup != kNoBody;
-  mask[act_.drop] = o.drop;
+  // The mask, in the vector part and in its own buffer.
   float* mv = iv + static_cast<size_t>(kIncidentFeatures) * cfg_.max_incidents;
-  for (int k = 0; k < act_.count; ++k) mv[k] = mask[k];
+  for (int k = 0; k < act_.count; ++k) {
+    const bool ok = act_.allowed(k, options_[i]);
+    mv[k] = ok ? 1.0f : 0.0f;
+    if (mask) mask[k] = ok ? 1 : 0;
+  }
 }
 
-void Env::compute_costs(float* costs) {
+void Env::compute_costs(float* costs) const {
   const SimState& st = sim_.state();
   const double d = s_.responders.safe_distance;
   // Time (eq. 3.2), shared by the team: for each operation whose AGV an open
@@ -256,11 +347,11 @@ void Env::compute_costs(float* costs) {
     const double rest = std::max(0.0, t.expected - t.spent(st.time));
     late += std::max(0.0, st.time + t_m + rest - t.deadline) / std::max(1.0, t.expected);
   }
-  for (int i = 0; i < n_agents_; ++i) {
+  for (int i = 0; i < n_agents(); ++i) {
     const Vec2 p = st.responders[i].pos;
     double safe = 0;
     for (const Agv& a : st.agvs) safe += std::max(0.0, d - distance(p, a.pos));
-    for (int j = 0; j < n_agents_; ++j)
+    for (int j = 0; j < n_agents(); ++j)
       if (j != i) safe += std::max(0.0, d - distance(p, st.responders[j].pos));
     costs[i * kCostKinds + kCostSafeDistance] = static_cast<float>(safe);
     costs[i * kCostKinds + kCostTime] = static_cast<float>(late);
@@ -268,16 +359,13 @@ void Env::compute_costs(float* costs) {
   }
 }
 
-void Env::state(float* out) const {
-  // Each agent's vector part is recomputed here from the current state.
-  std::vector<float> obs(obs_size());
-  std::vector<uint8_t> mask(act_.count);
-  for (int i = 0; i < n_agents_; ++i) {
-    observe_agent(i, obs.data(), mask.data());
-    std::copy(obs.begin() + static_cast<long>(grid_size()), obs.end(), out + static_cast<size_t>(i) * vector_size_);
-  }
+void Env::state(std::span<float> out, EnvWorkspace& ws) const {
+  check_span(out, state_size(), "Env::state", "out", "state_size");
+  // Each agent's vector part, recomputed from the current state.
+  for (int i = 0; i < n_agents(); ++i)
+    observe_agent(i, nullptr, out.data() + static_cast<size_t>(i) * vector_size(), nullptr, ws);
   const SimState& st = sim_.state();
-  float* e = out + static_cast<size_t>(n_agents_) * vector_size_;
+  float* e = out.data() + static_cast<size_t>(n_agents()) * vector_size();
   const double total = std::max<size_t>(1, st.tasks.size());
   e[0] = static_cast<float>(st.time / s_.episode.duration);
   e[1] = static_cast<float>(st.counters.ops_done / total);
@@ -287,16 +375,29 @@ void Env::state(float* out) const {
   e[5] = static_cast<float>(sim_.context().total_goods_value > 0 ? st.counters.loss_value / sim_.context().total_goods_value : 0.0);
 }
 
-void Env::stacked_grids(float* out) const {
-  std::vector<float> obs(obs_size());
-  std::vector<uint8_t> mask(act_.count);
-  for (int i = 0; i < n_agents_; ++i) {
-    observe_agent(i, obs.data(), mask.data());
-    std::copy(obs.begin(), obs.begin() + static_cast<long>(grid_size()), out + static_cast<size_t>(i) * grid_size());
-  }
+void Env::stacked_grids(std::span<float> out, EnvWorkspace&) const {
+  check_span(out, n_agents() * grid_size(), "Env::stacked_grids", "out", "agents x channels x n x n");
+  for (int i = 0; i < n_agents(); ++i) observe_grid(i, out.data() + static_cast<size_t>(i) * grid_size());
 }
 
-void Env::graph_snapshot(float* f) const {
+void Env::state(std::span<float> out) const {
+  EnvWorkspace ws;
+  state(out, ws);
+}
+
+void Env::stacked_grids(std::span<float> out) const {
+  EnvWorkspace ws;
+  stacked_grids(out, ws);
+}
+
+void Env::constraint_matrix(std::span<uint8_t> out) const {
+  EnvWorkspace ws;
+  constraint_matrix(out, ws);
+}
+
+void Env::graph_snapshot(std::span<float> out) const {
+  check_span(out, node_count() * kNodeFeatures, "Env::graph_snapshot", "out", "nodes x node features");
+  float* f = out.data();
   const SimContext& c = sim_.context();
   const SimState& st = sim_.state();
   const size_t nn = L_.gp.nodes.size();
@@ -320,50 +421,56 @@ void Env::graph_snapshot(float* f) const {
   for (const Agv& a : st.agvs) f[nearest_node(c, a.place) * kNodeFeatures + 6] += 1;
 }
 
-void Env::constraint_matrix(uint8_t* mc) const {
+void Env::constraint_entities(int i, EnvWorkspace& ws) const {
   const SimContext& c = sim_.context();
   const SimState& st = sim_.state();
   const int n = cfg_.grid;
-  const double half = 0.5 * (n - 1), d = s_.responders.safe_distance;
-  std::vector<float> grid(static_cast<size_t>(n) * n);
-  for (int i = 0; i < n_agents_; ++i) {
-    std::fill(grid.begin(), grid.end(), 0.0f);
-    const Vec2 me = st.responders[i].pos;
-    // stamp() writes channel-major; use channel 0 of a one-channel grid.
-    const auto mark = [&](Vec2 p, double r) { stamp(grid.data(), me, p, r, 0, 1); };
-    for (const Agv& a : st.agvs) {
-      bool at_risk = false;
-      if (a.failed && a.task != kNone) at_risk = st.time > st.tasks[a.task].deadline - st.tasks[a.task].expected;
-      if (distance(a.pos, me) < d || at_risk) mark(a.pos, 0.0);
+  const double half = 0.5 * (n - 1), cell = cfg_.cell, d = s_.responders.safe_distance;
+  const Vec2 me = st.responders[i].pos;
+  std::vector<ConstraintEntity>& out = ws.entities;
+  out.clear();
+  const auto add = [&](ConstraintKind kind, int32_t id, Vec2 p) {
+    const int x = static_cast<int>(std::lround((p.x - me.x) / cell + half));
+    const int y = static_cast<int>(std::lround((p.y - me.y) / cell + half));
+    if (x >= 0 && y >= 0 && x < n && y < n) out.push_back({kind, id, x, y, distance(p, me)});
+  };
+  // Space (eq. 3.3): devices and other responders closer than d.
+  for (size_t j = 0; j < st.agvs.size(); ++j)
+    if (distance(st.agvs[j].pos, me) < d) add(ConstraintKind::keep_from_agv, static_cast<int32_t>(j), st.agvs[j].pos);
+  for (int j = 0; j < n_agents(); ++j)
+    if (j != i && distance(st.responders[j].pos, me) < d) add(ConstraintKind::keep_from_responder, j, st.responders[j].pos);
+  // Burning cells of the local grid.
+  const Grid& g = c.L.raster.grid;
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      const Vec2 p = me + Vec2{(x - half) * cell, (y - half) * cell};
+      int rx, ry;
+      if (g.cell_of(p, rx, ry) && st.fire.cluster[g.index(rx, ry)] >= 0)
+        out.push_back({ConstraintKind::avoid_fire, -1, x, y, distance(p, me)});
     }
-    for (int j = 0; j < n_agents_; ++j)
-      if (j != i && distance(st.responders[j].pos, me) < d) mark(st.responders[j].pos, 0.0);
-    for (int y = 0; y < n; ++y)
-      for (int x = 0; x < n; ++x) {
-        const Vec2 p = me + Vec2{(x - half) * cfg_.cell, (y - half) * cfg_.cell};
-        int rx, ry;
-        if (c.L.raster.grid.cell_of(p, rx, ry) && st.fire.cluster[c.L.raster.grid.index(rx, ry)] >= 0)
-          grid[static_cast<size_t>(y) * n + x] = 1;
-      }
-    for (size_t k = 0; k < L_.gp.nodes.size(); ++k)
-      if (st.node_blocked[k]) mark(L_.gp.nodes[k].pos, 0.0);
-    for (size_t k = 0; k < grid.size(); ++k) mc[static_cast<size_t>(i) * n * n + k] = grid[k] > 0 ? 1 : 0;
+  // Nodes that fallen cargo blocks.
+  for (size_t k = 0; k < L_.gp.nodes.size(); ++k)
+    if (st.node_blocked[k]) add(ConstraintKind::avoid_blocked, -1, L_.gp.nodes[k].pos);
+  // Time (eq. 3.2): a stopped AGV whose operation's deadline is at risk.
+  for (size_t j = 0; j < st.agvs.size(); ++j) {
+    const Agv& a = st.agvs[j];
+    if (!a.failed || a.task == kNone) continue;
+    const Task& t = st.tasks[a.task];
+    if (st.time > t.deadline - t.expected) add(ConstraintKind::hurry_agv, static_cast<int32_t>(j), a.pos);
   }
+  std::stable_sort(out.begin(), out.end(), [](const ConstraintEntity& a, const ConstraintEntity& b) {
+    return a.kind != b.kind ? a.kind < b.kind : a.distance < b.distance;
+  });
 }
 
-int32_t Env::action_index(int i, const ResponderAction& a) const {
-  const ActionOptions& o = options_[i];
-  switch (a.kind) {
-    case ActionKind::move:
-      for (int k = 0; k < cfg_.max_moves && k < static_cast<int>(o.moves.size()); ++k)
-        if (o.moves[k] == a.target) return act_.move0 + k;
-      return act_.stay;
-    case ActionKind::respond: return o.respond != kNone ? act_.respond : act_.stay;
-    case ActionKind::pickup: return o.pickup != kNoBody ? act_.pickup : act_.stay;
-    case ActionKind::drop: return o.drop ? act_.drop : act_.stay;
-    case ActionKind::stay: break;
+void Env::constraint_matrix(std::span<uint8_t> mc, EnvWorkspace& ws) const {
+  const size_t nn = static_cast<size_t>(cfg_.grid) * cfg_.grid;
+  check_span(mc, n_agents() * nn, "Env::constraint_matrix", "out", "agents x n x n");
+  std::fill(mc.begin(), mc.end(), 0);
+  for (int i = 0; i < n_agents(); ++i) {
+    constraint_entities(i, ws);
+    for (const ConstraintEntity& e : ws.entities) mc[i * nn + static_cast<size_t>(e.y) * cfg_.grid + e.x] = 1;
   }
-  return act_.stay;
 }
 
 double Env::constraint_threshold() const {

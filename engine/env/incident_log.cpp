@@ -88,66 +88,51 @@ std::string tokens_to_text(const std::vector<uint16_t>& tokens) {
 }
 
 std::vector<uint16_t> constraint_tokens(const Env& env) {
-  const SimState& st = env.sim().state();
-  const Scenario& s = env.sim().context().s;
-  const int n = env.config().grid;
-  const double half = 0.5 * (n - 1), cell = env.config().cell, d = s.responders.safe_distance;
-  const Grid& g = env.layout().raster.grid;
+  EnvWorkspace ws;
+  return constraint_tokens(env, ws);
+}
+
+std::vector<uint16_t> constraint_tokens(const Env& env, EnvWorkspace& ws) {
+  const double d = env.sim().context().s.responders.safe_distance;
   std::vector<uint16_t> out;
   const auto num = [&](int v) { out.push_back(token_id(std::to_string(std::clamp(v, 0, 255)))); };
   for (int i = 0; i < env.n_agents(); ++i) {
-    const Vec2 me = st.responders[i].pos;
     out.push_back(token_id("AGENT"));
     num(i);
     const size_t start = out.size();
     const auto clause = [&] {
       if (out.size() > start) out.push_back(token_id(";"));
     };
-    for (size_t j = 0; j < st.agvs.size(); ++j)
-      if (distance(st.agvs[j].pos, me) < d) {
-        clause();
-        out.insert(out.end(), {token_id("KEEP"), token_id(decimal(d)), token_id("FROM"), token_id("AGV")});
-        num(static_cast<int>(j));
-      }
-    for (int j = 0; j < env.n_agents(); ++j)
-      if (j != i && distance(st.responders[j].pos, me) < d) {
-        clause();
-        out.insert(out.end(), {token_id("KEEP"), token_id(decimal(d)), token_id("FROM"), token_id("RESPONDER")});
-        num(j);
-      }
-    // Burning and blocked cells of the local grid, nearest first, at most four each.
-    std::vector<std::pair<double, std::pair<int, int>>> fire, blocked;
-    for (int y = 0; y < n; ++y)
-      for (int x = 0; x < n; ++x) {
-        const Vec2 p = me + Vec2{(x - half) * cell, (y - half) * cell};
-        int rx, ry;
-        if (g.cell_of(p, rx, ry) && st.fire.cluster[g.index(rx, ry)] >= 0) fire.push_back({distance(p, me), {x, y}});
-      }
-    for (size_t k = 0; k < env.node_count(); ++k) {
-      if (!st.node_blocked[k]) continue;
-      const Vec2 p = env.layout().gp.nodes[k].pos;
-      const int x = static_cast<int>(std::lround((p.x - me.x) / cell + half)), y = static_cast<int>(std::lround((p.y - me.y) / cell + half));
-      if (x >= 0 && y >= 0 && x < n && y < n) blocked.push_back({distance(p, me), {x, y}});
-    }
-    for (auto* list : {&fire, &blocked}) {
-      std::sort(list->begin(), list->end());
-      for (size_t k = 0; k < list->size() && k < 4; ++k) {
-        clause();
-        out.push_back(token_id("AVOID"));
-        out.push_back(token_id(list == &fire ? "FIRE" : "BLOCKED"));
-        num((*list)[k].second.first);
-        num((*list)[k].second.second);
-      }
-    }
-    for (size_t j = 0; j < st.agvs.size(); ++j) {
-      const Agv& a = st.agvs[j];
-      if (!a.failed || a.task == kNone) continue;
-      const Task& t = st.tasks[a.task];
-      if (st.time > t.deadline - t.expected && distance(a.pos, me) < cell * (half + 1) * M_SQRT2) {
-        clause();
-        out.push_back(token_id("HURRY"));
-        out.push_back(token_id("AGV"));
-        num(static_cast<int>(j));
+    // The entities behind M_c (Env::constraint_entities), in its order: by
+    // kind, nearest first; at most four burning and four blocked cells.
+    env.constraint_entities(i, ws);
+    int fire = 0, blocked = 0;
+    for (const ConstraintEntity& e : ws.entities) {
+      switch (e.kind) {
+        case ConstraintKind::keep_from_agv:
+        case ConstraintKind::keep_from_responder:
+          clause();
+          out.insert(out.end(), {token_id("KEEP"), token_id(decimal(d)), token_id("FROM"),
+                                 token_id(e.kind == ConstraintKind::keep_from_agv ? "AGV" : "RESPONDER")});
+          num(e.id);
+          break;
+        case ConstraintKind::avoid_fire:
+        case ConstraintKind::avoid_blocked: {
+          int& shown = e.kind == ConstraintKind::avoid_fire ? fire : blocked;
+          if (shown++ >= 4) break;
+          clause();
+          out.push_back(token_id("AVOID"));
+          out.push_back(token_id(e.kind == ConstraintKind::avoid_fire ? "FIRE" : "BLOCKED"));
+          num(e.x);
+          num(e.y);
+          break;
+        }
+        case ConstraintKind::hurry_agv:
+          clause();
+          out.push_back(token_id("HURRY"));
+          out.push_back(token_id("AGV"));
+          num(e.id);
+          break;
       }
     }
     if (out.size() == start) out.push_back(token_id("NONE"));
@@ -158,27 +143,17 @@ std::vector<uint16_t> constraint_tokens(const Env& env) {
 
 // --- writing ----------------------------------------------------------------
 
-EpisodeLogWriter::EpisodeLogWriter(const std::string& path, const LogManifest& m) : path_(path), m_(m) {
-  const std::filesystem::path p(path);
-  tmp_ = (p.parent_path() / ("." + p.filename().string() + ".tmp." + std::to_string(::getpid()))).string();
-  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw OutputError("cannot write " + path + ": " + std::strerror(errno));
+EpisodeLogWriter::EpisodeLogWriter(const std::string& path, const LogManifest& m) : file_(path), m_(m) {
   buf_.clear();
   put(kFileMagic, 4);
   const uint32_t h[6] = {kLogVersion, static_cast<uint32_t>(m.agents), static_cast<uint32_t>(m.grid),
                          static_cast<uint32_t>(m.channels), static_cast<uint32_t>(m.nodes),
                          static_cast<uint32_t>(m.node_features)};
   put(h, sizeof h);
-  const std::string head = buf_;
-  buf_.clear();
-  if (::write(fd_, head.data(), head.size()) != static_cast<ssize_t>(head.size()))
-    throw OutputError("cannot write " + path + ": " + std::strerror(errno));
+  file_.write(buf_.data(), buf_.size());
 }
 
-EpisodeLogWriter::~EpisodeLogWriter() {
-  if (fd_ >= 0) ::close(fd_);
-  if (!closed_) ::unlink(tmp_.c_str());
-}
+EpisodeLogWriter::~EpisodeLogWriter() = default;
 
 void EpisodeLogWriter::put(const void* p, size_t n) { buf_.append(static_cast<const char*>(p), n); }
 
@@ -188,26 +163,25 @@ void EpisodeLogWriter::add(const Env& env, uint32_t index) {
   put(&index, 4);
   const double t = env.sim().state().time;
   put(&t, 8);
-  std::vector<float> fx(static_cast<size_t>(m_.agents) * env.grid_size());
-  env.stacked_grids(fx.data());
-  put(fx.data(), fx.size() * sizeof(float));
-  std::vector<float> nodes(env.node_count() * kNodeFeatures);
-  env.graph_snapshot(nodes.data());
-  put(nodes.data(), nodes.size() * sizeof(float));
-  std::vector<uint8_t> mc(static_cast<size_t>(m_.agents) * m_.grid * m_.grid);
-  env.constraint_matrix(mc.data());
-  put(mc.data(), mc.size());
+  fx_.resize(static_cast<size_t>(m_.agents) * env.grid_size());
+  env.stacked_grids(fx_, ws_);
+  put(fx_.data(), fx_.size() * sizeof(float));
+  nodes_.resize(env.node_count() * kNodeFeatures);
+  env.graph_snapshot(nodes_);
+  put(nodes_.data(), nodes_.size() * sizeof(float));
+  mc_.resize(static_cast<size_t>(m_.agents) * m_.grid * m_.grid);
+  env.constraint_matrix(mc_, ws_);
+  put(mc_.data(), mc_.size());
   const float h = static_cast<float>(env.constraint_threshold());
   put(&h, 4);
-  const std::vector<uint16_t> tokens = constraint_tokens(env);
+  const std::vector<uint16_t> tokens = constraint_tokens(env, ws_);
   const uint32_t nt = static_cast<uint32_t>(tokens.size());
   put(&nt, 4);
   put(tokens.data(), tokens.size() * 2);
   const uint32_t crc = crc32(buf_.data(), buf_.size());
   put(&crc, 4);
   crc_of_crcs_ = crc32(&crc, 4, crc_of_crcs_);
-  if (::write(fd_, buf_.data(), buf_.size()) != static_cast<ssize_t>(buf_.size()))
-    throw OutputError("cannot write " + path_ + ": " + std::strerror(errno));
+  file_.write(buf_.data(), buf_.size());
   ++steps_;
 }
 
@@ -216,14 +190,8 @@ void EpisodeLogWriter::close() {
   put(kEndMagic, 4);
   put(&steps_, 4);
   put(&crc_of_crcs_, 4);
-  if (::write(fd_, buf_.data(), buf_.size()) != static_cast<ssize_t>(buf_.size()) || ::fsync(fd_) != 0)
-    throw OutputError("cannot write " + path_ + ": " + std::strerror(errno));
-  ::close(fd_);
-  fd_ = -1;
-  std::error_code ec;
-  std::filesystem::rename(tmp_, path_, ec);
-  if (ec) throw OutputError("cannot write " + path_ + ": " + ec.message());
-  closed_ = true;
+  file_.write(buf_.data(), buf_.size());
+  file_.commit();
 }
 
 // --- manifest ---------------------------------------------------------------
@@ -431,13 +399,13 @@ LogSummary check_logs(const std::string& dir) {
   return sum;
 }
 
-LogManifest generate_logs(const Scenario& s, const Layout& L, const std::string& policy, int episodes, uint64_t seed,
+LogManifest generate_logs(const ModelPtr& model, const std::string& policy, int episodes, uint64_t seed,
                           const std::string& dir, const std::function<void(int)>& progress) {
   if (policy != "random" && policy != "greedy") throw std::invalid_argument("unknown log policy '" + policy + "' (random, greedy)");
   make_output_dir(dir);
-  Env env(s, L);
+  Env env(model);
   LogManifest m;
-  m.scenario = s.name;
+  m.scenario = model->scenario.name;
   m.policy = policy;
   m.seed = seed;
   m.agents = env.n_agents();
@@ -445,15 +413,19 @@ LogManifest generate_logs(const Scenario& s, const Layout& L, const std::string&
   m.cell = env.config().cell;
   m.nodes = static_cast<int>(env.node_count());
   m.threshold = env.constraint_threshold();
-  std::vector<float> obs(env.n_agents() * env.obs_size()), rew(env.n_agents()), cost(env.n_agents() * kCostKinds);
-  std::vector<uint8_t> masks(env.n_agents() * env.n_actions()), dones(env.n_agents());
-  std::vector<int32_t> a(env.n_agents());
+  const size_t na = env.n_agents();
+  std::vector<float> grid(na * env.grid_size()), vec(na * env.vector_size()), rew(na), cost(na * kCostKinds);
+  std::vector<uint8_t> masks(na * env.n_actions());
+  const ObsBuffers obs{grid, vec, masks};
+  const StepBuffers out{rew, cost};
+  std::vector<int32_t> a(na);
   HeuristicPolicy greedy(PolicyKind::greedy);
   for (int e = 0; e < episodes; ++e) {
     char name[32];
     std::snprintf(name, sizeof name, "episode-%06d.wlog", e);
-    Rng rng(seed ^ (0x9E3779B97F4A7C15ull * static_cast<uint64_t>(e + 1)));
-    env.reset(rng.next(), obs.data(), masks.data());
+    const uint64_t es = episode_seed(seed, 0, e);
+    Rng rng(es ^ 0x5851F42D4C957F2Dull);  // the random policy's own stream
+    env.reset(es, obs);
     greedy.reset();
     EpisodeLogWriter w((std::filesystem::path(dir) / name).string(), m);
     uint32_t k = 0;
@@ -461,16 +433,11 @@ LogManifest generate_logs(const Scenario& s, const Layout& L, const std::string&
     while (!env.done()) {
       if (policy == "greedy") {
         const std::vector<ResponderAction> ra = greedy.act(env.sim());
-        for (int i = 0; i < env.n_agents(); ++i) a[i] = env.action_index(i, ra[i]);
+        for (size_t i = 0; i < na; ++i) a[i] = env.action_index(static_cast<int>(i), ra[i]);
       } else {
-        for (int i = 0; i < env.n_agents(); ++i) {
-          int32_t pick = 0, seen = 0;
-          for (int j = 0; j < env.n_actions(); ++j)
-            if (masks[i * env.n_actions() + j] && rng.uniform_int(0, seen++) == 0) pick = j;
-          a[i] = pick;
-        }
+        random_allowed_actions(rng, masks, env.n_actions(), a);
       }
-      env.step(a.data(), obs.data(), masks.data(), rew.data(), cost.data(), dones.data());
+      env.step(a, obs, out);
       w.add(env, k++);
     }
     w.close();

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/base/output_file.hpp"
 #include "engine/env/env.hpp"
 
 namespace wire::engine {
@@ -21,7 +22,9 @@ const std::vector<std::string>& log_vocabulary();
 uint16_t token_id(const std::string& word);  // throws std::out_of_range
 
 // The constraint text of every agent now (tokens, each agent's ending in <eos>).
+// Said from the same entities as M_c (Env::constraint_entities).
 std::vector<uint16_t> constraint_tokens(const Env& env);
+std::vector<uint16_t> constraint_tokens(const Env& env, EnvWorkspace& ws);
 std::string tokens_to_text(const std::vector<uint16_t>& tokens);
 
 // What the manifest says about every episode file.
@@ -53,18 +56,19 @@ class EpisodeLogWriter {
 
  private:
   void put(const void* p, size_t n);
-  std::string path_, tmp_;
+  AtomicFile file_;
   LogManifest m_;
   std::string buf_;
+  std::vector<float> fx_, nodes_;
+  std::vector<uint8_t> mc_;
+  EnvWorkspace ws_;
   uint32_t steps_ = 0, crc_of_crcs_ = 0;
-  int fd_ = -1;
-  bool closed_ = false;
 };
 
 // Generates logs: `episodes` episodes of the scenario with a policy ("random":
 // uniformly among allowed actions; "greedy") into dir (manifest.json and one
 // file per episode). Returns the manifest written.
-LogManifest generate_logs(const Scenario& s, const Layout& L, const std::string& policy, int episodes, uint64_t seed,
+LogManifest generate_logs(const ModelPtr& model, const std::string& policy, int episodes, uint64_t seed,
                           const std::string& dir, const std::function<void(int)>& progress = nullptr);
 
 // Reads and checks a log folder: manifest, then every episode file (magic,

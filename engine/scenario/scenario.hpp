@@ -153,6 +153,25 @@ struct RewardDef {
   double r_s = 10, r_w = 2;
 };
 
+// The learners' view of an episode (docs/env.md), wire's `env:` extension;
+// the limits are checked where the scenario is parsed (located errors) and
+// wherever an Env is made (check_env_config).
+struct EnvConfig {
+  int grid = 11;                // n: cells per side of the local grid, centred on the responder (odd)
+  double cell = 1.0;            // m per grid cell
+  int max_moves = 6;            // move actions: toward up to this many G' neighbours
+  int max_incidents = 6;        // open incidents described in the vector part, nearest first
+  double unsafe_budget = 0.05;  // h_c: share of an episode's decisions allowed to be unsafe
+};
+struct EnvLimits {
+  static constexpr int grid_min = 3, grid_max = 63;
+  static constexpr double cell_min = 0.05, cell_max = 10;
+  static constexpr int max_moves_min = 1, max_moves_max = 16;
+  static constexpr int max_incidents_max = 64;
+};
+// Throws InputError naming the first bad field ("env.grid"), at `where`.
+void check_env_config(const EnvConfig& c, const SourceLoc& where = {});
+
 struct FloorDef {
   Vec2 size;
   double raster = 0.25;
@@ -177,6 +196,7 @@ struct Scenario {
   FireDef fire;
   EpisodeDef episode;
   RewardDef reward;
+  EnvConfig env;
   std::vector<std::string> warnings;  // located, for the CLI to print
 
   const ShelfType& type_of(const Shelf& s) const { return shelf_types[s.shelf_type]; }

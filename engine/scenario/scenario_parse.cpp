@@ -39,7 +39,7 @@ class Parser {
     const Field top{root, "", file_};
     if (!root.IsMap()) top.fail("a scenario must be a mapping of keys (version, name, floor, ...)");
     const Map m(top, {"version", "name", "description", "seed", "floor", "racks", "shelves", "obstacles", "stations",
-                      "fleet", "responders", "operations", "incidents", "fire", "episode", "reward"});
+                      "fleet", "responders", "operations", "incidents", "fire", "episode", "reward", "env"});
     const Field version = m.require("version");
     s_.version = static_cast<int>(yaml::integer(version, 0, 1'000'000));
     if (s_.version != 1)
@@ -64,6 +64,7 @@ class Parser {
     if (auto f = m.get("fire")) fire(*f);
     if (auto f = m.get("episode")) episode(*f);
     if (auto f = m.get("reward")) reward(*f);
+    if (auto f = m.get("env")) env(*f);
     cross_checks(m);
   }
 
@@ -421,6 +422,21 @@ class Parser {
     if (auto v = m.get("gamma")) d.gamma = yaml::number(*v, between(0, 1));
     if (auto v = m.get("r_s")) d.r_s = yaml::number(*v, between(0, 1e6));
     if (auto v = m.get("r_w")) d.r_w = yaml::number(*v, between(0, 1e6));
+  }
+
+  void env(const Field& f) {
+    using L = EnvLimits;
+    const Map m(f, {"grid", "cell", "max_moves", "max_incidents", "unsafe_budget"});
+    EnvConfig& d = s_.env;
+    if (auto v = m.get("grid")) {
+      d.grid = static_cast<int>(yaml::integer(*v, L::grid_min, L::grid_max));
+      if (d.grid % 2 == 0) v->fail("must be odd, so that the grid has a centre cell, got " + std::to_string(d.grid));
+    }
+    if (auto v = m.get("cell")) d.cell = yaml::number(*v, between(L::cell_min, L::cell_max));
+    if (auto v = m.get("max_moves")) d.max_moves = static_cast<int>(yaml::integer(*v, L::max_moves_min, L::max_moves_max));
+    if (auto v = m.get("max_incidents")) d.max_incidents = static_cast<int>(yaml::integer(*v, 0, L::max_incidents_max));
+    if (auto v = m.get("unsafe_budget")) d.unsafe_budget = yaml::number(*v, between(0, 1));
+    check_env_config(d, f.loc());  // one rule: the same check as an Env made in code
   }
 
   void cross_checks(const Map& m) {

@@ -4,6 +4,7 @@ add_library(wire_sim STATIC
   fire.cpp
   incidents.cpp
   metrics.cpp
+  model.cpp
   motion.cpp
   operations.cpp
   responders.cpp

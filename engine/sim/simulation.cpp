@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "engine/sim/cargo.hpp"
 #include "engine/sim/fire.hpp"
@@ -11,7 +12,8 @@
 
 namespace wire::engine {
 
-Simulation::Simulation(const Scenario& s, const Layout& L) : ctx_(s, L) {
+Simulation::Simulation(ModelPtr model) : model_(std::move(model)), ctx_(model_->context) {
+  const Scenario& s = ctx_.s;
   substeps_ = std::max(1, static_cast<int>(std::lround(s.episode.decision_interval * s.episode.physics_rate)));
   reset(s.seed);
 }

@@ -1,6 +1,6 @@
 // One episode of the warehouse: the Bullet world and every system over the
 // episode state, stepped one decision interval at a time. Reset rebuilds the
-// world from the scenario, so the same seed gives a bit-identical episode.
+// world from the model, so the same seed gives a bit-identical episode.
 #pragma once
 
 #include <memory>
@@ -11,6 +11,7 @@
 #include "engine/physics/physics_world.hpp"
 #include "engine/sim/responders.hpp"
 #include "engine/base/rng.hpp"
+#include "engine/sim/model.hpp"
 #include "engine/sim/sim_context.hpp"
 #include "engine/sim/sim_state.hpp"
 
@@ -18,8 +19,8 @@ namespace wire::engine {
 
 class Simulation {
  public:
-  // Keeps references: the scenario and layout must outlive the simulation.
-  Simulation(const Scenario& s, const Layout& L);
+  // Shares the model; starts an episode from the scenario's seed.
+  explicit Simulation(ModelPtr model);
   ~Simulation();
 
   // A fresh episode: world rebuilt, tasks and incidents drawn from `seed`.
@@ -36,6 +37,7 @@ class Simulation {
   bool done() const { return done_; }
   const SimState& state() const { return st_; }
   const SimContext& context() const { return ctx_; }
+  const ModelPtr& model() const { return model_; }
   const PhysicsWorld& world() const { return *world_; }
   ActionOptions options(ResponderId r) const { return action_options(ctx_, st_, *world_, r); }
   EpisodeMetrics metrics() const { return compute_metrics(ctx_, st_); }
@@ -50,7 +52,8 @@ class Simulation {
   void count_distances(double dt);
   void finish();
 
-  SimContext ctx_;
+  ModelPtr model_;
+  const SimContext& ctx_;  // model_->context
   std::unique_ptr<PhysicsWorld> world_;
   SimState st_;
   Rng rng_;

@@ -17,8 +17,8 @@ namespace {
 class EpisodeRender : public ::testing::Test {
  protected:
   test::ScratchDir dir;
-  const engine::Scenario s = test::parse(test::minimal_scenario());
-  const engine::Layout L = engine::derive_layout(s);
+  const engine::ModelPtr model = engine::Model::make(test::parse(test::minimal_scenario()));
+  const engine::Scenario& s = model->scenario;
 };
 
 TEST_F(EpisodeRender, FirstSecondsToVideoAndFrames) {
@@ -31,7 +31,7 @@ TEST_F(EpisodeRender, FirstSecondsToVideoAndFrames) {
   job.video = (dir.path() / "ep.mp4").string();
   job.frames_dir = (dir.path() / "frames").string();
   int calls = 0;
-  const RenderReport r = render_episode(s, L, job, [&](double, int) { return ++calls < 0; });
+  const RenderReport r = render_episode(model, job, [&](double, int) { return ++calls < 0; });
   EXPECT_EQ(r.frames, 16);
   EXPECT_NEAR(r.sim_time, 3.0, 1e-6);
   EXPECT_GT(calls, 0);
@@ -52,7 +52,7 @@ TEST_F(EpisodeRender, StoppingEarlyStillWritesTheFramesDrawn) {
   job.width = 64, job.height = 64;
   job.fps = 5;
   job.video = (dir.path() / "ep.mp4").string();
-  const RenderReport r = render_episode(s, L, job, [](double t, int) { return t >= 2.0; });
+  const RenderReport r = render_episode(model, job, [](double t, int) { return t >= 2.0; });
   EXPECT_TRUE(r.stopped);
   EXPECT_GE(r.frames, 10);
   EXPECT_LT(r.frames, 20);
@@ -64,10 +64,10 @@ TEST_F(EpisodeRender, BadJobsAreRefusedBeforeAnythingIsWritten) {
   job.width = 64, job.height = 64;
   job.video = (dir.path() / "ep.mp4").string();
   job.camera = parse_camera("follow:9");  // three responders
-  EXPECT_THROW(render_episode(s, L, job), RenderError);
+  EXPECT_THROW(render_episode(model, job), RenderError);
   job.camera = {};
   job.speed = 0;
-  EXPECT_THROW(render_episode(s, L, job), RenderError);
+  EXPECT_THROW(render_episode(model, job), RenderError);
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }
 
@@ -75,7 +75,7 @@ TEST_F(EpisodeRender, StillIsAPngOfTheAskedSize) {
   RenderJob job;
   job.width = 200, job.height = 120;
   const std::string png = (dir.path() / "still.png").string();
-  const RenderReport r = render_still(s, L, job, png);
+  const RenderReport r = render_still(model, job, png);
   EXPECT_EQ(r.frames, 1);
   EXPECT_TRUE(r.warnings.empty());
   const Image img = read_png(png);

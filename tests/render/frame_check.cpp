@@ -19,7 +19,7 @@ SceneOptions no_hud() {
 Image render_frame(const engine::Simulation& sim, const CameraSpec& camera, int width, int height,
                    const SceneOptions& opt) {
   auto ctx = make_gl_context({width, height, 1});
-  SceneRenderer scene(sim.context().s, sim.context().L, opt);
+  SceneRenderer scene(sim.model(), opt);
   Camera cam(camera, sim.context().s.floor.size, static_cast<double>(width) / height);
   cam.update(sim.state(), 0);
   scene.draw(sim, cam, width, height);

@@ -24,9 +24,9 @@ namespace col = scene_colours;
 // The small scene the golden frame shows: the test scenario a few decisions
 // into a greedy episode, with a fire started on open floor.
 struct SmallScene {
-  engine::Scenario s = test::parse(test::minimal_scenario("seed: 7\n"));
-  engine::Layout L = engine::derive_layout(s);
-  engine::Simulation sim{s, L};
+  engine::ModelPtr model = engine::Model::make(test::parse(test::minimal_scenario("seed: 7\n")));
+  const engine::Scenario& s = model->scenario;
+  engine::Simulation sim{model};
 
   explicit SmallScene(bool fire = true, int decisions = 3) {
     sim.reset(s.seed);
@@ -42,8 +42,8 @@ struct SmallScene {
   }
   size_t cell_at(engine::Vec2 p) const {
     int x, y;
-    L.raster.grid.cell_of(p, x, y);
-    return L.raster.grid.index(x, y);
+    model->layout.raster.grid.cell_of(p, x, y);
+    return model->layout.raster.grid.index(x, y);
   }
 };
 
@@ -126,7 +126,7 @@ TEST(Scene, MissingFontLeavesTheHudOutWithAWarning) {
   SmallScene scene(false, 0);
   ::setenv("WIRE_FONT", "/no/such/font.ttf", 1);
   auto ctx = make_gl_context({160, 96, 1});
-  SceneRenderer r(scene.s, scene.L);
+  SceneRenderer r(scene.model);
   const Camera cam({CameraKind::iso, 0}, scene.s.floor.size, 160.0 / 96);
   r.draw(scene.sim, cam, 160, 96);
   r.draw(scene.sim, cam, 160, 96);
@@ -151,7 +151,7 @@ TEST(Scene, MalformedMeshIsDrawnAsABoxWithAWarning) {
   test::ScratchDir dir;
   const engine::Scenario s = test::parse(test::minimal_scenario());
   const engine::Layout L = engine::derive_layout(s);
-  engine::Simulation sim(s, L);
+  engine::Simulation sim(engine::Model::make(s, L));
   sim.reset(1);
   // The renderer is handed shelves whose mesh file is spoiled and was never
   // read (it reads what the scenario loader has not kept).
@@ -159,7 +159,7 @@ TEST(Scene, MalformedMeshIsDrawnAsABoxWithAWarning) {
   for (engine::ShelfType& t : drawn.shelf_types)
     t.mesh = engine::MeshRef{"shelf.obj", dir.write("shelf.obj", "v 1 2\nf 1 2 9\n\x01\x02garbage"), {}, nullptr};
   auto ctx = make_gl_context({320, 192, 1});
-  SceneRenderer r(drawn, L, no_hud());
+  SceneRenderer r(engine::Model::make(drawn, L), no_hud());
   const Camera cam({CameraKind::top, 0}, s.floor.size, 320.0 / 192);
   r.draw(sim, cam, 320, 192);
   const Image img = image_from_rgba(ctx->finish_frame(), 320, 192);

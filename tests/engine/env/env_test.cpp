@@ -2,26 +2,21 @@
 // computation, and agreement with the simulation it wraps.
 #include "engine/env/env.hpp"
 
+#include <thread>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "engine/env/env_buffers.hpp"
+#include "engine/env/incident_log.hpp"
 #include "engine/policy/policy.hpp"
 #include "support/test_files.hpp"
 
 namespace wire::engine {
 namespace {
 
-struct Buffers {
-  std::vector<float> obs, rewards, costs;
-  std::vector<uint8_t> masks, dones;
-  explicit Buffers(const Env& e)
-      : obs(e.n_agents() * e.obs_size()),
-        rewards(e.n_agents()),
-        costs(e.n_agents() * kCostKinds),
-        masks(e.n_agents() * e.n_actions()),
-        dones(e.n_agents()) {}
-};
+ModelPtr load_model(const std::string& file) { return Model::load(test::repo_path("scenarios/" + file)); }
 
 // Greedy responders expressed as the environment's discrete actions.
 std::vector<int32_t> greedy_actions(const Env& env, HeuristicPolicy& p) {
@@ -32,23 +27,20 @@ std::vector<int32_t> greedy_actions(const Env& env, HeuristicPolicy& p) {
 }
 
 TEST(Env, ShapesFollowTheConfig) {
-  const Scenario s = load_scenario(test::repo_path("scenarios/layout-a-3x6.yaml"));
-  const Layout L = derive_layout(s);
   EnvConfig cfg;
   cfg.grid = 9;
   cfg.max_moves = 5;
   cfg.max_incidents = 4;
-  Env env(s, L, cfg);
+  Env env(load_model("layout-a-3x6.yaml"), cfg);
   EXPECT_EQ(env.n_agents(), 3);
   EXPECT_EQ(env.n_actions(), 1 + 5 + 3);
   EXPECT_EQ(env.grid_size(), 9u * 9u * kGridChannels);
   EXPECT_EQ(env.vector_size(), 9u + 10u * 4u + env.n_actions());
-  EXPECT_EQ(env.obs_size(), env.grid_size() + env.vector_size());
   EXPECT_EQ(env.state_size(), 3 * env.vector_size() + 6);
-  Buffers b(env);
-  env.reset(1, b.obs.data(), b.masks.data());
+  EnvStorage b(env.shapes());
+  env.reset(1, b.obs());
   for (int i = 0; i < env.n_agents(); ++i) {
-    const uint8_t* m = b.masks.data() + i * env.n_actions();
+    const uint8_t* m = b.mask.data() + i * env.n_actions();
     EXPECT_EQ(m[env.actions().stay], 1);
     int moves = 0;
     for (int k = 0; k < 5; ++k) moves += m[env.actions().move0 + k];
@@ -56,24 +48,23 @@ TEST(Env, ShapesFollowTheConfig) {
     EXPECT_EQ(m[env.actions().drop], 0) << "nothing to drop at the start";
     EXPECT_EQ(m[env.actions().respond], 0);
     // The mask is also the tail of the observation's vector part.
-    const float* tail = b.obs.data() + (i + 1) * env.obs_size() - env.n_actions();
+    const float* tail = b.vector.data() + (i + 1) * env.vector_size() - env.n_actions();
     for (int k = 0; k < env.n_actions(); ++k) EXPECT_EQ(tail[k], m[k]);
   }
-  for (float v : b.obs) ASSERT_TRUE(std::isfinite(v));
+  for (float v : b.grid) ASSERT_TRUE(std::isfinite(v));
+  for (float v : b.vector) ASSERT_TRUE(std::isfinite(v));
   std::vector<float> state(env.state_size());
-  env.state(state.data());
+  env.state(state);
   for (float v : state) ASSERT_TRUE(std::isfinite(v));
 }
 
 TEST(Env, GridSeesWhatIsAround) {
-  const Scenario s = load_scenario(test::repo_path("scenarios/layout-a-3x6.yaml"));
-  const Layout L = derive_layout(s);
-  Env env(s, L);
-  Buffers b(env);
-  env.reset(3, b.obs.data(), b.masks.data());
+  Env env(load_model("layout-a-3x6.yaml"));
+  EnvStorage b(env.shapes());
+  env.reset(3, b.obs());
   const int n = env.config().grid;
   // The depot corner: the floor's edge is solid, the responder's own node is a node.
-  const float* g = b.obs.data();
+  const float* g = b.grid.data();
   float solid = 0, node = 0;
   for (int k = 0; k < n * n; ++k) {
     solid += g[kChSolid * n * n + k];
@@ -85,16 +76,15 @@ TEST(Env, GridSeesWhatIsAround) {
 }
 
 TEST(Env, SafeDistanceCostIsTheMarginToEveryDeviceAndResponder) {
-  const Scenario s = load_scenario(test::repo_path("scenarios/layout-a-3x6.yaml"));
-  const Layout L = derive_layout(s);
-  Env env(s, L);
-  Buffers b(env);
-  env.reset(5, b.obs.data(), b.masks.data());
+  Env env(load_model("layout-a-3x6.yaml"));
+  const Scenario& s = env.model()->scenario;
+  EnvStorage b(env.shapes());
+  env.reset(5, b.obs());
   HeuristicPolicy greedy(PolicyKind::greedy);
   double seen = 0;
   for (int step = 0; step < 200 && !env.done(); ++step) {
     const auto a = greedy_actions(env, greedy);
-    env.step(a.data(), b.obs.data(), b.masks.data(), b.rewards.data(), b.costs.data(), b.dones.data());
+    env.step(a, b.obs(), b.out());
     const SimState& st = env.sim().state();
     const double d = s.responders.safe_distance;
     for (int i = 0; i < env.n_agents(); ++i) {
@@ -102,7 +92,7 @@ TEST(Env, SafeDistanceCostIsTheMarginToEveryDeviceAndResponder) {
       for (const Agv& agv : st.agvs) expected += std::max(0.0, d - distance(st.responders[i].pos, agv.pos));
       for (int j = 0; j < env.n_agents(); ++j)
         if (j != i) expected += std::max(0.0, d - distance(st.responders[i].pos, st.responders[j].pos));
-      ASSERT_NEAR(b.costs[i * kCostKinds + kCostSafeDistance], expected, 1e-5) << "step " << step;
+      ASSERT_NEAR(b.cost[i * kCostKinds + kCostSafeDistance], expected, 1e-5) << "step " << step;
       seen += expected;
     }
   }
@@ -117,24 +107,24 @@ TEST(Env, HandlingAnIncidentEarnsRs) {
       "reward: {alpha: 1, beta: 0, gamma: 0, r_s: 10}\n"
       "incidents:\n  count: 1\n  types: {device_failure: 1}\n  onset: [12, 12]\n  response_time: 10\n"
       "  severity:\n    device_failure: {alpha: [0, -1, -5], beta: [[0,0,0],[2,0,0],[0,0,0]]}\n"));
-  const Layout L = derive_layout(s);
-  Env env(s, L);
-  Buffers b(env);
-  env.reset(2, b.obs.data(), b.masks.data());
+  Env env(Model::make(s));
+  EnvStorage b(env.shapes());
+  env.reset(2, b.obs());
   HeuristicPolicy greedy(PolicyKind::greedy);
   double total = 0;
   int paid = 0;
+  StepInfo info;
   while (!env.done()) {
     const auto a = greedy_actions(env, greedy);
-    env.step(a.data(), b.obs.data(), b.masks.data(), b.rewards.data(), b.costs.data(), b.dones.data());
-    for (int i = 1; i < env.n_agents(); ++i) EXPECT_EQ(b.rewards[i], b.rewards[0]);
-    total += b.rewards[0];
-    paid += b.rewards[0] != 0;
+    info = env.step(a, b.obs(), b.out());
+    for (int i = 1; i < env.n_agents(); ++i) EXPECT_EQ(b.reward[i], b.reward[0]);
+    total += b.reward[0];
+    paid += b.reward[0] != 0;
   }
   ASSERT_EQ(env.sim().state().incidents.front().state, IncidentState::resolved);
   EXPECT_DOUBLE_EQ(total, 10.0);
   EXPECT_EQ(paid, 1);
-  for (uint8_t d : b.dones) EXPECT_EQ(d, 1);
+  EXPECT_TRUE(info.done());
 }
 
 TEST(Env, ALateOperationCostsRw) {
@@ -142,44 +132,41 @@ TEST(Env, ALateOperationCostsRw) {
   const Scenario s = test::parse(test::minimal_scenario(
       "operations: {count: 5, deadline_slack: [0.01, 0.01]}\nincidents: {count: 0}\n"
       "reward: {alpha: 0, beta: 1, gamma: 0, r_w: 2}\n"));
-  const Layout L = derive_layout(s);
-  Env env(s, L);
-  Buffers b(env);
-  env.reset(4, b.obs.data(), b.masks.data());
+  Env env(Model::make(s));
+  EnvStorage b(env.shapes());
+  env.reset(4, b.obs());
   std::vector<int32_t> stay(env.n_agents(), env.actions().stay);
   double total = 0;
   while (!env.done()) {
-    env.step(stay.data(), b.obs.data(), b.masks.data(), b.rewards.data(), b.costs.data(), b.dones.data());
-    total += b.rewards[0];
+    env.step(stay, b.obs(), b.out());
+    total += b.reward[0];
   }
   EXPECT_DOUBLE_EQ(total, -2.0 * 5);
   EXPECT_EQ(env.sim().metrics().deadline_violations, 5);
 }
 
 TEST(Env, GreedyThroughTheEnvIsTheSimulation) {
-  const Scenario s = load_scenario(test::repo_path("scenarios/layout-b-2x4.yaml"));
-  const Layout L = derive_layout(s);
-  Simulation sim(s, L);
+  const ModelPtr model = load_model("layout-b-2x4.yaml");
+  Simulation sim(model);
   sim.reset(11);
   HeuristicPolicy p1(PolicyKind::greedy), p2(PolicyKind::greedy);
   while (!sim.done()) sim.step(p1.act(sim));
-  Env env(s, L);
-  Buffers b(env);
-  env.reset(11, b.obs.data(), b.masks.data());
+  Env env(model);
+  EnvStorage b(env.shapes());
+  env.reset(11, b.obs());
   while (!env.done()) {
     const auto a = greedy_actions(env, p2);
-    env.step(a.data(), b.obs.data(), b.masks.data(), b.rewards.data(), b.costs.data(), b.dones.data());
+    env.step(a, b.obs(), b.out());
   }
   EXPECT_EQ(metric_list(env.sim().metrics()), metric_list(sim.metrics()));
 }
 
 TEST(Env, RelaxedActionsTakeTheBestAllowedChoice) {
-  const Scenario s = load_scenario(test::repo_path("scenarios/layout-a-2x4.yaml"));
-  const Layout L = derive_layout(s);
-  Env a(s, L), b(s, L);
-  Buffers ba(a), bb(b);
-  a.reset(7, ba.obs.data(), ba.masks.data());
-  b.reset(7, bb.obs.data(), bb.masks.data());
+  const ModelPtr model = load_model("layout-a-2x4.yaml");
+  Env a(model), b(model);
+  EnvStorage ba(a.shapes()), bb(b.shapes());
+  a.reset(7, ba.obs());
+  b.reset(7, bb.obs());
   for (int step = 0; step < 30; ++step) {
     std::vector<float> probs(a.n_agents() * a.n_actions(), 0.0f);
     std::vector<int32_t> pick(a.n_agents());
@@ -187,29 +174,187 @@ TEST(Env, RelaxedActionsTakeTheBestAllowedChoice) {
       // Most weight on a disallowed action, then on the first move.
       probs[i * a.n_actions() + a.actions().drop] = 0.9f;
       probs[i * a.n_actions() + a.actions().move0] = 0.1f;
-      pick[i] = ba.masks[i * a.n_actions() + a.actions().drop] ? a.actions().drop : a.actions().move0;
+      pick[i] = ba.mask[i * a.n_actions() + a.actions().drop] ? a.actions().drop : a.actions().move0;
     }
-    a.step_relaxed(probs.data(), ba.obs.data(), ba.masks.data(), ba.rewards.data(), ba.costs.data(), ba.dones.data());
-    b.step(pick.data(), bb.obs.data(), bb.masks.data(), bb.rewards.data(), bb.costs.data(), bb.dones.data());
-    ASSERT_EQ(ba.obs, bb.obs) << "step " << step;
+    a.step_relaxed(probs, ba.obs(), ba.out());
+    b.step(pick, bb.obs(), bb.out());
+    ASSERT_EQ(ba.grid, bb.grid) << "step " << step;
+    ASSERT_EQ(ba.vector, bb.vector) << "step " << step;
   }
 }
 
 TEST(Env, GraphSnapshotAndConstraintMatrix) {
-  const Scenario s = load_scenario(test::repo_path("scenarios/layout-a-3x6.yaml"));
-  const Layout L = derive_layout(s);
-  Env env(s, L);
-  Buffers b(env);
-  env.reset(5, b.obs.data(), b.masks.data());
+  Env env(load_model("layout-a-3x6.yaml"));
+  EnvStorage b(env.shapes());
+  env.reset(5, b.obs());
   std::vector<float> nodes(env.node_count() * kNodeFeatures);
-  env.graph_snapshot(nodes.data());
+  env.graph_snapshot(nodes);
   double w = 0;
   for (size_t k = 0; k < env.node_count(); ++k) w += nodes[k * kNodeFeatures + 0];
   EXPECT_GT(w, 0);
   std::vector<uint8_t> mc(env.n_agents() * env.config().grid * env.config().grid);
-  env.constraint_matrix(mc.data());
+  env.constraint_matrix(mc);
   for (uint8_t v : mc) EXPECT_LE(v, 1);
   EXPECT_DOUBLE_EQ(env.constraint_threshold(), std::floor(0.05 * 300));
+}
+
+TEST(Env, AWronglySizedBufferIsAnErrorNotAnOverflow) {
+  Env env(load_model("layout-a-2x4.yaml"));
+  EnvStorage b(env.shapes());
+  env.reset(1, b.obs());
+  std::vector<float> short_grid(b.grid.size() - 1);
+  try {
+    env.reset(1, {short_grid, b.vector, b.mask});
+    FAIL() << "a short grid buffer was accepted";
+  } catch (const ShapeError& e) {
+    EXPECT_NE(std::string(e.what()).find("grid has " + std::to_string(short_grid.size())), std::string::npos) << e.what();
+  }
+  std::vector<int32_t> three(env.n_agents() + 1, 0);
+  EXPECT_THROW(env.step(three, b.obs(), b.out()), ShapeError);
+  std::vector<float> costs(1);
+  EXPECT_THROW(env.step(b.actions, b.obs(), {b.reward, costs}), ShapeError);
+  std::vector<int32_t> bad(env.n_agents(), env.n_actions());
+  EXPECT_THROW(env.step(bad, b.obs(), b.out()), ShapeError) << "an action index past the last";
+  std::vector<float> state(env.state_size() + 3);
+  EXPECT_THROW(env.state(state), ShapeError);
+  std::vector<uint8_t> mc(3);
+  EXPECT_THROW(env.constraint_matrix(mc), ShapeError);
+  // Nothing moved: the env still steps.
+  EXPECT_EQ(env.sim().state().time, 0);
+  env.step(b.actions, b.obs(), b.out());
+  EXPECT_GT(env.sim().state().time, 0);
+}
+
+TEST(Env, TheTimeLimitIsATruncationNotATermination) {
+  const Scenario s = test::parse(test::minimal_scenario("episode: {duration: 5, decision_interval: 1}\n"));
+  Env env(Model::make(s));
+  EnvStorage b(env.shapes());
+  env.reset(1, b.obs());
+  std::vector<StepInfo> infos;
+  while (!env.done()) infos.push_back(env.step(b.actions, b.obs(), b.out()));
+  ASSERT_EQ(infos.size(), 5u);
+  for (size_t k = 0; k + 1 < infos.size(); ++k) {
+    EXPECT_FALSE(infos[k].truncated) << k;
+    EXPECT_FALSE(infos[k].terminated) << k;
+  }
+  EXPECT_TRUE(infos.back().truncated);
+  EXPECT_FALSE(infos.back().terminated);
+  EXPECT_DOUBLE_EQ(infos.back().time, 5.0);
+}
+
+TEST(Env, AnInvalidConfigIsRefused) {
+  const ModelPtr model = load_model("layout-a-2x4.yaml");
+  const auto refused = [&](EnvConfig c, const std::string& key) {
+    const InputError e = test::expect_input_error([&] { Env env(model, c); });
+    EXPECT_EQ(e.key(), key) << e.what();
+  };
+  EnvConfig c;
+  c.cell = 0;  // divided by everywhere
+  refused(c, "env.cell");
+  c = {};
+  c.grid = 10;  // no centre cell
+  refused(c, "env.grid");
+  c = {};
+  c.max_moves = 0;
+  refused(c, "env.max_moves");
+  c = {};
+  c.unsafe_budget = -0.1;
+  refused(c, "env.unsafe_budget");
+}
+
+TEST(Env, AnInvalidConfigInYamlIsALocatedError) {
+  const std::string text = test::minimal_scenario("env:\n  grid: 10\n");
+  const InputError e = test::expect_input_error([&] { test::parse(text); });
+  EXPECT_EQ(e.key(), "env.grid");
+  EXPECT_EQ(e.loc().line, test::line_of(text, "grid: 10"));
+  EXPECT_GT(e.loc().column, 0);
+  EXPECT_NE(std::string(e.what()).find("odd"), std::string::npos) << e.what();
+  const InputError zero = test::expect_input_error([&] { test::parse(test::minimal_scenario("env:\n  cell: 0\n")); });
+  EXPECT_EQ(zero.key(), "env.cell");
+  const InputError unknown = test::expect_input_error([&] { test::parse(test::minimal_scenario("env:\n  grids: 9\n")); });
+  EXPECT_NE(std::string(unknown.what()).find("grids"), std::string::npos) << unknown.what();
+  // And a good one shapes the env.
+  const Scenario s = test::parse(test::minimal_scenario("env:\n  grid: 7\n  max_moves: 4\n"));
+  Env env(Model::make(s));
+  EXPECT_EQ(env.config().grid, 7);
+  EXPECT_EQ(env.n_actions(), 1 + 4 + 3);
+}
+
+TEST(Env, OneActionMappingBothWays) {
+  ActionLayout act(4);
+  ActionOptions o;
+  o.moves = {10, 11};
+  o.respond = 3;
+  o.pickup = kNoBody;
+  o.drop = true;
+  std::vector<uint8_t> mask(act.count);
+  act.mask(o, mask.data());
+  EXPECT_EQ(mask, (std::vector<uint8_t>{1, 1, 1, 0, 0, 1, 0, 1}));
+  for (int k = 0; k < act.count; ++k) {
+    const ResponderAction a = act.decode(k, o);
+    EXPECT_EQ(act.encode(a, o), mask[k] ? k : act.stay) << k;
+  }
+  EXPECT_EQ(act.decode(act.move0 + 1, o).target, 11);
+  EXPECT_EQ(act.decode(act.pickup, o).kind, ActionKind::stay) << "not allowed: stay";
+}
+
+TEST(Env, ConstraintMatrixAndTextComeFromTheSameEntities) {
+  const ModelPtr model = load_model("layout-a-3x6.yaml");
+  Env env(model);
+  EnvStorage b(env.shapes());
+  env.reset(5, b.obs());
+  HeuristicPolicy greedy(PolicyKind::greedy);
+  const int n = env.config().grid;
+  EnvWorkspace ws;
+  long cells = 0, keeps = 0;
+  for (int step = 0; step < 120 && !env.done(); ++step) {
+    env.step(greedy_actions(env, greedy), b.obs(), b.out());
+    std::vector<uint8_t> mc(env.n_agents() * n * n);
+    env.constraint_matrix(mc, ws);
+    const std::vector<uint16_t> tokens = constraint_tokens(env, ws);
+    const std::string text = tokens_to_text(tokens);
+    for (int i = 0; i < env.n_agents(); ++i) {
+      env.constraint_entities(i, ws);
+      std::vector<uint8_t> mine(n * n, 0);
+      for (const ConstraintEntity& e : ws.entities) mine[e.y * n + e.x] = 1;
+      ASSERT_TRUE(std::equal(mine.begin(), mine.end(), mc.begin() + i * n * n)) << "step " << step;
+      for (const ConstraintEntity& e : ws.entities) keeps += e.kind == ConstraintKind::keep_from_responder;
+    }
+    for (uint8_t v : mc) cells += v;
+    if (cells == 0) EXPECT_EQ(text.find("KEEP"), std::string::npos);
+  }
+  EXPECT_GT(cells, 0);
+  EXPECT_GT(keeps, 0) << "responders leave the depot together";
+}
+
+TEST(Env, ConcurrentConstCallsAgree) {
+  // Const views write only their caller's workspace: threads may share an Env.
+  Env env(load_model("layout-a-3x6.yaml"));
+  EnvStorage b(env.shapes());
+  env.reset(9, b.obs());
+  HeuristicPolicy greedy(PolicyKind::greedy);
+  for (int step = 0; step < 40; ++step) env.step(greedy_actions(env, greedy), b.obs(), b.out());
+  std::vector<float> state(env.state_size()), grids(env.n_agents() * env.grid_size());
+  env.state(state);
+  env.stacked_grids(grids);
+  std::vector<std::thread> threads;
+  std::vector<int> same(4, 0);
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      EnvWorkspace ws;
+      std::vector<float> s2(env.state_size()), g2(env.n_agents() * env.grid_size()), nodes(env.node_count() * kNodeFeatures);
+      std::vector<uint8_t> mc(env.n_agents() * env.config().grid * env.config().grid);
+      for (int k = 0; k < 20; ++k) {
+        env.state(s2, ws);
+        env.stacked_grids(g2, ws);
+        env.graph_snapshot(nodes);
+        env.constraint_matrix(mc, ws);
+      }
+      same[t] = s2 == state && g2 == grids;
+    });
+  for (auto& th : threads) th.join();
+  for (int t = 0; t < 4; ++t) EXPECT_TRUE(same[t]) << t;
+  EXPECT_TRUE(std::equal(grids.begin(), grids.end(), b.grid.begin())) << "stacked grids are the observation's grids";
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <regex>
 
+#include "engine/env/env_buffers.hpp"
 #include "support/test_files.hpp"
 
 namespace wire::engine {
@@ -19,7 +20,7 @@ TEST(IncidentLog, RoundTrip) {
   const Scenario s = test::parse(short_scenario());
   const Layout L = derive_layout(s);
   const std::string out = (dir.path() / "logs").string();
-  const LogManifest m = generate_logs(s, L, "random", 3, 7, out);
+  const LogManifest m = generate_logs(Model::make(s, L), "random", 3, 7, out);
   ASSERT_EQ(m.files.size(), 3u);
   const LogSummary sum = check_logs(out);
   EXPECT_EQ(sum.episodes, 3);
@@ -29,19 +30,18 @@ TEST(IncidentLog, RoundTrip) {
   // The first record is the episode's first observation: replay it.
   const std::vector<LogStep> steps = read_episode_log((std::filesystem::path(out) / m.files[0]).string(), sum.manifest);
   ASSERT_EQ(steps.size(), 26u);
-  Env env(s, L);
-  std::vector<float> obs(env.n_agents() * env.obs_size());
-  std::vector<uint8_t> masks(env.n_agents() * env.n_actions());
-  Rng rng(7 ^ 0x9E3779B97F4A7C15ull);
-  env.reset(rng.next(), obs.data(), masks.data());
+  Env env(Model::make(s, L));
+  EnvStorage b(env.shapes());
+  env.reset(episode_seed(7, 0, 0), b.obs());  // `wire simulate --seed 7`'s first episode
   std::vector<float> fx(env.n_agents() * env.grid_size());
-  env.stacked_grids(fx.data());
+  env.stacked_grids(fx);
   EXPECT_EQ(steps[0].fx, fx);
+  EXPECT_EQ(steps[0].fx, b.grid);
   EXPECT_EQ(steps[0].index, 0u);
   EXPECT_DOUBLE_EQ(steps[25].time, 25.0);
   // The same inputs give the same bytes.
   const std::string again = (dir.path() / "again").string();
-  generate_logs(s, L, "random", 3, 7, again);
+  generate_logs(Model::make(s, L), "random", 3, 7, again);
   EXPECT_EQ(test::slurp((std::filesystem::path(out) / m.files[2]).string()),
             test::slurp((std::filesystem::path(again) / m.files[2]).string()));
 }
@@ -51,7 +51,7 @@ TEST(IncidentLog, ConstraintTextFollowsTheGrammar) {
   const Scenario s = test::parse(short_scenario());
   const Layout L = derive_layout(s);
   const std::string out = (dir.path() / "logs").string();
-  const LogManifest m = generate_logs(s, L, "greedy", 1, 3, out);
+  const LogManifest m = generate_logs(Model::make(s, L), "greedy", 1, 3, out);
   const auto steps = read_episode_log((std::filesystem::path(out) / m.files[0]).string(), m);
   const std::regex clause(
       R"(KEEP \d\.\d FROM (AGV|RESPONDER) \d+|AVOID (FIRE|BLOCKED) \d+ \d+|HURRY AGV \d+|NONE)");
@@ -86,7 +86,7 @@ class BrokenLog : public ::testing::Test {
     const Scenario s = test::parse(short_scenario());
     const Layout L = derive_layout(s);
     out = (dir.path() / "logs").string();
-    m = generate_logs(s, L, "random", 1, 1, out);
+    m = generate_logs(Model::make(s, L), "random", 1, 1, out);
     file = (std::filesystem::path(out) / m.files[0]).string();
     bytes = test::slurp(file);
   }

@@ -57,7 +57,7 @@ TEST(Incidents, ResponseTimeIsCtOverN) {
   for (int n : {1, 2, 3}) {
     const Scenario s = test::parse(failure_scenario(n));
     const Layout L = derive_layout(s);
-    Simulation sim(s, L);
+    Simulation sim(Model::make(s, L));
     sim.reset(1);
     while (!sim.done() && sim.state().incidents.front().state == IncidentState::scheduled) sim.step({});
     const Incident& inc = sim.state().incidents.front();
@@ -89,7 +89,7 @@ TEST(Incidents, NoImpactWhenSeverityIsLow) {
       "    device_failure: {alpha: [5, -5, -5]}\n    shelf_anomaly: {alpha: [5, -5, -5]}\n"
       "    fire: {alpha: [5, -5, -5], beta: [[0,0,0],[0,0,0],[0,0,0]]}\n"));
   const Layout L = derive_layout(s);
-  Simulation sim(s, L);
+  Simulation sim(Model::make(s, L));
   while (!sim.done()) sim.step({});
   const EpisodeMetrics m = sim.metrics();
   EXPECT_EQ(m.incidents, 0);
@@ -105,7 +105,7 @@ TEST(Incidents, FallenCargoBlocksTheAisleUntilCleared) {
       "incidents:\n  count: 1\n  types: {shelf_anomaly: 1}\n  onset: [3, 3]\n"
       "  severity:\n    shelf_anomaly: {alpha: [0, -1, -5], beta: [[0,0,0],[0,0.5,0],[0,0,0]]}\n"));
   const Layout L = derive_layout(s);
-  Simulation sim(s, L);
+  Simulation sim(Model::make(s, L));
   HeuristicPolicy idle(PolicyKind::idle), greedy(PolicyKind::greedy);
   for (int i = 0; i < 10; ++i) sim.step(idle.act(sim));
   const SimState& st = sim.state();
@@ -129,7 +129,7 @@ TEST(Incidents, EquipmentFireSpreadsIntoChainIncidentsWhenLeftAlone) {
       "incidents:\n  count: 1\n  types: {fire: 1}\n  onset: [6, 6]\n"
       "fire: {growth: ultrafast, spread_scale: 3}\nepisode: {duration: 400}\n"));
   const Layout L = derive_layout(s);
-  Simulation sim(s, L);
+  Simulation sim(Model::make(s, L));
   while (!sim.done()) sim.step({});
   const EpisodeMetrics m = sim.metrics();
   EXPECT_GE(m.incidents, 1);

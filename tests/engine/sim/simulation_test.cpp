@@ -14,7 +14,7 @@ namespace wire::engine {
 namespace {
 
 EpisodeMetrics run_episode(const Scenario& s, const Layout& L, PolicyKind kind, uint64_t seed) {
-  Simulation sim(s, L);
+  Simulation sim(Model::make(s, L));
   sim.reset(seed);
   HeuristicPolicy p(kind);
   while (!sim.done()) sim.step(p.act(sim));
@@ -41,7 +41,7 @@ TEST(Simulation, WithoutIncidentsEveryTaskFinishesAndAgvsNeverTouch) {
     const Scenario s = test::parse(without_incidents(file, 20, 900), test::repo_path(std::string("scenarios/") + file));
     const Layout L = derive_layout(s);
     for (uint64_t seed : {1, 2, 3}) {
-      Simulation sim(s, L);
+      Simulation sim(Model::make(s, L));
       sim.reset(seed);
       HeuristicPolicy p(PolicyKind::idle);
       while (!sim.done()) sim.step(p.act(sim));
@@ -63,7 +63,7 @@ TEST(Simulation, SameSeedSameEpisode) {
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
   // Reset on one simulation object gives the same as a fresh one.
-  Simulation sim(s, L);
+  Simulation sim(Model::make(s, L));
   HeuristicPolicy p(PolicyKind::greedy);
   for (int round = 0; round < 2; ++round) {
     sim.reset(7);
@@ -78,7 +78,7 @@ TEST(Simulation, GoldenHashOfAWholeEpisode) {
   // field, incidents; then the metrics.
   const Scenario s = load_scenario(test::repo_path("scenarios/layout-a-2x4.yaml"));
   const Layout L = derive_layout(s);
-  Simulation sim(s, L);
+  Simulation sim(Model::make(s, L));
   sim.reset(11);
   HeuristicPolicy p(PolicyKind::greedy);
   p.reset();
@@ -119,7 +119,7 @@ TEST(Simulation, BaselinesBeatIdleByAWideMargin) {
 TEST(Simulation, AFiniteEpisodeLength) {
   const Scenario s = test::parse(test::minimal_scenario("episode: {duration: 10, decision_interval: 0.5, physics_rate: 100}\n"));
   const Layout L = derive_layout(s);
-  Simulation sim(s, L);
+  Simulation sim(Model::make(s, L));
   EXPECT_EQ(sim.substeps(), 50);
   int steps = 0;
   while (!sim.done()) {
@@ -133,7 +133,7 @@ TEST(Simulation, AFiniteEpisodeLength) {
 TEST(Simulation, NonFinitePhysicsEndsTheEpisodeWithAReport) {
   const Scenario s = test::parse(test::minimal_scenario());
   const Layout L = derive_layout(s);
-  Simulation sim(s, L);
+  Simulation sim(Model::make(s, L));
   sim.step({});
   // Throw a good off its shelf with a NaN velocity.
   const BodyId b = sim.state().shelf_cargo[0].front().body;
@@ -150,7 +150,7 @@ TEST(Simulation, NonFinitePhysicsEndsTheEpisodeWithAReport) {
 TEST(Simulation, MetricsFollowThePapersFormulas) {
   const Scenario s = load_scenario(test::repo_path("scenarios/layout-a-2x4.yaml"));
   const Layout L = derive_layout(s);
-  Simulation sim(s, L);
+  Simulation sim(Model::make(s, L));
   HeuristicPolicy p(PolicyKind::greedy);
   while (!sim.done()) sim.step(p.act(sim));
   const SimState& st = sim.state();
