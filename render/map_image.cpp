@@ -57,10 +57,7 @@ Image draw_layout_map(const engine::Scenario& s, const engine::Layout& L, const 
   }
   if (opt.draw_graph) {
     for (const engine::ShelfAccess& a : L.gp.access) {
-      const engine::Shelf& sh = s.shelves[a.shelf];
-      const engine::Vec3 size = s.type_of(sh).size;
-      const Vec2 n = a.face == 0 ? Vec2{1, 0} : a.face == 1 ? Vec2{0, 1} : a.face == 2 ? Vec2{-1, 0} : Vec2{0, -1};
-      const Vec2 fc = sh.pos + engine::rotate(Vec2{n.x * size.x * 0.5, n.y * size.y * 0.5}, engine::deg_to_rad(sh.yaw));
+      const Vec2 fc = s.shelf_face(a.shelf, a.face).centre;
       c.line(fc, L.gp.nodes[a.node].pos, 0.03, map_colours::access, 0.6);
     }
     for (const engine::OpEdge& e : L.gp.edges) c.polyline(e.path, 0.09, map_colours::edge);

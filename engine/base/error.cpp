@@ -1,5 +1,7 @@
 #include "engine/base/error.hpp"
 
+#include <cstdio>
+
 namespace wire::engine {
 
 std::string to_string(const SourceLoc& loc) {
@@ -9,6 +11,18 @@ std::string to_string(const SourceLoc& loc) {
     if (loc.column > 0) out += ':' + std::to_string(loc.column);
   }
   return out;
+}
+
+std::string format_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+std::string format_metres(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g m", v);
+  return buf;
 }
 
 static std::string compose(const SourceLoc& loc, const std::string& key, const std::string& message) {

@@ -16,6 +16,10 @@ struct SourceLoc {
 // Renders "file:line:col" (omitting what is unknown).
 std::string to_string(const SourceLoc& loc);
 
+// Numbers in messages: "%g", and lengths as "%.3g m".
+std::string format_number(double v);
+std::string format_metres(double v);
+
 // Bad user input: a scenario, mesh or log that cannot be used. Caught at the CLI
 // boundary and printed as "file:line:col: key: message".
 class InputError : public std::runtime_error {

@@ -126,4 +126,9 @@ bool triangle_overlaps_box(const std::array<Vec2, 3>& tri, const Aabb2& box, dou
   return true;
 }
 
+const char* face_name(Face f) {
+  static const char* names[kFaces] = {"+x", "+y", "-x", "-y"};
+  return names[static_cast<int>(f)];
+}
+
 }  // namespace wire::engine

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace wire::engine {
@@ -29,6 +30,20 @@ inline Vec2 rotate(Vec2 v, double yaw_rad) {
   return {c * v.x - s * v.y, s * v.x + c * v.y};
 }
 inline double deg_to_rad(double deg) { return deg * (M_PI / 180.0); }
+
+// A vertical face of a box in the box's own frame, with its outward normal.
+enum class Face : uint8_t { pos_x = 0, pos_y, neg_x, neg_y };
+inline constexpr int kFaces = 4;
+inline Vec2 local_normal(Face f) {
+  switch (f) {
+    case Face::pos_x: return {1, 0};
+    case Face::pos_y: return {0, 1};
+    case Face::neg_x: return {-1, 0};
+    case Face::neg_y: return {0, -1};
+  }
+  return {0, 0};
+}
+const char* face_name(Face f);  // "+x", "+y", "-x", "-y"
 
 struct Aabb2 {
   Vec2 min{1e300, 1e300}, max{-1e300, -1e300};

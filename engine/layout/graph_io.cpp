@@ -18,11 +18,6 @@ nlohmann::json point(Vec2 p) { return nlohmann::json::array({r6(p.x), r6(p.y)});
 
 }  // namespace
 
-const char* face_name(int face) {
-  static const char* names[] = {"+x", "+y", "-x", "-y"};
-  return face >= 0 && face < 4 ? names[face] : "?";
-}
-
 std::string roles_string(uint8_t roles) {
   std::string out;
   const std::pair<uint8_t, const char*> names[] = {

@@ -23,6 +23,5 @@ std::string graph_json(const Scenario& s, const Layout& L);
 std::string graph_dot(const Scenario& s, const Layout& L);
 
 std::string roles_string(uint8_t roles);  // "junction+access"
-const char* face_name(int face);          // "+x", "+y", "-x", "-y"
 
 }  // namespace wire::engine

@@ -12,12 +12,6 @@
 namespace wire::engine {
 namespace {
 
-std::string metres(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g m", v);
-  return buf;
-}
-
 // Responders may be larger than AGVs: they start at the depot and must be able
 // to get from there to the shelves.
 void check_responders(const Scenario& s, Layout& L) {
@@ -39,8 +33,8 @@ void check_responders(const Scenario& s, Layout& L) {
   g.cell_of(L.gp.nodes[dn].pos, x, y);
   const size_t start = g.index(x, y);
   if (!free[start])
-    fail("responders (" + metres(2 * h) + " wide) do not fit at depot '" + depot->id + "': the nearest solid is " +
-         metres(L.raster.clearance[start]) + " from it");
+    fail("responders (" + format_metres(2 * h) + " wide) do not fit at depot '" + depot->id + "': the nearest solid is " +
+         format_metres(L.raster.clearance[start]) + " from it");
   // Flood the responders' floor from the depot (4-connected: no corner cutting).
   L.responder_free.assign(free.size(), 0);
   std::vector<size_t> stack{start};
@@ -67,7 +61,7 @@ void check_responders(const Scenario& s, Layout& L) {
     any_shelf |= L.responder_reachable[n] && !L.gp.nodes[n].shelves.empty();
   }
   if (!any_shelf)
-    fail("responders (" + metres(2 * h) + " wide) cannot reach any shelf from depot '" + depot->id +
+    fail("responders (" + format_metres(2 * h) + " wide) cannot reach any shelf from depot '" + depot->id +
          "': every aisle is narrower than they are");
 }
 

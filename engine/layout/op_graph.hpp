@@ -28,7 +28,7 @@ enum NodeRole : uint8_t {
 // A face of a shelf that an AGV can reach, and from where.
 struct ShelfAccess {
   int shelf = 0;
-  int face = 0;            // 0 +x, 1 +y, 2 -x, 3 -y in the shelf's own frame
+  Face face = Face::pos_x; // in the shelf's own frame
   NodeId node = kNoNode;
   double approach = 0;     // m from the face to the node
 };

@@ -20,12 +20,6 @@ namespace {
 constexpr int kDx[8] = {0, 1, 1, 1, 0, -1, -1, -1};
 constexpr int kDy[8] = {1, 1, 0, -1, -1, -1, 0, 1};
 
-std::string metres(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g m", v);
-  return buf;
-}
-
 // A move between 8-neighbours of a mask; diagonal only where both orthogonal
 // cells are in the mask too, so no step cuts a corner of an obstacle.
 bool step_ok(const Grid& g, const std::vector<uint8_t>& m, int x, int y, int k) {
@@ -122,7 +116,7 @@ class Builder {
   [[noreturn]] void fail_at(const Station& st, const std::string& msg) const { throw InputError(st.loc, st.key, msg); }
 
   std::string raster_hint() const {
-    std::string hint = " (AGV " + metres(2 * s_.fleet.half_width()) + " wide, floor.raster " + metres(g_.cell);
+    std::string hint = " (AGV " + format_metres(2 * s_.fleet.half_width()) + " wide, floor.raster " + format_metres(g_.cell);
     if (g_.cell > 0.5 * s_.fleet.half_width()) hint += "; a finer floor.raster may open narrow gaps";
     return hint + ")";
   }
@@ -151,8 +145,8 @@ class Builder {
     if (best == SIZE_MAX)
       fail_at(st, "station '" + st.id + "' cannot be reached by an AGV: there is no room for one within its " +
                       "footprint (nearest solid or wall " +
-                      metres(g_.inside(cx, cy) ? r_.clearance[g_.index(cx, cy)] : 0.0) + " from its centre, " +
-                      "an AGV needs " + metres(h) + ")" + raster_hint());
+                      format_metres(g_.inside(cx, cy) ? r_.clearance[g_.index(cx, cy)] : 0.0) + " from its centre, " +
+                      "an AGV needs " + format_metres(h) + ")" + raster_hint());
     return best;
   }
 
@@ -223,13 +217,10 @@ class Builder {
     const double reach = h + 2 * g_.cell + 0.05;
     for (size_t si = 0; si < s_.shelves.size(); ++si) {
       const Shelf& sh = s_.shelves[si];
-      const Vec3 size = s_.type_of(sh).size;
-      const double yaw = deg_to_rad(sh.yaw);
       bool any = false;
-      for (int face = 0; face < 4; ++face) {
-        const Vec2 n_local = face == 0 ? Vec2{1, 0} : face == 1 ? Vec2{0, 1} : face == 2 ? Vec2{-1, 0} : Vec2{0, -1};
-        const Vec2 n = rotate(n_local, yaw);
-        const Vec2 centre = sh.pos + rotate(Vec2{n_local.x * size.x * 0.5, n_local.y * size.y * 0.5}, yaw);
+      for (int fi = 0; fi < kFaces; ++fi) {
+        const Face face = static_cast<Face>(fi);
+        const auto [centre, n] = s_.shelf_face(static_cast<int>(si), face);
         // Out from the face to the first cell an AGV centre may use; another
         // solid on the way blocks the face.
         size_t approach = SIZE_MAX;

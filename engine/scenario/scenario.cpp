@@ -40,4 +40,12 @@ int Scenario::total_goods() const {
   return n;
 }
 
+Scenario::FacePlace Scenario::shelf_face(int shelf, Face f) const {
+  const Shelf& sh = shelves[shelf];
+  const Vec3 size = type_of(sh).size;
+  const Vec2 n = local_normal(f);
+  const double yaw = deg_to_rad(sh.yaw);
+  return {sh.pos + rotate(Vec2{n.x * 0.5 * size.x, n.y * 0.5 * size.y}, yaw), rotate(n, yaw)};
+}
+
 }  // namespace wire::engine

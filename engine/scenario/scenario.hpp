@@ -200,6 +200,11 @@ struct Scenario {
   std::vector<std::string> warnings;  // located, for the CLI to print
 
   const ShelfType& type_of(const Shelf& s) const { return shelf_types[s.shelf_type]; }
+  // A shelf's face on the floor: the middle of that side and its outward normal.
+  struct FacePlace {
+    Vec2 centre, normal;
+  };
+  FacePlace shelf_face(int shelf, Face f) const;
   int total_goods() const;
 };
 

@@ -99,24 +99,18 @@ void check_scenario_geometry(const Scenario& s) {
   }
 }
 
-static std::string fmt_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
 void check_env_config(const EnvConfig& c, const SourceLoc& where) {
   using L = EnvLimits;
   const auto bad = [&](const char* key, const std::string& what) { throw InputError(where, key, what); };
-  const auto range = [](double lo, double hi) { return "must be between " + fmt_number(lo) + " and " + fmt_number(hi); };
+  const auto range = [](double lo, double hi) { return "must be between " + format_number(lo) + " and " + format_number(hi); };
   if (c.grid < L::grid_min || c.grid > L::grid_max) bad("env.grid", range(L::grid_min, L::grid_max) + ", got " + std::to_string(c.grid));
   if (c.grid % 2 == 0) bad("env.grid", "must be odd, so that the grid has a centre cell, got " + std::to_string(c.grid));
-  if (!(c.cell >= L::cell_min && c.cell <= L::cell_max)) bad("env.cell", range(L::cell_min, L::cell_max) + " m, got " + fmt_number(c.cell));
+  if (!(c.cell >= L::cell_min && c.cell <= L::cell_max)) bad("env.cell", range(L::cell_min, L::cell_max) + " m, got " + format_number(c.cell));
   if (c.max_moves < L::max_moves_min || c.max_moves > L::max_moves_max)
     bad("env.max_moves", range(L::max_moves_min, L::max_moves_max) + ", got " + std::to_string(c.max_moves));
   if (c.max_incidents < 0 || c.max_incidents > L::max_incidents_max)
     bad("env.max_incidents", range(0, L::max_incidents_max) + ", got " + std::to_string(c.max_incidents));
-  if (!(c.unsafe_budget >= 0 && c.unsafe_budget <= 1)) bad("env.unsafe_budget", range(0, 1) + ", got " + fmt_number(c.unsafe_budget));
+  if (!(c.unsafe_budget >= 0 && c.unsafe_budget <= 1)) bad("env.unsafe_budget", range(0, 1) + ", got " + format_number(c.unsafe_budget));
 }
 
 }  // namespace wire::engine

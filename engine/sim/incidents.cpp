@@ -44,19 +44,16 @@ double carried_mass(const SimContext& c, const SimState& st, const Agv& a) {
 
 // The shelf face that opens onto its primary access node.
 Vec2 shelf_front(const SimContext& c, int shelf, Vec2* normal) {
-  const Shelf& sh = c.s.shelves[shelf];
-  const Vec3 size = c.s.type_of(sh).size;
-  int face = 1;
+  Face face = Face::pos_y;
   double best = 1e300;
   for (const ShelfAccess& a : c.L.gp.access)
     if (a.shelf == shelf && a.node == c.L.gp.shelf_node[shelf] && a.approach < best) {
       best = a.approach;
       face = a.face;
     }
-  const Vec2 n_local = face == 0 ? Vec2{1, 0} : face == 1 ? Vec2{0, 1} : face == 2 ? Vec2{-1, 0} : Vec2{0, -1};
-  const double yaw = deg_to_rad(sh.yaw);
-  if (normal) *normal = rotate(n_local, yaw);
-  return sh.pos + rotate(Vec2{n_local.x * 0.5 * size.x, n_local.y * 0.5 * size.y}, yaw);
+  const Scenario::FacePlace f = c.s.shelf_face(shelf, face);
+  if (normal) *normal = f.normal;
+  return f.centre;
 }
 
 // Mass of the incident's cargo still lying on free floor (boxes that came to

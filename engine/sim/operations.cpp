@@ -214,13 +214,6 @@ void after_dwell(const SimContext& c, SimState& st, PhysicsWorld& world, AgvId i
   }
 }
 
-void move_body(const SimContext& c, Agv& a, PhysicsWorld& world) {
-  double heading = a.yaw;
-  a.pos = place_position(c, a.place, &heading);
-  if (!a.place.at_node()) a.yaw = heading;
-  world.set_kinematic_pose(a.body, {a.pos.x, a.pos.y, 0.5 * c.s.fleet.size.z + 0.01}, a.yaw);
-}
-
 // Lower is more urgent: the task's deadline; AGVs without a task come last.
 double urgency(const SimState& st, AgvId id) {
   const Agv& a = st.agvs[id];
@@ -621,7 +614,7 @@ void drive_agvs(const SimContext& c, SimState& st, PhysicsWorld& world, double d
       }
       a.next_ready = false;
     }
-    move_body(c, a, world);
+    pose_on_graph(c, a, 0.5 * c.s.fleet.size.z + 0.01, world);
   }
 }
 

@@ -85,13 +85,6 @@ BodyId pickup_target(const SimContext& c, const SimState& st, const PhysicsWorld
   return best;
 }
 
-void move_body(const SimContext& c, Responder& r, PhysicsWorld& world) {
-  double heading = r.yaw;
-  r.pos = place_position(c, r.place, &heading);
-  if (!r.place.at_node()) r.yaw = heading;
-  world.set_kinematic_pose(r.body, {r.pos.x, r.pos.y, body_z(c)}, r.yaw);
-}
-
 }  // namespace
 
 void place_responders(const SimContext& c, SimState& st, PhysicsWorld& world) {
@@ -206,14 +199,14 @@ void drive_responders(const SimContext& c, SimState& st, PhysicsWorld& world, do
       } else {
         r.speed = 0;
       }
-      move_body(c, r, world);
+      pose_on_graph(c, r, body_z(c), world);
     } else {
       // Any other action: brake to a stop where it is.
       r.speed = approach(r.speed, 0.0, 4 * acc, dt);
       if (!r.place.at_node() && r.speed > 0) {
         r.place.along += r.speed * dt;
         if (r.place.along >= c.edge_length(r.place.edge)) r.place = {r.place.to, r.place.to, -1, 0};
-        move_body(c, r, world);
+        pose_on_graph(c, r, body_z(c), world);
       }
     }
     if (r.action.kind == ActionKind::respond) {

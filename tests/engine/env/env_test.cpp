@@ -313,15 +313,20 @@ TEST(Env, ConstraintMatrixAndTextComeFromTheSameEntities) {
     env.constraint_matrix(mc, ws);
     const std::vector<uint16_t> tokens = constraint_tokens(env, ws);
     const std::string text = tokens_to_text(tokens);
+    long keep_entities = 0;
     for (int i = 0; i < env.n_agents(); ++i) {
       env.constraint_entities(i, ws);
       std::vector<uint8_t> mine(n * n, 0);
       for (const ConstraintEntity& e : ws.entities) mine[e.y * n + e.x] = 1;
       ASSERT_TRUE(std::equal(mine.begin(), mine.end(), mc.begin() + i * n * n)) << "step " << step;
-      for (const ConstraintEntity& e : ws.entities) keeps += e.kind == ConstraintKind::keep_from_responder;
+      for (const ConstraintEntity& e : ws.entities)
+        keep_entities += e.kind == ConstraintKind::keep_from_responder || e.kind == ConstraintKind::keep_from_agv;
     }
+    long keep_clauses = 0;
+    for (size_t at = text.find("KEEP"); at != std::string::npos; at = text.find("KEEP", at + 1)) ++keep_clauses;
+    EXPECT_EQ(keep_clauses, keep_entities) << "step " << step << ": " << text;
+    keeps += keep_entities;
     for (uint8_t v : mc) cells += v;
-    if (cells == 0) EXPECT_EQ(text.find("KEEP"), std::string::npos);
   }
   EXPECT_GT(cells, 0);
   EXPECT_GT(keeps, 0) << "responders leave the depot together";

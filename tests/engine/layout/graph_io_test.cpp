@@ -49,7 +49,7 @@ TEST(GraphIo, DotNamesEveryNodeAndEdge) {
 TEST(GraphIo, RoleNames) {
   EXPECT_EQ(roles_string(kJunction | kAccess), "access+junction");
   EXPECT_EQ(roles_string(0), "corridor");
-  EXPECT_STREQ(face_name(3), "-y");
+  EXPECT_STREQ(face_name(Face::neg_y), "-y");
 }
 
 }  // namespace

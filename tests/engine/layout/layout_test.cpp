@@ -93,8 +93,8 @@ TEST(Layout, AgvWiderThanTheAislesLeavesShelvesUnreachable) {
   const Layout L = derive_layout(s);
   for (const ShelfAccess& a : L.gp.access) {
     const Shelf& sh = s.shelves[a.shelf];
-    EXPECT_FALSE(sh.row == 0 && a.face == 1) << sh.id << " inner face used";
-    EXPECT_FALSE(sh.row == 1 && a.face == 3) << sh.id << " inner face used";
+    EXPECT_FALSE(sh.row == 0 && a.face == Face::pos_y) << sh.id << " inner face used";
+    EXPECT_FALSE(sh.row == 1 && a.face == Face::neg_y) << sh.id << " inner face used";
   }
 }
 

@@ -153,8 +153,8 @@ TEST(OperationGraph, PackedShelvesUseTheirOpenFaces) {
   check_graph(s, L);
   int open_y = 0, sides = 0, other = 0;
   for (const ShelfAccess& a : L.gp.access) {
-    if (a.face == 1) ++open_y;
-    else if ((a.face == 0 && a.shelf == 9) || (a.face == 2 && a.shelf == 0)) ++sides;
+    if (a.face == Face::pos_y) ++open_y;
+    else if ((a.face == Face::pos_x && a.shelf == 9) || (a.face == Face::neg_x && a.shelf == 0)) ++sides;
     else ++other;
   }
   EXPECT_EQ(open_y, 10);
@@ -173,10 +173,10 @@ TEST(OperationGraph, RotatedRacksGetAccessOnTheirRotatedFaces) {
   for (const ShelfAccess& a : L.gp.access) {
     const Vec2 node = L.gp.nodes[a.node].pos;
     const Vec2 shelf = s.shelves[a.shelf].pos;
-    if (a.face == 1) {
+    if (a.face == Face::pos_y) {
       EXPECT_LT(node.x, shelf.x);  // local +y turned by 90 degrees points west
     }
-    if (a.face == 3) {
+    if (a.face == Face::neg_y) {
       EXPECT_GT(node.x, shelf.x);
     }
   }
