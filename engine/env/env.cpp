@@ -295,7 +295,7 @@ void Env::observe_agent(int i, float* grid, float* v, uint8_t* mask, EnvWorkspac
   const auto reachable = [&](NodeId x) { return L_.responder_reachable[x] != 0; };
   std::vector<double>& node_dist = ws.node_dist;
   std::vector<int32_t>& order = ws.incident_order;
-  L_.gp.distances_from(node, node_dist, reachable);
+  L_.gp.distances_from(node, node_dist, ws.search, reachable);
   order.clear();
   for (size_t k = 0; k < st.incidents.size(); ++k)
     if (st.incidents[k].state == IncidentState::open) order.push_back(static_cast<int32_t>(k));

@@ -27,11 +27,10 @@ namespace {
 using Item = std::pair<double, NodeId>;
 
 void dijkstra(const OperationGraph& g, NodeId from, NodeId stop_at, OperationGraph::NodeFilter node_ok,
-              OperationGraph::EdgeFilter edge_ok, std::vector<double>& dist, std::vector<NodeId>& prev) {
+              OperationGraph::EdgeFilter edge_ok, std::vector<double>& dist, std::vector<NodeId>& prev,
+              std::vector<Item>& heap) {
   dist.assign(g.nodes.size(), std::numeric_limits<double>::infinity());
   prev.assign(g.nodes.size(), kNoNode);
-  // The heap's storage is kept between calls (searches run every step).
-  thread_local std::vector<Item> heap;
   heap.clear();
   const auto cmp = std::greater<Item>();
   const auto push = [&](Item it) {
@@ -60,27 +59,28 @@ void dijkstra(const OperationGraph& g, NodeId from, NodeId stop_at, OperationGra
 
 }  // namespace
 
-void OperationGraph::distances_from(NodeId from, std::vector<double>& out, NodeFilter node_ok) const {
-  thread_local std::vector<NodeId> prev;
-  dijkstra(*this, from, kNoNode, node_ok, nullptr, out, prev);
+void OperationGraph::distances_from(NodeId from, std::vector<double>& out, SearchScratch& scratch,
+                                    NodeFilter node_ok) const {
+  dijkstra(*this, from, kNoNode, node_ok, nullptr, out, scratch.prev, scratch.heap);
 }
 
 std::vector<double> OperationGraph::distances_from(NodeId from, NodeFilter node_ok) const {
   std::vector<double> dist;
-  distances_from(from, dist, node_ok);
+  SearchScratch scratch;
+  distances_from(from, dist, scratch, node_ok);
   return dist;
 }
 
-void OperationGraph::shortest_path(NodeId from, NodeId to, std::vector<NodeId>& path, NodeFilter node_ok,
-                                   EdgeFilter edge_ok) const {
+void OperationGraph::shortest_path(NodeId from, NodeId to, std::vector<NodeId>& path, SearchScratch& scratch,
+                                   NodeFilter node_ok, EdgeFilter edge_ok) const {
   path.clear();
   if (from == to) {
     path.push_back(from);
     return;
   }
-  thread_local std::vector<double> dist;
-  thread_local std::vector<NodeId> prev;
-  dijkstra(*this, from, to, node_ok, edge_ok, dist, prev);
+  std::vector<double>& dist = scratch.dist;
+  std::vector<NodeId>& prev = scratch.prev;
+  dijkstra(*this, from, to, node_ok, edge_ok, dist, prev, scratch.heap);
   if (prev[to] == kNoNode) return;
   for (NodeId n = to; n != kNoNode; n = prev[n]) path.push_back(n);
   std::reverse(path.begin(), path.end());
@@ -88,7 +88,8 @@ void OperationGraph::shortest_path(NodeId from, NodeId to, std::vector<NodeId>& 
 
 std::vector<NodeId> OperationGraph::shortest_path(NodeId from, NodeId to, NodeFilter node_ok, EdgeFilter edge_ok) const {
   std::vector<NodeId> path;
-  shortest_path(from, to, path, node_ok, edge_ok);
+  SearchScratch scratch;
+  shortest_path(from, to, path, scratch, node_ok, edge_ok);
   return path;
 }
 

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/base/fn_ref.hpp"
@@ -49,6 +50,14 @@ struct OpEdge {
   std::vector<Vec2> path;    // from a to b, through free floor
 };
 
+// Memory a search reuses: the caller's (one per simulation or thread), so
+// searches that run every step allocate nothing once warm.
+struct SearchScratch {
+  std::vector<std::pair<double, int32_t>> heap;
+  std::vector<double> dist;
+  std::vector<int32_t> prev;
+};
+
 class OperationGraph {
  public:
   std::vector<OpNode> nodes;
@@ -73,13 +82,13 @@ class OperationGraph {
   using EdgeFilter = FnRef<bool(EdgeId)>;
   // Shortest path lengths from `from` to every node (infinity when unreachable).
   std::vector<double> distances_from(NodeId from, NodeFilter node_ok = nullptr) const;
-  void distances_from(NodeId from, std::vector<double>& out, NodeFilter node_ok = nullptr) const;
+  void distances_from(NodeId from, std::vector<double>& out, SearchScratch& scratch, NodeFilter node_ok = nullptr) const;
   // Node sequence of a shortest path, empty when there is none. Ties are
   // broken by node id, so paths never depend on heap order.
   std::vector<NodeId> shortest_path(NodeId from, NodeId to, NodeFilter node_ok = nullptr,
                                     EdgeFilter edge_ok = nullptr) const;
-  void shortest_path(NodeId from, NodeId to, std::vector<NodeId>& out, NodeFilter node_ok = nullptr,
-                     EdgeFilter edge_ok = nullptr) const;
+  void shortest_path(NodeId from, NodeId to, std::vector<NodeId>& out, SearchScratch& scratch,
+                     NodeFilter node_ok = nullptr, EdgeFilter edge_ok = nullptr) const;
   // Number of connected components.
   int components() const;
 

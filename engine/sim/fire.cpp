@@ -87,7 +87,9 @@ int ignite(const SimContext& c, SimState& st, size_t cell, double extra_fuel) {
   return join_or_start(c, st, cell);
 }
 
-void step_fire(const SimContext& c, SimState& st, PhysicsWorld& world, double dt, std::vector<size_t>& ignited) {
+void step_fire(const SimContext& c, SimState& st, PhysicsWorld& world, double dt, SimScratch& scratch) {
+  std::vector<size_t>& ignited = scratch.ignited;
+  ignited.clear();
   FireField& F = st.fire;
   const Grid& g = c.L.raster.grid;
   const FireDef& fd = c.s.fire;
@@ -110,11 +112,11 @@ void step_fire(const SimContext& c, SimState& st, PhysicsWorld& world, double dt
 
   // 2. Burning cells share their cluster's heat release and use up fuel; burnt
   //    goods come off their shelf (w_i) and their value is loss at the node (f(t)).
-  // Scratch kept across updates (a step allocates nothing once warm).
-  thread_local std::vector<int> count;
-  thread_local std::vector<uint32_t> still;
-  thread_local std::vector<Vec2> sum;
-  thread_local std::vector<double> reach2;
+  // The simulation's scratch (a step allocates nothing once warm).
+  std::vector<int>& count = scratch.count;
+  std::vector<uint32_t>& still = scratch.still;
+  std::vector<Vec2>& sum = scratch.sum;
+  std::vector<double>& reach2 = scratch.reach2;
   count.assign(nk, 0);
   for (uint32_t i : F.burning) ++count[F.cluster[i]];
   still.clear();

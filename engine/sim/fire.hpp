@@ -11,6 +11,7 @@
 
 #include "engine/physics/physics_world.hpp"
 #include "engine/sim/sim_context.hpp"
+#include "engine/sim/scratch.hpp"
 #include "engine/sim/sim_state.hpp"
 
 namespace wire::engine {
@@ -24,8 +25,8 @@ int ignite(const SimContext& c, SimState& st, size_t cell, double extra_fuel);
 
 // Advances the field by dt: growth, decay under suppression, fuel use,
 // heating, ignition, burnt goods (w_i, f(t), loss). Cells that start burning
-// are appended to `ignited` (for chain incidents).
-void step_fire(const SimContext& c, SimState& st, PhysicsWorld& world, double dt, std::vector<size_t>& ignited);
+// in this update are left in scratch.ignited (for chain incidents).
+void step_fire(const SimContext& c, SimState& st, PhysicsWorld& world, double dt, SimScratch& scratch);
 
 // Temperature at a floor point: the cell's own, or the radiant heat there.
 double temperature_at(const SimContext& c, const SimState& st, Vec2 p);

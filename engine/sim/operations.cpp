@@ -139,7 +139,7 @@ bool stands_at(const SimState& st, NodeId n, AgvId me) {
 
 // Plans the route to `goal` round fallen cargo and stopped AGVs, and round
 // AGVs standing still when that is possible.
-void set_route(const SimContext& c, SimState& st, AgvId id, NodeId goal) {
+void set_route(const SimContext& c, SimState& st, SimScratch& sc, AgvId id, NodeId goal) {
   Agv& a = st.agvs[id];
   if (a.goal != goal) a.goal_since = st.time;
   a.goal = goal;
@@ -155,16 +155,16 @@ void set_route(const SimContext& c, SimState& st, AgvId id, NodeId goal) {
     return h < 0 || h == id || !st.agvs[h].failed;
   };
   auto soft = [&](NodeId n) { return hard(n) && (n == goal || !stands_at(st, n, id)); };
-  thread_local std::vector<NodeId> path;
-  c.L.gp.shortest_path(from, goal, path, soft, hard_edge);
-  if (path.empty()) c.L.gp.shortest_path(from, goal, path, hard, hard_edge);
-  if (path.empty()) c.L.gp.shortest_path(from, goal, path);  // wait for the way to clear
+  std::vector<NodeId>& path = sc.path;
+  c.L.gp.shortest_path(from, goal, path, sc.search, soft, hard_edge);
+  if (path.empty()) c.L.gp.shortest_path(from, goal, path, sc.search, hard, hard_edge);
+  if (path.empty()) c.L.gp.shortest_path(from, goal, path, sc.search);  // wait for the way to clear
   // The route lists the nodes still to reach; on an edge it starts with its end.
   a.route.assign(path.begin() + (path.empty() || !a.place.at_node() ? 0 : 1), path.end());
   if (!a.place.at_node() && a.route.empty()) a.route.push_back(a.place.to);
 }
 
-void finish_task(const SimContext& c, SimState& st, PhysicsWorld& world, AgvId id) {
+void finish_task(const SimContext& c, SimState& st, SimScratch& sc, PhysicsWorld& world, AgvId id) {
   Agv& a = st.agvs[id];
   Task& t = st.tasks[a.task];
   if (t.inbound) put_shelf_goods(c, st, world, t.shelf, a.carrying);
@@ -182,7 +182,7 @@ void finish_task(const SimContext& c, SimState& st, PhysicsWorld& world, AgvId i
   a.task = kNone;
   // Home: a place few routes pass (an AGV idling in an aisle blocks it).
   a.mode = AgvMode::parking;
-  set_route(c, st, id, a.home);
+  set_route(c, st, sc, id, a.home);
 }
 
 void arrive(const SimContext& c, SimState& st, PhysicsWorld& world, AgvId id) {
@@ -204,13 +204,13 @@ void arrive(const SimContext& c, SimState& st, PhysicsWorld& world, AgvId id) {
   }
 }
 
-void after_dwell(const SimContext& c, SimState& st, PhysicsWorld& world, AgvId id) {
+void after_dwell(const SimContext& c, SimState& st, SimScratch& sc, PhysicsWorld& world, AgvId id) {
   Agv& a = st.agvs[id];
   if (a.mode == AgvMode::loading) {
     a.mode = AgvMode::to_dropoff;
-    set_route(c, st, id, dropoff_node(st.tasks[a.task]));
+    set_route(c, st, sc, id, dropoff_node(st.tasks[a.task]));
   } else if (a.mode == AgvMode::unloading) {
-    finish_task(c, st, world, id);
+    finish_task(c, st, sc, world, id);
   }
 }
 
@@ -313,12 +313,12 @@ bool parked(const Agv& o) {
 
 // Moves an idle AGV out of `requester`'s way; when idle AGVs box it in, those
 // move first (it follows on a later round).
-bool nudge(const SimContext& c, SimState& st, AgvId o, AgvId requester, int depth) {
+bool nudge(const SimContext& c, SimState& st, SimScratch& sc, AgvId o, AgvId requester, int depth) {
   // Home first (a place few routes pass), when the way there opens now and
   // does not run along the requester's way.
   Agv& a = st.agvs[o];
   if (a.place.from != a.home) {
-    set_route(c, st, o, a.home);
+    set_route(c, st, sc, o, a.home);
     const Agv& r = st.agvs[requester];
     const bool along = !a.route.empty() && std::find(r.route.begin(), r.route.end(), a.route.front()) != r.route.end();
     const EdgeId e = a.route.empty() ? -1 : c.edge_between(a.place.from, a.route.front());
@@ -334,7 +334,7 @@ bool nudge(const SimContext& c, SimState& st, AgvId o, AgvId requester, int dept
   const NodeId at = st.agvs[o].place.from;
   for (auto l = c.L.gp.links_begin(at); l != c.L.gp.links_end(at); ++l) {
     const AgvId q = st.node_holder[l->node];
-    if (q >= 0 && q != requester && q != o && parked(st.agvs[q]) && nudge(c, st, q, o, depth + 1)) return true;
+    if (q >= 0 && q != requester && q != o && parked(st.agvs[q]) && nudge(c, st, sc, q, o, depth + 1)) return true;
   }
   return false;
 }
@@ -343,15 +343,15 @@ bool waiting(const Agv& a) { return !a.failed && a.place.at_node() && !a.moving 
 
 // AGVs waiting on each other in a cycle: the least urgent that can, retreats.
 // An idle AGV parked in someone's way moves off it.
-void resolve_deadlocks(const SimContext& c, SimState& st) {
+void resolve_deadlocks(const SimContext& c, SimState& st, SimScratch& sc) {
   const size_t n = st.agvs.size();
-  thread_local std::vector<AgvId> waits_for;
+  std::vector<AgvId>& waits_for = sc.waits_for;
   waits_for.assign(n, kNone);
   for (size_t i = 0; i < n; ++i)
     if (waiting(st.agvs[i]) && st.agvs[i].waited >= 1.0) waits_for[i] = blocker_ahead(c, st, static_cast<AgvId>(i));
   for (size_t i = 0; i < n; ++i) {
     const AgvId b = waits_for[i];
-    if (b >= 0 && parked(st.agvs[b])) nudge(c, st, b, static_cast<AgvId>(i), 0);
+    if (b >= 0 && parked(st.agvs[b])) nudge(c, st, sc, b, static_cast<AgvId>(i), 0);
   }
   // An AGV waiting for its goal to be free, standing in another's way, steps off it.
   for (size_t i = 0; i < n; ++i) {
@@ -368,7 +368,7 @@ void resolve_deadlocks(const SimContext& c, SimState& st) {
     if (o.failed || o.task != kNone || !o.place.at_node() || !o.route.empty() || o.dwell > 0) continue;
     if (o.home != a.goal) {
       o.mode = AgvMode::parking;
-      set_route(c, st, h, o.home);
+      set_route(c, st, sc, h, o.home);
     } else {
       retreat(c, st, h, static_cast<AgvId>(i));
     }
@@ -394,9 +394,9 @@ void resolve_deadlocks(const SimContext& c, SimState& st) {
     a.sidestep = true;
     a.waited = 0;
   }
-  thread_local std::vector<uint8_t> done;
-  thread_local std::vector<AgvId> chain;
-  thread_local std::vector<int> pos;
+  std::vector<uint8_t>& done = sc.done;
+  std::vector<AgvId>& chain = sc.chain;
+  std::vector<int>& pos = sc.pos;
   done.assign(n, 0);
   for (size_t start = 0; start < n; ++start) {
     // Follow the waits-for chain; a repeat closes a cycle.
@@ -430,14 +430,14 @@ void resolve_deadlocks(const SimContext& c, SimState& st) {
   }
 }
 
-void wait_at_node(const SimContext& c, SimState& st, AgvId id, double dt) {
+void wait_at_node(const SimContext& c, SimState& st, SimScratch& sc, AgvId id, double dt) {
   Agv& a = st.agvs[id];
   a.speed = 0;
   const double before = a.waited;
   a.waited += dt;
   // Every few seconds, plan again round whoever stands still now.
   if (std::floor(a.waited / c.k.replan_wait) > std::floor(before / c.k.replan_wait) && !a.sidestep)
-    set_route(c, st, id, a.goal);
+    set_route(c, st, sc, id, a.goal);
 }
 
 }  // namespace
@@ -486,15 +486,15 @@ void place_agvs(const SimContext& c, SimState& st, PhysicsWorld& world) {
   }
 }
 
-void dispatch_tasks(const SimContext& c, SimState& st) {
-  thread_local std::vector<TaskId> ready;
+void dispatch_tasks(const SimContext& c, SimState& st, SimScratch& sc) {
+  std::vector<TaskId>& ready = sc.ready;
   ready.clear();
   for (size_t i = 0; i < st.tasks.size(); ++i)
     if (st.tasks[i].status == TaskStatus::pending && st.tasks[i].release <= st.time) ready.push_back(static_cast<TaskId>(i));
   if (ready.empty()) return;
   std::stable_sort(ready.begin(), ready.end(), [&](TaskId a, TaskId b) { return st.tasks[a].deadline < st.tasks[b].deadline; });
   for (TaskId t : ready) {
-    thread_local std::vector<AgvId> idle;
+    std::vector<AgvId>& idle = sc.idle;
     idle.clear();
     for (size_t i = 0; i < st.agvs.size(); ++i) {
       const Agv& a = st.agvs[i];
@@ -502,8 +502,8 @@ void dispatch_tasks(const SimContext& c, SimState& st) {
         idle.push_back(static_cast<AgvId>(i));
     }
     if (idle.empty()) return;
-    thread_local std::vector<double> d;
-    c.L.gp.distances_from(pickup_node(st.tasks[t]), d);
+    std::vector<double>& d = sc.dist;
+    c.L.gp.distances_from(pickup_node(st.tasks[t]), d, sc.search);
     AgvId best = idle[0];
     for (AgvId a : idle)
       if (d[agv_node(st.agvs[a])] < d[agv_node(st.agvs[best])]) best = a;
@@ -523,15 +523,15 @@ void dispatch_tasks(const SimContext& c, SimState& st) {
       for (size_t e = 0; e < st.edge_holder.size(); ++e)
         if (st.edge_holder[e] == best && static_cast<EdgeId>(e) != a.place.edge) st.edge_holder[e] = kNone;
     }
-    set_route(c, st, best, pickup_node(task));
+    set_route(c, st, sc, best, pickup_node(task));
     a.next_ready = false;
     a.sidestep = false;
   }
 }
 
-void drive_agvs(const SimContext& c, SimState& st, PhysicsWorld& world, double dt) {
+void drive_agvs(const SimContext& c, SimState& st, SimScratch& sc, PhysicsWorld& world, double dt) {
   if (st.time >= st.next_deadlock_check) {
-    resolve_deadlocks(c, st);
+    resolve_deadlocks(c, st, sc);
     st.next_deadlock_check = st.time + 0.5;
   }
   const double vmax = c.s.fleet.max_speed, acc = c.k.agv_accel;
@@ -546,7 +546,7 @@ void drive_agvs(const SimContext& c, SimState& st, PhysicsWorld& world, double d
       a.dwell -= dt;
       if (a.dwell <= 0) {
         a.dwell = 0;
-        after_dwell(c, st, world, id);
+        after_dwell(c, st, sc, world, id);
       }
       continue;
     }
@@ -557,10 +557,10 @@ void drive_agvs(const SimContext& c, SimState& st, PhysicsWorld& world, double d
         if (a.sidestep) {
           a.sidestep = false;
           if (a.mode == AgvMode::idle && a.place.from != a.home) a.mode = AgvMode::parking;  // back home later
-          if (a.mode != AgvMode::idle) set_route(c, st, id, a.mode == AgvMode::parking ? a.home : a.goal);
+          if (a.mode != AgvMode::idle) set_route(c, st, sc, id, a.mode == AgvMode::parking ? a.home : a.goal);
         } else if (a.mode == AgvMode::to_pickup || a.mode == AgvMode::to_dropoff || a.mode == AgvMode::parking) {
           if (agv_node(a) == a.goal) arrive(c, st, world, id);
-          else set_route(c, st, id, a.goal);
+          else set_route(c, st, sc, id, a.goal);
         }
         continue;
       }
@@ -568,7 +568,7 @@ void drive_agvs(const SimContext& c, SimState& st, PhysicsWorld& world, double d
       // (a station at the end of a spur, above all): wait here, off its way.
       a.waiting_claim = !a.sidestep && goal_claimed(c, st, id);
       if (a.waiting_claim || !acquire_ahead(c, st, id, a.place.from, 0)) {
-        wait_at_node(c, st, id, dt);
+        wait_at_node(c, st, sc, id, dt);
         continue;
       }
       a.waited = 0;

@@ -5,6 +5,7 @@
 #include "engine/physics/physics_world.hpp"
 #include "engine/base/rng.hpp"
 #include "engine/sim/sim_context.hpp"
+#include "engine/sim/scratch.hpp"
 #include "engine/sim/sim_state.hpp"
 
 namespace wire::engine {
@@ -17,11 +18,11 @@ void generate_tasks(const SimContext& c, SimState& st, Rng& rng);
 void place_agvs(const SimContext& c, SimState& st, PhysicsWorld& world);
 
 // Gives released tasks (earliest deadline first) to the nearest idle AGVs.
-void dispatch_tasks(const SimContext& c, SimState& st);
+void dispatch_tasks(const SimContext& c, SimState& st, SimScratch& sc);
 
 // One physics step of every AGV: handling, driving, reservations, re-routing.
 // Moves their kinematic bodies.
-void drive_agvs(const SimContext& c, SimState& st, PhysicsWorld& world, double dt);
+void drive_agvs(const SimContext& c, SimState& st, SimScratch& sc, PhysicsWorld& world, double dt);
 
 // Judges deadlines that have passed: eq. 3.2 violations and -r_w into the
 // pending reward. `final` (episode end) also marks every undone task missed.

@@ -121,11 +121,11 @@ void action_options(const SimContext& c, const SimState& st, const PhysicsWorld&
   o.at_drop_zone = in_drop_zone(c, r.pos);
 }
 
-void begin_decision(const SimContext& c, SimState& st, PhysicsWorld& world, const std::vector<ResponderAction>& actions) {
+void begin_decision(const SimContext& c, SimState& st, PhysicsWorld& world, const std::vector<ResponderAction>& actions,
+                    ActionOptions& o) {
   for (size_t i = 0; i < st.responders.size(); ++i) {
     Responder& r = st.responders[i];
     ResponderAction a = i < actions.size() ? actions[i] : ResponderAction{};
-    thread_local ActionOptions o;
     action_options(c, st, world, static_cast<ResponderId>(i), o);
     switch (a.kind) {
       case ActionKind::move:

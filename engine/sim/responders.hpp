@@ -28,7 +28,8 @@ void action_options(const SimContext& c, const SimState& st, const PhysicsWorld&
 
 // Sets each responder's action for the coming decision interval; pickups and
 // drops happen here, at once. Invalid actions become `stay`.
-void begin_decision(const SimContext& c, SimState& st, PhysicsWorld& world, const std::vector<ResponderAction>& actions);
+void begin_decision(const SimContext& c, SimState& st, PhysicsWorld& world, const std::vector<ResponderAction>& actions,
+                    ActionOptions& scratch);
 
 // One physics step of every responder: driving, repairing, spraying, refilling.
 void drive_responders(const SimContext& c, SimState& st, PhysicsWorld& world, double dt);

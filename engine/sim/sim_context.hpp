@@ -1,6 +1,7 @@
-// What the systems of an episode need from the scenario and layout, computed
-// once per scenario: edge geometry, reservation conflicts, parking places,
-// cargo slots, fire constants. Constant for every episode.
+// What the systems of an episode need from the scenario and layout: edge
+// geometry, reservation conflicts, parking places, cargo slots, fire
+// constants. Built once per scenario, inside its Model (model.hpp), and
+// constant for every episode.
 #pragma once
 
 #include <vector>
@@ -36,8 +37,8 @@ struct ModelConstants {
   double dispatch_period = 0.5;        // s between dispatch rounds
   double replan_wait = 3.0;            // s an AGV waits before re-routing
   double spur_queue_distance = 10.0;   // m: within this of a busy dead-end goal, wait
-  double give_way_wait = 20.0;
-  double jam_wait = 40.0;              // s: still stuck, a random step aside         // s an AGV waits before stepping out of its blocker's way
+  double give_way_wait = 20.0;         // s an AGV waits before stepping out of its blocker's way
+  double jam_wait = 40.0;              // s: still stuck, a random step aside
 };
 
 struct CargoSlot {

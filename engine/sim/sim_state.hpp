@@ -208,7 +208,6 @@ struct SimState {
   FireField fire;
   EpisodeCounters counters;
   std::vector<uint8_t> vf_ever;        // node ever in V^f (n_vf)
-  std::vector<std::vector<std::pair<int, int>>> near_pairs;  // scratch
   bool blew_up = false;                // physics went non-finite; the episode ended
   std::string blow_up_message;
 };

@@ -56,7 +56,7 @@ double Simulation::step(const std::vector<ResponderAction>& actions) { return st
 
 double Simulation::step(const std::vector<ResponderAction>& actions, FnRef<void()> each_physics_step) {
   if (done_) return 0;
-  begin_decision(ctx_, st_, *world_, actions);
+  begin_decision(ctx_, st_, *world_, actions, scratch_.options);
   for (int i = 0; i < substeps_ && !done_; ++i) {
     physics_step();
     if (each_physics_step) each_physics_step();
@@ -78,21 +78,20 @@ double Simulation::step(const std::vector<ResponderAction>& actions, FnRef<void(
 void Simulation::physics_step() {
   const double dt = world_->time_step();
   drive_responders(ctx_, st_, *world_, dt);
-  drive_agvs(ctx_, st_, *world_, dt);
+  drive_agvs(ctx_, st_, scratch_, *world_, dt);
   world_->step();
   ++st_.step;
   st_.time = static_cast<double>(st_.step) * dt;
 
   start_due_incidents(ctx_, st_, *world_, rng_);
   if (st_.time >= next_dispatch_) {
-    dispatch_tasks(ctx_, st_);
+    dispatch_tasks(ctx_, st_, scratch_);
     judge_deadlines(ctx_, st_, false);
     next_dispatch_ += ctx_.k.dispatch_period;
   }
   if (st_.time >= next_fire_) {
-    ignited_.clear();
-    step_fire(ctx_, st_, *world_, ctx_.k.fire_dt, ignited_);
-    chain_fires(ctx_, st_, *world_, ignited_);
+    step_fire(ctx_, st_, *world_, ctx_.k.fire_dt, scratch_);
+    chain_fires(ctx_, st_, *world_, scratch_.ignited);
     update_incidents(ctx_, st_, *world_, ctx_.k.fire_dt);
     next_fire_ += ctx_.k.fire_dt;
   }

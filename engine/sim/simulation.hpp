@@ -12,6 +12,7 @@
 #include "engine/sim/responders.hpp"
 #include "engine/base/rng.hpp"
 #include "engine/sim/model.hpp"
+#include "engine/sim/scratch.hpp"
 #include "engine/sim/sim_context.hpp"
 #include "engine/sim/sim_state.hpp"
 
@@ -62,7 +63,7 @@ class Simulation {
   double next_dispatch_ = 0, next_fire_ = 0, next_block_ = 0;
   double last_loss_frac_ = 0;
   std::vector<uint8_t> pair_close_;  // responder x AGV pairs inside d
-  std::vector<size_t> ignited_;      // scratch
+  SimScratch scratch_;               // the one scratch arena of this simulation
 };
 
 }  // namespace wire::engine

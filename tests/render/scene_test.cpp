@@ -33,8 +33,8 @@ struct SmallScene {
     if (fire) {
       engine::SimState& st = sim.state_for_testing();
       ignite(sim.context(), st, cell_at({15.5, 9.0}), 5e6);
-      std::vector<size_t> ignited;
-      for (int i = 0; i < 40; ++i) step_fire(sim.context(), st, sim.physics_for_testing(), 0.25, ignited);
+      engine::SimScratch scratch;
+      for (int i = 0; i < 40; ++i) step_fire(sim.context(), st, sim.physics_for_testing(), 0.25, scratch);
     }
     engine::HeuristicPolicy policy(engine::PolicyKind::greedy);
     policy.reset();

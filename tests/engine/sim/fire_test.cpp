@@ -31,10 +31,8 @@ struct Field {
     L.raster.grid.cell_of(p, x, y);
     return L.raster.grid.index(x, y);
   }
-  void step(double dt) {
-    std::vector<size_t> ignited;
-    step_fire(c, st, world, dt, ignited);
-  }
+  void step(double dt) { step_fire(c, st, world, dt, scratch); }
+  SimScratch scratch;
 };
 
 std::string two_shelves(double gap, double spread, const std::string& growth = "fast") {

@@ -1,0 +1,37 @@
+// The one scratch arena of a Simulation (Box2D's stack allocator, as named
+// buffers): memory the systems reuse every step so that a warm episode
+// allocates nothing. Never part of the episode's state: its contents mean
+// nothing between calls.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/base/geometry.hpp"
+#include "engine/layout/op_graph.hpp"
+#include "engine/sim/responders.hpp"
+#include "engine/sim/sim_state.hpp"
+
+namespace wire::engine {
+
+struct SimScratch {
+  SearchScratch search;
+  // Operations: routes, dispatch, deadlock cycles.
+  std::vector<NodeId> path;
+  std::vector<TaskId> ready;
+  std::vector<AgvId> idle;
+  std::vector<double> dist;
+  std::vector<AgvId> waits_for, chain;
+  std::vector<uint8_t> done;
+  std::vector<int> pos;
+  // Fire: per cluster cell counts and centres; cells still burning; reach.
+  std::vector<int> count;
+  std::vector<uint32_t> still;
+  std::vector<Vec2> sum;
+  std::vector<double> reach2;
+  std::vector<size_t> ignited;  // cells ignited by the last fire update
+  // Responders: what one may do now.
+  ActionOptions options;
+};
+
+}  // namespace wire::engine
