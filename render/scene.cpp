@@ -186,7 +186,7 @@ struct SceneRenderer::Impl {
     uint64_t key = 0xcbf29ce484222325ULL;
     for (const auto& slots : st.shelf_cargo) {
       key = fnv(key, slots.size());
-      for (const auto& sb : slots) key = fnv(key, static_cast<uint64_t>(sb.body));
+      for (const auto& sb : slots) key = fnv(key, static_cast<uint64_t>(sb.body.value()));
     }
     if (goods_built && key == goods_key) return;
     TriangleBatch& b = scratch;
@@ -346,7 +346,7 @@ struct SceneRenderer::Impl {
     }
     const engine::SimContext& ctx = sim.context();
     for (const auto& r : st.responders) {
-      if (!r.spraying || r.working_on < 0 || r.working_on >= static_cast<int>(st.incidents.size())) continue;
+      if (!r.spraying || !r.working_on.valid() || r.working_on.index() >= st.incidents.size()) continue;
       const Vec2 to = engine::incident_position(ctx, st, st.incidents[r.working_on]);
       const Vec2 d = to - r.pos;
       const double len = engine::norm(d);

@@ -19,6 +19,7 @@ target_compile_definitions(wire_test_support PUBLIC WIRE_TEST_DATA="${CMAKE_CURR
 wire_test_suite(engine_base_tests
   SOURCES
     engine/base/geometry_test.cpp
+    engine/base/ids_test.cpp
     engine/base/output_file_test.cpp
     engine/base/rng_test.cpp
   LIBS wire_base)

@@ -197,7 +197,7 @@ StepInfo Env::step_relaxed(std::span<const float> probs, const ObsBuffers& obs, 
 
 void Env::observe(const ObsBuffers& obs) {
   for (int i = 0; i < n_agents(); ++i) {
-    action_options(sim_.context(), sim_.state(), sim_.world(), i, options_[i]);
+    action_options(sim_.context(), sim_.state(), sim_.world(), ResponderId(i), options_[i]);
     observe_agent(i, obs.grid.data() + static_cast<size_t>(i) * grid_size(),
                   obs.vector.data() + static_cast<size_t>(i) * vector_size(),
                   obs.mask.data() + static_cast<size_t>(i) * act_.count, ws_);
@@ -293,14 +293,14 @@ void Env::observe_agent(int i, float* grid, float* v, uint8_t* mask, EnvWorkspac
   v[8] = me.place.at_node() ? 1.0f : 0.0f;
   // Open incidents, nearest by path first.
   const auto reachable = [&](NodeId x) { return L_.responder_reachable[x] != 0; };
-  std::vector<double>& node_dist = ws.node_dist;
+  NodeDistances& node_dist = ws.node_dist;
   std::vector<int32_t>& order = ws.incident_order;
   L_.gp.distances_from(node, node_dist, ws.search, reachable);
   order.clear();
   for (size_t k = 0; k < st.incidents.size(); ++k)
     if (st.incidents[k].state == IncidentState::open) order.push_back(static_cast<int32_t>(k));
   std::stable_sort(order.begin(), order.end(), [&](int32_t a, int32_t b) {
-    return node_dist[st.incidents[a].node] < node_dist[st.incidents[b].node];
+    return node_dist[st.incidents[a].node.index()] < node_dist[st.incidents[b].node.index()];
   });
   float* iv = v + kAgentFeatures;
   std::fill(iv, iv + static_cast<size_t>(kIncidentFeatures) * cfg_.max_incidents, 0.0f);
@@ -310,7 +310,7 @@ void Env::observe_agent(int i, float* grid, float* v, uint8_t* mask, EnvWorkspac
     const Vec2 p = incident_position(c, st, inc);
     const Vec2 d = p - me.pos;
     const double len = norm(d);
-    const double dist = node_dist[inc.node];
+    const double dist = node_dist[inc.node.index()];
     f[0] = 1;
     f[1 + static_cast<int>(inc.type)] = 1;
     f[4] = static_cast<float>(std::isfinite(dist) ? dist / (fs.x + fs.y) : 2.0);
@@ -337,7 +337,7 @@ void Env::compute_costs(float* costs) const {
   // the deadline.
   double late = 0;
   for (const Incident& inc : st.incidents) {
-    if (inc.state != IncidentState::open || inc.agv < 0) continue;
+    if (inc.state != IncidentState::open || !inc.agv.valid()) continue;
     const Agv& a = st.agvs[inc.agv];
     if (a.task == kNone) continue;
     const Task& t = st.tasks[a.task];
@@ -402,7 +402,7 @@ void Env::graph_snapshot(std::span<float> out) const {
   const SimState& st = sim_.state();
   const size_t nn = L_.gp.nodes.size();
   std::fill(f, f + nn * kNodeFeatures, 0.0f);
-  for (size_t s = 0; s < s_.shelves.size(); ++s) f[L_.gp.shelf_node[s] * kNodeFeatures + 0] += static_cast<float>(st.shelf_goods[s]);
+  for (size_t s = 0; s < s_.shelves.size(); ++s) f[L_.gp.shelf_node[s].index() * kNodeFeatures + 0] += static_cast<float>(st.shelf_goods[s]);
   const double ign = s_.fire.ignition_temperature;
   for (size_t k = 0; k < nn; ++k) {
     float* n = f + k * kNodeFeatures;
@@ -415,10 +415,10 @@ void Env::graph_snapshot(std::span<float> out) const {
   }
   for (const Incident& inc : st.incidents) {
     if (inc.state != IncidentState::open) continue;
-    f[inc.node * kNodeFeatures + 4] = 1;
-    f[inc.node * kNodeFeatures + 5] = static_cast<float>(1 + static_cast<int>(inc.type)) / 3.0f;
+    f[inc.node.index() * kNodeFeatures + 4] = 1;
+    f[inc.node.index() * kNodeFeatures + 5] = static_cast<float>(1 + static_cast<int>(inc.type)) / 3.0f;
   }
-  for (const Agv& a : st.agvs) f[nearest_node(c, a.place) * kNodeFeatures + 6] += 1;
+  for (const Agv& a : st.agvs) f[nearest_node(c, a.place).index() * kNodeFeatures + 6] += 1;
 }
 
 void Env::constraint_entities(int i, EnvWorkspace& ws) const {

@@ -115,7 +115,7 @@ struct ConstraintEntity {
 // Scratch for the const observers, owned by the caller (one per thread).
 struct EnvWorkspace {
   SearchScratch search;
-  std::vector<double> node_dist;
+  NodeDistances node_dist;
   std::vector<int32_t> incident_order;
   std::vector<ConstraintEntity> entities;
 };

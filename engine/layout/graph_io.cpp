@@ -68,11 +68,11 @@ std::string graph_json(const Scenario& s, const Layout& L) {
     const OpEdge& e = L.gp.edges[i];
     json path = json::array();
     for (Vec2 p : e.path) path.push_back(point(p));
-    edges.push_back({{"id", i}, {"a", e.a}, {"b", e.b}, {"length", r6(e.length)}, {"path", path}});
+    edges.push_back({{"id", i}, {"a", e.a.value()}, {"b", e.b.value()}, {"length", r6(e.length)}, {"path", path}});
   }
   json access = json::array();
   for (const ShelfAccess& a : L.gp.access)
-    access.push_back({{"shelf", s.shelves[a.shelf].id}, {"face", face_name(a.face)}, {"node", a.node},
+    access.push_back({{"shelf", s.shelves[a.shelf].id}, {"face", face_name(a.face)}, {"node", a.node.value()},
                       {"approach", r6(a.approach)}});
   j["operation_graph"] = {{"nodes", nodes}, {"edges", edges}, {"access", access}};
   json gn = json::array(), ge = json::array();
@@ -84,7 +84,7 @@ std::string graph_json(const Scenario& s, const Layout& L) {
                   {"ref", shelf ? s.shelves[n.index].id : s.stations[n.index].id},
                   {"pos", point(n.pos)},
                   {"w", r6(n.w)},
-                  {"node", n.op_node}});
+                  {"node", n.op_node.value()}});
   }
   for (const PhysEdge& e : L.g.edges) ge.push_back({{"a", e.a}, {"b", e.b}, {"d", r6(e.d)}});
   j["physical_graph"] = {{"nodes", gn}, {"edges", ge}};
@@ -106,7 +106,7 @@ std::string graph_dot(const Scenario& s, const Layout& L) {
     o << buf;
   }
   for (const OpEdge& e : L.gp.edges) {
-    std::snprintf(buf, sizeof buf, "  n%d -- n%d [len=%.3f, tooltip=\"%.2f m\"];\n", e.a, e.b, e.length, e.length);
+    std::snprintf(buf, sizeof buf, "  n%d -- n%d [len=%.3f, tooltip=\"%.2f m\"];\n", e.a.value(), e.b.value(), e.length, e.length);
     o << buf;
   }
   o << "}\n";

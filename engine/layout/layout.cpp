@@ -94,7 +94,7 @@ PhysicalGraph build_physical_graph(const Scenario& s, const OperationGraph& gp) 
   // nearest few such neighbours: a corridor lined with access spurs would
   // otherwise join every pair along it.
   constexpr int kMaxNeighbours = 6;
-  std::vector<double> dist(gp.nodes.size(), std::numeric_limits<double>::infinity());
+  NodeDistances dist(gp.nodes.size(), std::numeric_limits<double>::infinity());
   std::vector<NodeId> touched;
   for (const auto& [src, areas] : at) {
     for (size_t i = 0; i < areas.size(); ++i)

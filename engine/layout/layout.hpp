@@ -39,7 +39,7 @@ struct Layout {
   std::vector<uint8_t> responder_free;  // the same for responders, from the depot's floor
   OperationGraph gp;
   PhysicalGraph g;
-  std::vector<uint8_t> responder_reachable;  // per G' node
+  IdVec<NodeId, uint8_t> responder_reachable;  // per G' node
 };
 
 // Derives the layout; throws InputError when a station or shelf cannot be

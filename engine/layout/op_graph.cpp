@@ -10,15 +10,15 @@ namespace wire::engine {
 void OperationGraph::build_adjacency() {
   offsets_.assign(nodes.size() + 1, 0);
   for (const OpEdge& e : edges) {
-    ++offsets_[e.a + 1];
-    ++offsets_[e.b + 1];
+    ++offsets_[e.a.index() + 1];
+    ++offsets_[e.b.index() + 1];
   }
   for (size_t i = 0; i < nodes.size(); ++i) offsets_[i + 1] += offsets_[i];
   links_.resize(offsets_.back());
   std::vector<int32_t> fill(offsets_.begin(), offsets_.end() - 1);
   for (size_t e = 0; e < edges.size(); ++e) {
-    links_[fill[edges[e].a]++] = {edges[e].b, static_cast<EdgeId>(e)};
-    links_[fill[edges[e].b]++] = {edges[e].a, static_cast<EdgeId>(e)};
+    links_[fill[edges[e].a.index()]++] = {edges[e].b, EdgeId(e)};
+    links_[fill[edges[e].b.index()]++] = {edges[e].a, EdgeId(e)};
   }
 }
 
@@ -27,7 +27,7 @@ namespace {
 using Item = std::pair<double, NodeId>;
 
 void dijkstra(const OperationGraph& g, NodeId from, NodeId stop_at, OperationGraph::NodeFilter node_ok,
-              OperationGraph::EdgeFilter edge_ok, std::vector<double>& dist, std::vector<NodeId>& prev,
+              OperationGraph::EdgeFilter edge_ok, NodeDistances& dist, IdVec<NodeId, NodeId>& prev,
               std::vector<Item>& heap) {
   dist.assign(g.nodes.size(), std::numeric_limits<double>::infinity());
   prev.assign(g.nodes.size(), kNoNode);
@@ -59,13 +59,13 @@ void dijkstra(const OperationGraph& g, NodeId from, NodeId stop_at, OperationGra
 
 }  // namespace
 
-void OperationGraph::distances_from(NodeId from, std::vector<double>& out, SearchScratch& scratch,
+void OperationGraph::distances_from(NodeId from, NodeDistances& out, SearchScratch& scratch,
                                     NodeFilter node_ok) const {
   dijkstra(*this, from, kNoNode, node_ok, nullptr, out, scratch.prev, scratch.heap);
 }
 
-std::vector<double> OperationGraph::distances_from(NodeId from, NodeFilter node_ok) const {
-  std::vector<double> dist;
+NodeDistances OperationGraph::distances_from(NodeId from, NodeFilter node_ok) const {
+  NodeDistances dist;
   SearchScratch scratch;
   distances_from(from, dist, scratch, node_ok);
   return dist;
@@ -78,8 +78,8 @@ void OperationGraph::shortest_path(NodeId from, NodeId to, std::vector<NodeId>& 
     path.push_back(from);
     return;
   }
-  std::vector<double>& dist = scratch.dist;
-  std::vector<NodeId>& prev = scratch.prev;
+  NodeDistances& dist = scratch.dist;
+  IdVec<NodeId, NodeId>& prev = scratch.prev;
   dijkstra(*this, from, to, node_ok, edge_ok, dist, prev, scratch.heap);
   if (prev[to] == kNoNode) return;
   for (NodeId n = to; n != kNoNode; n = prev[n]) path.push_back(n);
@@ -94,7 +94,7 @@ std::vector<NodeId> OperationGraph::shortest_path(NodeId from, NodeId to, NodeFi
 }
 
 int OperationGraph::components() const {
-  std::vector<int> seen(nodes.size(), 0);
+  IdVec<NodeId, int> seen(nodes.size(), 0);
   int count = 0;
   std::vector<NodeId> stack;
   for (size_t s = 0; s < nodes.size(); ++s) {

@@ -9,12 +9,10 @@
 
 #include "engine/base/fn_ref.hpp"
 #include "engine/base/geometry.hpp"
+#include "engine/base/ids.hpp"
 
 namespace wire::engine {
 
-using NodeId = int32_t;
-using EdgeId = int32_t;
-inline constexpr NodeId kNoNode = -1;
 
 // What a node is for; a node may be several at once (an access point at an
 // aisle intersection).
@@ -53,15 +51,18 @@ struct OpEdge {
 // Memory a search reuses: the caller's (one per simulation or thread), so
 // searches that run every step allocate nothing once warm.
 struct SearchScratch {
-  std::vector<std::pair<double, int32_t>> heap;
-  std::vector<double> dist;
-  std::vector<int32_t> prev;
+  std::vector<std::pair<double, NodeId>> heap;
+  IdVec<NodeId, double> dist;
+  IdVec<NodeId, NodeId> prev;
 };
+
+// Path lengths from a node, per node (infinity when unreachable).
+using NodeDistances = IdVec<NodeId, double>;
 
 class OperationGraph {
  public:
-  std::vector<OpNode> nodes;
-  std::vector<OpEdge> edges;
+  IdVec<NodeId, OpNode> nodes;
+  IdVec<EdgeId, OpEdge> edges;
   std::vector<ShelfAccess> access;      // every reachable face
   std::vector<NodeId> shelf_node;       // primary access node per shelf
   std::vector<NodeId> station_node;     // node per station
@@ -73,16 +74,16 @@ class OperationGraph {
     NodeId node;
     EdgeId edge;
   };
-  const Link* links_begin(NodeId n) const { return links_.data() + offsets_[n]; }
-  const Link* links_end(NodeId n) const { return links_.data() + offsets_[n + 1]; }
-  int degree(NodeId n) const { return offsets_[n + 1] - offsets_[n]; }
+  const Link* links_begin(NodeId n) const { return links_.data() + offsets_[n.index()]; }
+  const Link* links_end(NodeId n) const { return links_.data() + offsets_[n.index() + 1]; }
+  int degree(NodeId n) const { return offsets_[n.index() + 1] - offsets_[n.index()]; }
 
   // Which nodes and edges a search may use (empty: all).
   using NodeFilter = FnRef<bool(NodeId)>;
   using EdgeFilter = FnRef<bool(EdgeId)>;
   // Shortest path lengths from `from` to every node (infinity when unreachable).
-  std::vector<double> distances_from(NodeId from, NodeFilter node_ok = nullptr) const;
-  void distances_from(NodeId from, std::vector<double>& out, SearchScratch& scratch, NodeFilter node_ok = nullptr) const;
+  NodeDistances distances_from(NodeId from, NodeFilter node_ok = nullptr) const;
+  void distances_from(NodeId from, NodeDistances& out, SearchScratch& scratch, NodeFilter node_ok = nullptr) const;
   // Node sequence of a shortest path, empty when there is none. Ties are
   // broken by node id, so paths never depend on heap order.
   std::vector<NodeId> shortest_path(NodeId from, NodeId to, NodeFilter node_ok = nullptr,

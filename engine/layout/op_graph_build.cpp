@@ -561,7 +561,7 @@ class Builder {
   std::vector<int64_t> toward_skel_;
   std::vector<Anchor> anchors_;
   std::vector<NodeId> node_of_px_;
-  std::vector<size_t> rep_;
+  IdVec<NodeId, size_t> rep_;  // a raster cell per node
   std::vector<Spur> spurs_;
   std::vector<std::pair<int, NodeId>> station_nodes_;
   std::vector<std::vector<Vec2>> raw_paths_;

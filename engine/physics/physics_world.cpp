@@ -26,7 +26,7 @@ struct PhysicsWorld::Impl {
     std::unique_ptr<btMotionState> motion;
     double dormant_mass = 0;  // > 0: a dynamic body held static until woken
   };
-  std::vector<Body> bodies;  // by BodyId; removed ones are empty
+  IdVec<BodyId, Body> bodies;  // removed ones are empty
   std::map<std::array<float, 3>, std::unique_ptr<btBoxShape>> boxes;
   std::vector<std::unique_ptr<btCollisionShape>> shapes;  // compounds, meshes
   struct MeshData {
@@ -56,12 +56,12 @@ struct PhysicsWorld::Impl {
     body->setCollisionFlags(body->getCollisionFlags() | flags);
     world.addRigidBody(body.get());
     bodies.push_back({std::move(body), std::move(motion)});
-    return static_cast<BodyId>(bodies.size() - 1);
+    return BodyId(bodies.size() - 1);
   }
 
   btRigidBody& get(BodyId id) const {
-    if (id < 0 || static_cast<size_t>(id) >= bodies.size() || !bodies[id].body)
-      throw std::logic_error("PhysicsWorld: no body " + std::to_string(id));
+    if (!id.valid() || id.index() >= bodies.size() || !bodies[id].body)
+      throw std::logic_error("PhysicsWorld: no body " + std::to_string(id.value()));
     return *bodies[id].body;
   }
 };
@@ -176,7 +176,7 @@ void PhysicsWorld::remove(BodyId id) {
 }
 
 bool PhysicsWorld::exists(BodyId id) const {
-  return id >= 0 && static_cast<size_t>(id) < impl_->bodies.size() && impl_->bodies[id].body != nullptr;
+  return id.valid() && id.index() < impl_->bodies.size() && impl_->bodies[id].body != nullptr;
 }
 
 void PhysicsWorld::set_kinematic_pose(BodyId id, Vec3 centre, double yaw_rad) {

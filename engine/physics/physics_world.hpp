@@ -8,12 +8,11 @@
 #include <vector>
 
 #include "engine/base/geometry.hpp"
+#include "engine/base/ids.hpp"
 #include "engine/scenario/mesh.hpp"
 
 namespace wire::engine {
 
-using BodyId = int32_t;
-inline constexpr BodyId kNoBody = -1;
 
 struct PhysicsSettings {
   double rate = 60;            // Hz, fixed step

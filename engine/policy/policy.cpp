@@ -53,7 +53,7 @@ ResponderAction move_toward(const SimContext& c, const SimState& st, ResponderId
   }
   // On an edge: carry on, or turn back if the goal lies behind.
   const double len = c.edge_length(r.place.edge);
-  const std::vector<double> d = route_distances(c, goal, ok);
+  const NodeDistances d = route_distances(c, goal, ok);
   const double ahead = (len - r.place.along) + d[r.place.to];
   const double behind = r.place.along + d[r.place.from];
   return {ActionKind::move, ahead <= behind ? r.place.to : r.place.from};
@@ -194,7 +194,7 @@ ResponderAction HeuristicPolicy::pursue(const Simulation& sim, ResponderId rid, 
     const Agv& agv = st.agvs[inc.agv];
     if (!agv.place.at_node()) {
       const NodeId other = agv.place.from == r.place.from ? agv.place.to : agv.place.from;
-      if (c.edge_between(r.place.from, other) >= 0) a = {ActionKind::move, other};
+      if (c.edge_between(r.place.from, other).valid()) a = {ActionKind::move, other};
     }
   }
   return a;

@@ -94,7 +94,7 @@ bool cargo_in_the_way(const SimContext& c, const PhysicsWorld& world, BodyId b) 
 }
 
 Vec2 incident_position(const SimContext& c, const SimState& st, const Incident& inc) {
-  if (inc.agv >= 0) return st.agvs[inc.agv].pos;
+  if (inc.agv.valid()) return st.agvs[inc.agv].pos;
   if (inc.type == IncidentType::fire && inc.cluster >= 0 && st.fire.clusters[inc.cluster].alive)
     return st.fire.clusters[inc.cluster].centre;
   if (inc.shelf >= 0) return shelf_front(c, inc.shelf, nullptr);
@@ -119,7 +119,7 @@ std::array<double, 3> explanatory(const SimContext& c, const SimState& st, const
     case IncidentType::fire: {
       const double T = max_temperature(c, st, inc);
       const bool burning = T >= c.k.flame_temperature;
-      if (inc.agv >= 0) {
+      if (inc.agv.valid()) {
         x[0] = burning ? inc.onset_speed : 0.0;
         x[1] = burning ? carried_mass(c, st, st.agvs[inc.agv]) / 10 : 0.0;
       }
@@ -183,7 +183,7 @@ void start_due_incidents(const SimContext& c, SimState& st, PhysicsWorld& world,
     const Grid& g = c.L.raster.grid;
     if (inc.type == IncidentType::fire) {
       int x, y;
-      const Vec2 at = inc.agv >= 0 ? st.agvs[inc.agv].pos : c.s.shelves[inc.shelf].pos;
+      const Vec2 at = inc.agv.valid() ? st.agvs[inc.agv].pos : c.s.shelves[inc.shelf].pos;
       g.cell_of(at, x, y);
       inc.cell = static_cast<int>(g.index(std::clamp(x, 0, g.nx - 1), std::clamp(y, 0, g.ny - 1)));
     }
@@ -232,7 +232,7 @@ void start_due_incidents(const SimContext& c, SimState& st, PhysicsWorld& world,
         break;
       }
       case IncidentType::fire: {
-        if (inc.agv >= 0) {
+        if (inc.agv.valid()) {
           Agv& a = st.agvs[inc.agv];
           a.failed = true;  // a burning AGV halts
           a.speed = 0;
@@ -301,7 +301,7 @@ void update_incidents(const SimContext& c, SimState& st, const PhysicsWorld& wor
       --st.counters.incidents_open;
       ++st.counters.incidents_resolved;
       st.pending.succ += c.s.reward.r_s;
-      if (inc.agv >= 0 && inc.type == IncidentType::device_failure) st.agvs[inc.agv].failed = false;
+      if (inc.agv.valid() && inc.type == IncidentType::device_failure) st.agvs[inc.agv].failed = false;
     }
   }
 }

@@ -14,7 +14,7 @@ EpisodeMetrics compute_metrics(const SimContext& c, const SimState& st) {
   int n_vf = 0, n_vf_done = 0;
   std::vector<int> open_or_failed(c.L.gp.nodes.size(), 0);
   for (const Incident& inc : st.incidents)
-    if (inc.state == IncidentState::open || inc.state == IncidentState::failed) open_or_failed[inc.node] = 1;
+    if (inc.state == IncidentState::open || inc.state == IncidentState::failed) open_or_failed[inc.node.index()] = 1;
   for (size_t n = 0; n < st.vf_ever.size(); ++n) {
     if (!st.vf_ever[n]) continue;
     ++n_vf;

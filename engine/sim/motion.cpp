@@ -18,7 +18,7 @@ std::vector<NodeId> plan_route(const SimContext& c, NodeId from, NodeId to, Oper
   return c.L.gp.shortest_path(from, to, node_ok, edge_ok);
 }
 
-std::vector<double> route_distances(const SimContext& c, NodeId from, OperationGraph::NodeFilter node_ok) {
+NodeDistances route_distances(const SimContext& c, NodeId from, OperationGraph::NodeFilter node_ok) {
   return c.L.gp.distances_from(from, node_ok);
 }
 

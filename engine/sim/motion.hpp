@@ -22,7 +22,7 @@ std::vector<NodeId> plan_route(const SimContext& c, NodeId from, NodeId to,
                                OperationGraph::EdgeFilter edge_ok = nullptr);
 
 // Distances from `from` to every node under the same filters.
-std::vector<double> route_distances(const SimContext& c, NodeId from, OperationGraph::NodeFilter node_ok = nullptr);
+NodeDistances route_distances(const SimContext& c, NodeId from, OperationGraph::NodeFilter node_ok = nullptr);
 
 // Moves a body driven along G' (an Agv or a Responder) to where its place
 // says: its position, its heading while on an edge, and its kinematic pose

@@ -59,7 +59,8 @@ NodeId agv_node(const Agv& a) { return a.place.at_node() ? a.place.from : a.plac
 // each other in a cycle (two meeting in a corridor), the least urgent one
 // retreats to the nearest node off the other's way (resolve_deadlocks).
 
-bool free_for(const std::vector<AgvId>& holders, int32_t r, AgvId me) { return holders[r] < 0 || holders[r] == me; }
+template <class I>
+bool free_for(const IdVec<I, AgvId>& holders, I r, AgvId me) { return !holders[r].valid() || holders[r] == me; }
 
 bool node_available(const SimContext& c, const SimState& st, NodeId n, AgvId me) {
   if (st.node_blocked[n] || !free_for(st.node_holder, n, me)) return false;
@@ -99,7 +100,7 @@ Way way_ahead(const SimContext& c, const Agv& a, NodeId from, size_t k) {
   for (size_t i = k; i < a.route.size() && out.n < static_cast<int>(out.steps.size()); ++i) {
     const NodeId next = a.route[i];
     const EdgeId e = c.edge_between(at, next);
-    if (e < 0) break;
+    if (!e.valid()) break;
     out.steps[out.n++] = {e, next};
     if (next == a.goal || c.L.gp.degree(next) == 2) break;
     at = next;
@@ -120,11 +121,11 @@ bool acquire_ahead(const SimContext& c, SimState& st, AgvId me, NodeId from, siz
 }
 
 void release_node(SimState& st, NodeId n, AgvId me) {
-  if (n >= 0 && st.node_holder[n] == me) st.node_holder[n] = kNone;
+  if (n.valid() && st.node_holder[n] == me) st.node_holder[n] = kNone;
 }
 
 void release_edge(SimState& st, EdgeId e, AgvId me) {
-  if (e >= 0 && st.edge_holder[e] == me) st.edge_holder[e] = kNone;
+  if (e.valid() && st.edge_holder[e] == me) st.edge_holder[e] = kNone;
 }
 
 // Where other AGVs stand still (waiting, handling, parked, stopped): routes go
@@ -147,12 +148,12 @@ void set_route(const SimContext& c, SimState& st, SimScratch& sc, AgvId id, Node
   auto hard = [&](NodeId n) {
     if (st.node_blocked[n]) return false;
     const AgvId h = st.node_holder[n];
-    return h < 0 || h == id || !st.agvs[h].failed;
+    return !h.valid() || h == id || !st.agvs[h].failed;
   };
   auto hard_edge = [&](EdgeId e) {
     if (st.edge_blocked[e]) return false;
     const AgvId h = st.edge_holder[e];
-    return h < 0 || h == id || !st.agvs[h].failed;
+    return !h.valid() || h == id || !st.agvs[h].failed;
   };
   auto soft = [&](NodeId n) { return hard(n) && (n == goal || !stands_at(st, n, id)); };
   std::vector<NodeId>& path = sc.path;
@@ -223,7 +224,7 @@ double urgency(const SimState& st, AgvId id) {
 // The AGV whose reservation keeps `me` from its way ahead.
 AgvId blocker_ahead(const SimContext& c, const SimState& st, AgvId me) {
   const Agv& a = st.agvs[me];
-  const auto other = [&](AgvId h) { return h >= 0 && h != me; };
+  const auto other = [&](AgvId h) { return h.valid() && h != me; };
   for (const Step& s : way_ahead(c, a, a.place.from, 0)) {
     if (other(st.edge_holder[s.edge])) return st.edge_holder[s.edge];
     if (other(st.node_holder[s.node])) return st.node_holder[s.node];
@@ -246,8 +247,8 @@ bool retreat(const SimContext& c, SimState& st, AgvId id, AgvId other) {
   const OperationGraph& g = c.L.gp;
   std::vector<uint8_t> in_way(g.nodes.size(), 0);
   const auto mark = [&](NodeId n) {
-    in_way[n] = 1;
-    for (NodeId m : c.node_conflicts[n]) in_way[m] = 1;
+    in_way[n.index()] = 1;
+    for (NodeId m : c.node_conflicts[n]) in_way[m.index()] = 1;
   };
   mark(agv_node(o));
   for (NodeId n : o.route) mark(n);
@@ -255,28 +256,28 @@ bool retreat(const SimContext& c, SimState& st, AgvId id, AgvId other) {
   for (size_t i = 0; i < g.nodes.size(); ++i)
     if (g.nodes[i].roles & kStation) in_way[i] = 1;
   for (const Agv& x : st.agvs)
-    if (x.goal != kNoNode && x.task != kNone) in_way[x.goal] = 1;
-  const auto held_by_other = [&](NodeId n) { return st.node_holder[n] >= 0 && st.node_holder[n] != id; };
+    if (x.goal != kNoNode && x.task != kNone) in_way[x.goal.index()] = 1;
+  const auto held_by_other = [&](NodeId n) { return st.node_holder[n].valid() && st.node_holder[n] != id; };
   std::vector<NodeId> prev(g.nodes.size(), kNoNode);
   std::vector<uint8_t> seen(g.nodes.size(), 0);
   std::vector<NodeId> queue{a.place.from};
-  seen[a.place.from] = 1;
+  seen[a.place.from.index()] = 1;
   for (size_t qi = 0; qi < queue.size(); ++qi) {
     const NodeId n = queue[qi];
-    if (!in_way[n] && n != a.place.from) {
+    if (!in_way[n.index()] && n != a.place.from) {
       std::vector<NodeId> path;
-      for (NodeId m = n; m != a.place.from; m = prev[m]) path.push_back(m);
+      for (NodeId m = n; m != a.place.from; m = prev[m.index()]) path.push_back(m);
       std::reverse(path.begin(), path.end());
       a.route = path;
       a.sidestep = true;
       return true;
     }
     for (auto l = g.links_begin(n); l != g.links_end(n); ++l) {
-      if (seen[l->node] || held_by_other(l->node) || st.node_blocked[l->node] || st.edge_blocked[l->edge]) continue;
+      if (seen[l->node.index()] || held_by_other(l->node) || st.node_blocked[l->node] || st.edge_blocked[l->edge]) continue;
       // The first step must be free to take now, or the retreat goes nowhere.
       if (n == a.place.from && (!edge_available(c, st, l->edge, id) || !node_available(c, st, l->node, id))) continue;
-      seen[l->node] = 1;
-      prev[l->node] = n;
+      seen[l->node.index()] = 1;
+      prev[l->node.index()] = n;
       queue.push_back(l->node);
     }
   }
@@ -288,7 +289,7 @@ bool retreat(const SimContext& c, SimState& st, AgvId id, AgvId other) {
 bool goal_claimed(const SimContext& c, const SimState& st, AgvId id) {
   const Agv& a = st.agvs[id];
   if (a.goal == kNoNode) return false;
-  if (st.node_holder[a.goal] >= 0 && st.node_holder[a.goal] != id) return true;
+  if (st.node_holder[a.goal].valid() && st.node_holder[a.goal] != id) return true;
   if (c.L.gp.degree(a.goal) > 1) return false;
   // Far off, drive on; the queue forms only near the spur.
   double left = 0;
@@ -321,8 +322,8 @@ bool nudge(const SimContext& c, SimState& st, SimScratch& sc, AgvId o, AgvId req
     set_route(c, st, sc, o, a.home);
     const Agv& r = st.agvs[requester];
     const bool along = !a.route.empty() && std::find(r.route.begin(), r.route.end(), a.route.front()) != r.route.end();
-    const EdgeId e = a.route.empty() ? -1 : c.edge_between(a.place.from, a.route.front());
-    if (!along && e >= 0 && edge_available(c, st, e, o) && node_available(c, st, a.route.front(), o)) {
+    const EdgeId e = a.route.empty() ? kNoEdge : c.edge_between(a.place.from, a.route.front());
+    if (!along && e.valid() && edge_available(c, st, e, o) && node_available(c, st, a.route.front(), o)) {
       a.mode = AgvMode::parking;
       return true;
     }
@@ -334,7 +335,7 @@ bool nudge(const SimContext& c, SimState& st, SimScratch& sc, AgvId o, AgvId req
   const NodeId at = st.agvs[o].place.from;
   for (auto l = c.L.gp.links_begin(at); l != c.L.gp.links_end(at); ++l) {
     const AgvId q = st.node_holder[l->node];
-    if (q >= 0 && q != requester && q != o && parked(st.agvs[q]) && nudge(c, st, sc, q, o, depth + 1)) return true;
+    if (q.valid() && q != requester && q != o && parked(st.agvs[q]) && nudge(c, st, sc, q, o, depth + 1)) return true;
   }
   return false;
 }
@@ -351,19 +352,19 @@ void resolve_deadlocks(const SimContext& c, SimState& st, SimScratch& sc) {
     if (waiting(st.agvs[i]) && st.agvs[i].waited >= 1.0) waits_for[i] = blocker_ahead(c, st, static_cast<AgvId>(i));
   for (size_t i = 0; i < n; ++i) {
     const AgvId b = waits_for[i];
-    if (b >= 0 && parked(st.agvs[b])) nudge(c, st, sc, b, static_cast<AgvId>(i), 0);
+    if (b.valid() && parked(st.agvs[b])) nudge(c, st, sc, b, static_cast<AgvId>(i), 0);
   }
   // An AGV waiting for its goal to be free, standing in another's way, steps off it.
   for (size_t i = 0; i < n; ++i) {
     const AgvId b = waits_for[i];
-    if (b >= 0 && st.agvs[b].waiting_claim && waiting(st.agvs[b])) retreat(c, st, b, static_cast<AgvId>(i));
+    if (b.valid() && st.agvs[b].waiting_claim && waiting(st.agvs[b])) retreat(c, st, b, static_cast<AgvId>(i));
   }
   // An idle AGV standing on another's goal goes home (or anywhere else).
   for (size_t i = 0; i < n; ++i) {
     const Agv& a = st.agvs[i];
     if (!waiting(a) || a.goal == kNoNode) continue;
     const AgvId h = st.node_holder[a.goal];
-    if (h < 0 || h == static_cast<AgvId>(i)) continue;
+    if (!h.valid() || h == static_cast<AgvId>(i)) continue;
     Agv& o = st.agvs[h];
     if (o.failed || o.task != kNone || !o.place.at_node() || !o.route.empty() || o.dwell > 0) continue;
     if (o.home != a.goal) {
@@ -375,7 +376,7 @@ void resolve_deadlocks(const SimContext& c, SimState& st, SimScratch& sc) {
   }
   // Waiting long on anything at all: step back out of the blocker's way.
   for (size_t i = 0; i < n; ++i)
-    if (waits_for[i] >= 0 && st.agvs[i].waited >= c.k.give_way_wait) {
+    if (waits_for[i].valid() && st.agvs[i].waited >= c.k.give_way_wait) {
       if (retreat(c, st, static_cast<AgvId>(i), waits_for[i])) st.agvs[i].waited = 0;
     }
   // Jammed for long all the same: a step to a neighbour picked at random (but
@@ -403,25 +404,25 @@ void resolve_deadlocks(const SimContext& c, SimState& st, SimScratch& sc) {
     chain.clear();
     pos.assign(n, -1);
     AgvId cur = static_cast<AgvId>(start);
-    while (cur >= 0 && !done[cur] && pos[cur] < 0) {
-      pos[cur] = static_cast<int>(chain.size());
+    while (cur.valid() && !done[cur.index()] && pos[cur.index()] < 0) {
+      pos[cur.index()] = static_cast<int>(chain.size());
       chain.push_back(cur);
-      cur = waits_for[cur];
+      cur = waits_for[cur.index()];
     }
-    for (AgvId x : chain) done[x] = 1;
-    if (cur < 0 || pos[cur] < 0) continue;
-    std::vector<AgvId> cycle(chain.begin() + pos[cur], chain.end());
+    for (AgvId x : chain) done[x.index()] = 1;
+    if (!cur.valid() || pos[cur.index()] < 0) continue;
+    std::vector<AgvId> cycle(chain.begin() + pos[cur.index()], chain.end());
     std::stable_sort(cycle.begin(), cycle.end(), [&](AgvId x, AgvId y) { return urgency(st, x) > urgency(st, y); });
     bool freed = false;
     for (AgvId x : cycle)
-      if ((freed = retreat(c, st, x, waits_for[x]))) break;
+      if ((freed = retreat(c, st, x, waits_for[x.index()]))) break;
     // Everyone in the cycle boxed in: move a neighbour that boxes one of them in.
     for (size_t k = 0; !freed && k < cycle.size(); ++k) {
       const AgvId x = cycle[k];
       const NodeId at = st.agvs[x].place.from;
       for (auto l = c.L.gp.links_begin(at); !freed && l != c.L.gp.links_end(at); ++l) {
         const AgvId y = st.node_holder[l->node];
-        if (y < 0 || y == x || y == waits_for[x] || st.agvs[y].failed || !st.agvs[y].place.at_node() ||
+        if (!y.valid() || y == x || y == waits_for[x.index()] || st.agvs[y].failed || !st.agvs[y].place.at_node() ||
             st.agvs[y].dwell > 0 || st.agvs[y].moving)
           continue;
         freed = retreat(c, st, y, x);
@@ -477,12 +478,12 @@ void generate_tasks(const SimContext& c, SimState& st, Rng& rng) {
 void place_agvs(const SimContext& c, SimState& st, PhysicsWorld& world) {
   st.agvs.assign(c.s.fleet.count, Agv{});
   for (int i = 0; i < c.s.fleet.count; ++i) {
-    Agv& a = st.agvs[i];
+    Agv& a = st.agvs[static_cast<size_t>(i)];
     a.home = c.parking[static_cast<size_t>(i) % c.parking.size()];
-    a.place = {a.home, a.home, -1, 0};
+    a.place = {a.home, a.home, kNoEdge, 0};
     a.pos = c.L.gp.nodes[a.home].pos;
     a.body = world.add_kinematic_box(c.s.fleet.size, {a.pos.x, a.pos.y, 0.5 * c.s.fleet.size.z + 0.01}, 0);
-    if (st.node_holder[a.home] < 0) st.node_holder[a.home] = i;
+    if (!st.node_holder[a.home].valid()) st.node_holder[a.home] = AgvId(i);
   }
 }
 
@@ -502,7 +503,7 @@ void dispatch_tasks(const SimContext& c, SimState& st, SimScratch& sc) {
         idle.push_back(static_cast<AgvId>(i));
     }
     if (idle.empty()) return;
-    std::vector<double>& d = sc.dist;
+    NodeDistances& d = sc.dist;
     c.L.gp.distances_from(pickup_node(st.tasks[t]), d, sc.search);
     AgvId best = idle[0];
     for (AgvId a : idle)
@@ -593,7 +594,7 @@ void drive_agvs(const SimContext& c, SimState& st, SimScratch& sc, PhysicsWorld&
         if (w.node == n || w.edge == e) return true;
       return false;
     };
-    if (a.held_from && a.place.along > c.agv_clearance && !needed_ahead(a.place.from, -1)) {
+    if (a.held_from && a.place.along > c.agv_clearance && !needed_ahead(a.place.from, kNoEdge)) {
       release_node(st, a.place.from, id);
       a.held_from = false;
     }
@@ -601,14 +602,14 @@ void drive_agvs(const SimContext& c, SimState& st, SimScratch& sc, PhysicsWorld&
       const NodeId to = a.place.to;
       const double over = a.place.along - len;
       if (!needed_ahead(kNoNode, a.place.edge)) release_edge(st, a.place.edge, id);
-      if (a.held_from && !needed_ahead(a.place.from, -1)) release_node(st, a.place.from, id);
+      if (a.held_from && !needed_ahead(a.place.from, kNoEdge)) release_node(st, a.place.from, id);
       a.held_from = false;
       a.route.erase(a.route.begin());
       if (a.next_ready && !a.route.empty()) {
         a.place = {to, a.route.front(), c.edge_between(to, a.route.front()), over};
         a.held_from = true;
       } else {
-        a.place = {to, to, -1, 0};
+        a.place = {to, to, kNoEdge, 0};
         a.speed = 0;
         a.moving = false;
       }

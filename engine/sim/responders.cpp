@@ -90,7 +90,7 @@ BodyId pickup_target(const SimContext& c, const SimState& st, const PhysicsWorld
 void place_responders(const SimContext& c, SimState& st, PhysicsWorld& world) {
   st.responders.assign(c.s.responders.count, Responder{});
   for (Responder& r : st.responders) {
-    r.place = {c.depot_node, c.depot_node, -1, 0};
+    r.place = {c.depot_node, c.depot_node, kNoEdge, 0};
     r.pos = c.L.gp.nodes[c.depot_node].pos;
     r.extinguishant = c.s.responders.extinguishant;
     r.body = world.add_kinematic_box(c.s.responders.size, {r.pos.x, r.pos.y, body_z(c)}, 0);
@@ -186,7 +186,7 @@ void drive_responders(const SimContext& c, SimState& st, PhysicsWorld& world, do
       if (r.place.at_node()) {
         if (r.place.from != target) {
           const EdgeId e = c.edge_between(r.place.from, target);
-          if (e >= 0) r.place = {r.place.from, target, e, 0};
+          if (e.valid()) r.place = {r.place.from, target, e, 0};
         }
       } else if (target == r.place.from) {
         // Turn back along the same edge.
@@ -195,7 +195,7 @@ void drive_responders(const SimContext& c, SimState& st, PhysicsWorld& world, do
       if (!r.place.at_node()) {
         r.speed = approach(r.speed, vmax, acc, dt);
         r.place.along += r.speed * dt;
-        if (r.place.along >= c.edge_length(r.place.edge)) r.place = {r.place.to, r.place.to, -1, 0};
+        if (r.place.along >= c.edge_length(r.place.edge)) r.place = {r.place.to, r.place.to, kNoEdge, 0};
       } else {
         r.speed = 0;
       }
@@ -205,7 +205,7 @@ void drive_responders(const SimContext& c, SimState& st, PhysicsWorld& world, do
       r.speed = approach(r.speed, 0.0, 4 * acc, dt);
       if (!r.place.at_node() && r.speed > 0) {
         r.place.along += r.speed * dt;
-        if (r.place.along >= c.edge_length(r.place.edge)) r.place = {r.place.to, r.place.to, -1, 0};
+        if (r.place.along >= c.edge_length(r.place.edge)) r.place = {r.place.to, r.place.to, kNoEdge, 0};
         pose_on_graph(c, r, body_z(c), world);
       }
     }

@@ -17,7 +17,7 @@ void place_responders(const SimContext& c, SimState& st, PhysicsWorld& world);
 // What each action would do now, for masks and policies.
 struct ActionOptions {
   std::vector<NodeId> moves;      // nodes a move may head for
-  IncidentId respond = kNone;     // the incident a respond would work on
+  IncidentId respond;             // the incident a respond would work on (none: none)
   BodyId pickup = kNoBody;        // the cargo a pickup would take
   bool drop = false;
   bool at_drop_zone = false;

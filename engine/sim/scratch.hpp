@@ -20,7 +20,7 @@ struct SimScratch {
   std::vector<NodeId> path;
   std::vector<TaskId> ready;
   std::vector<AgvId> idle;
-  std::vector<double> dist;
+  NodeDistances dist;
   std::vector<AgvId> waits_for, chain;
   std::vector<uint8_t> done;
   std::vector<int> pos;

@@ -55,21 +55,21 @@ SimContext::SimContext(const Scenario& sc, const Layout& lay) : s(sc), L(lay) {
     const std::vector<double> dist = gp.distances_from(key[k]);
     // Walk each key node back to the source along a shortest path.
     for (NodeId t : key) {
-      if (!std::isfinite(dist[t])) continue;
+      if (!std::isfinite(dist[t.index()])) continue;
       NodeId cur = t;
       for (size_t guard = 0; guard < gp.nodes.size() && cur != key[k]; ++guard) {
         NodeId best = kNoNode;
         for (auto l = gp.links_begin(cur); l != gp.links_end(cur); ++l)
-          if (std::abs(dist[l->node] + gp.edges[l->edge].length - dist[cur]) < 1e-9 && (best == kNoNode || l->node < best))
+          if (std::abs(dist[l->node.index()] + gp.edges[l->edge].length - dist[cur.index()]) < 1e-9 && (best == kNoNode || l->node < best))
             best = l->node;
         if (best == kNoNode) break;
-        if (best != key[k]) through[best] += 1;
+        if (best != key[k]) through[best.index()] += 1;
         cur = best;
       }
     }
   }
-  std::vector<NodeId> rest(gp.nodes.size());
-  std::iota(rest.begin(), rest.end(), 0);
+  std::vector<NodeId> rest;
+  for (size_t n = 0; n < gp.nodes.size(); ++n) rest.push_back(NodeId(n));
   // Dead ends first, then corridor nodes serving no shelf, then shelves'
   // access points, then junctions (a parked AGV there stands in every way
   // through it), stations last; fewest routes first within each.
@@ -78,17 +78,17 @@ SimContext::SimContext(const Scenario& sc, const Layout& lay) : s(sc), L(lay) {
     int rank = gp.degree(n) <= 1 ? 0 : gp.degree(n) == 2 ? 1 : 3;
     if (rank == 1 && (node.roles & kAccess)) rank = 2;
     if (node.roles & kStation) rank = 4;
-    return rank * 1e9 + through[n];
+    return rank * 1e9 + through[n.index()];
   };
   std::stable_sort(rest.begin(), rest.end(), [&](NodeId a, NodeId b) { return penalty(a) < penalty(b); });
   order.insert(order.end(), rest.begin(), rest.end());
   std::vector<uint8_t> taken(gp.nodes.size(), 0);
   for (NodeId n : order) {
     if (static_cast<int>(parking.size()) >= s.fleet.count) break;
-    if (taken[n]) continue;
+    if (taken[n.index()]) continue;
     parking.push_back(n);
-    taken[n] = 1;
-    for (NodeId m : node_conflicts[n]) taken[m] = 1;
+    taken[n.index()] = 1;
+    for (NodeId m : node_conflicts[n]) taken[m.index()] = 1;
   }
   for (NodeId n : order) {  // more AGVs than spread-out places: share what is left
     if (static_cast<int>(parking.size()) >= s.fleet.count) break;
@@ -146,7 +146,7 @@ Vec2 SimContext::edge_point(EdgeId e, NodeId from, double along, double* heading
 EdgeId SimContext::edge_between(NodeId a, NodeId b) const {
   for (auto l = L.gp.links_begin(a); l != L.gp.links_end(a); ++l)
     if (l->node == b) return l->edge;
-  return -1;
+  return kNoEdge;
 }
 
 }  // namespace wire::engine

@@ -51,12 +51,12 @@ struct SimContext {
   ModelConstants k;
 
   // Edge geometry: cumulative arclength at each path point.
-  std::vector<std::vector<double>> edge_arc;
+  IdVec<EdgeId, std::vector<double>> edge_arc;
   // Reservation conflicts (docs/model.md): nodes within the AGV clearance of a
   // node, and nodes within it of an edge's inner part.
-  std::vector<std::vector<NodeId>> node_conflicts;
-  std::vector<std::vector<NodeId>> edge_near_nodes;
-  std::vector<std::vector<EdgeId>> node_near_edges;  // the inverse of edge_near_nodes
+  IdVec<NodeId, std::vector<NodeId>> node_conflicts;
+  IdVec<EdgeId, std::vector<NodeId>> edge_near_nodes;
+  IdVec<NodeId, std::vector<EdgeId>> node_near_edges;  // the inverse of edge_near_nodes
   double agv_clearance = 0;  // m: centres closer than this may touch
   std::vector<NodeId> parking;  // one per AGV
 

@@ -9,25 +9,21 @@
 #include <vector>
 
 #include "engine/base/geometry.hpp"
+#include "engine/base/ids.hpp"
 #include "engine/layout/op_graph.hpp"
 #include "engine/physics/physics_world.hpp"
 #include "engine/scenario/scenario.hpp"
 
 namespace wire::engine {
 
-using AgvId = int32_t;
-using ResponderId = int32_t;
-using TaskId = int32_t;
-using IncidentId = int32_t;
-inline constexpr int32_t kNone = -1;
 
 // Where a body driven along G' is: at a node, or on an edge from `from` to `to`.
 struct GraphPlace {
   NodeId from = kNoNode;
   NodeId to = kNoNode;     // == from when standing at a node
-  EdgeId edge = -1;        // the edge being driven, -1 at a node
+  EdgeId edge;             // the edge being driven, none at a node
   double along = 0;        // m driven along the edge from `from`
-  bool at_node() const { return edge < 0; }
+  bool at_node() const { return !edge.valid(); }
 };
 
 // --- operations (paper Def. 3) ------------------------------------------------
@@ -48,7 +44,7 @@ struct Task {
   double deadline = 0;         // t_d
   double started = -1;         // when an AGV took it (t_n counts from here)
   double finished = -1;
-  AgvId agv = kNone;
+  AgvId agv;
   TaskStatus status = TaskStatus::pending;
   bool deadline_counted = false;  // its deadline has been judged (reward, violations)
   double spent(double now) const { return started < 0 ? 0 : (finished >= 0 ? finished : now) - started; }
@@ -66,7 +62,7 @@ struct Agv {
   std::vector<NodeId> route;  // nodes still to visit (front = next)
   NodeId goal = kNoNode;
   AgvMode mode = AgvMode::idle;
-  TaskId task = kNone;
+  TaskId task;
   int carrying = 0;           // goods on board
   double dwell = 0;           // s left loading/unloading
   double waited = 0;          // s blocked waiting for a reservation
@@ -119,7 +115,7 @@ struct Incident {
   NodeId node = kNoNode;          // Loc
   IncidentState state = IncidentState::scheduled;
   bool chain = false;             // a fire that reached a new node
-  AgvId agv = kNone;              // device failures and equipment fires
+  AgvId agv;                      // device failures and equipment fires
   int shelf = -1;                 // shelf anomalies (and shelf fires)
   int cluster = -1;               // fires
   int cell = -1;                  // fires: where it started (an equipment fire's cell)
@@ -153,7 +149,7 @@ struct Responder {
   double extinguishant = 0;     // s of spraying left
   int carrying = 0;             // cargo units on board
   std::vector<int> carried_types;    // shelf type of each unit carried
-  IncidentId working_on = kNone;
+  IncidentId working_on;
   bool spraying = false;
   int exhaustions = 0;          // times its tank ran dry or it was asked to carry too much
 };
@@ -184,16 +180,16 @@ struct SimState {
   double time = 0;
   PendingReward pending;
   int64_t step = 0;
-  std::vector<Task> tasks;
-  std::vector<Agv> agvs;
-  std::vector<Responder> responders;
-  std::vector<Incident> incidents;
+  IdVec<TaskId, Task> tasks;
+  IdVec<AgvId, Agv> agvs;
+  IdVec<ResponderId, Responder> responders;
+  IdVec<IncidentId, Incident> incidents;
   std::vector<int> shelf_goods;        // w_i now
-  std::vector<double> node_loss;       // f(t) per G' node, value destroyed in its area
-  std::vector<uint8_t> node_blocked;   // fallen cargo covers the node
-  std::vector<uint8_t> edge_blocked;
-  std::vector<NodeId> node_holder;     // AGV reservation per node (-1 free)
-  std::vector<AgvId> edge_holder;
+  IdVec<NodeId, double> node_loss;     // f(t) per G' node, value destroyed in its area
+  IdVec<NodeId, uint8_t> node_blocked; // fallen cargo covers the node
+  IdVec<EdgeId, uint8_t> edge_blocked;
+  IdVec<NodeId, AgvId> node_holder;    // AGV reservation per node (none: free)
+  IdVec<EdgeId, AgvId> edge_holder;
   double next_deadlock_check = 0;
   struct SlotBody {
     int slot;
@@ -207,7 +203,7 @@ struct SimState {
   std::vector<FloorCargo> floor_cargo;  // cargo bodies off their shelves
   FireField fire;
   EpisodeCounters counters;
-  std::vector<uint8_t> vf_ever;        // node ever in V^f (n_vf)
+  IdVec<NodeId, uint8_t> vf_ever;      // node ever in V^f (n_vf)
   bool blew_up = false;                // physics went non-finite; the episode ended
   std::string blow_up_message;
 };

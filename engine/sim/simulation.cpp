@@ -103,7 +103,7 @@ void Simulation::physics_step() {
     if (bad != kNoBody) {
       st_.blew_up = true;
       st_.blow_up_message = "physics blew up at step " + std::to_string(st_.step) + " (t = " +
-                            std::to_string(st_.time) + " s): body " + std::to_string(bad) +
+                            std::to_string(st_.time) + " s): body " + std::to_string(bad.value()) +
                             " has a non-finite or runaway pose";
       finish();
       return;

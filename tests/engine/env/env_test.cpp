@@ -283,8 +283,8 @@ TEST(Env, AnInvalidConfigInYamlIsALocatedError) {
 TEST(Env, OneActionMappingBothWays) {
   ActionLayout act(4);
   ActionOptions o;
-  o.moves = {10, 11};
-  o.respond = 3;
+  o.moves = {NodeId(10), NodeId(11)};
+  o.respond = IncidentId(3);
   o.pickup = kNoBody;
   o.drop = true;
   std::vector<uint8_t> mask(act.count);
@@ -294,7 +294,7 @@ TEST(Env, OneActionMappingBothWays) {
     const ResponderAction a = act.decode(k, o);
     EXPECT_EQ(act.encode(a, o), mask[k] ? k : act.stay) << k;
   }
-  EXPECT_EQ(act.decode(act.move0 + 1, o).target, 11);
+  EXPECT_EQ(act.decode(act.move0 + 1, o).target, NodeId(11));
   EXPECT_EQ(act.decode(act.pickup, o).kind, ActionKind::stay) << "not allowed: stay";
 }
 

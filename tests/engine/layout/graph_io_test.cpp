@@ -19,7 +19,7 @@ TEST(GraphIo, JsonHoldsWhatTheGraphHolds) {
   ASSERT_EQ(gp["edges"].size(), L.gp.edges.size());
   EXPECT_EQ(gp["access"].size(), L.gp.access.size());
   for (size_t i = 0; i < L.gp.edges.size(); ++i) {
-    EXPECT_EQ(gp["edges"][i]["a"], L.gp.edges[i].a);
+    EXPECT_EQ(gp["edges"][i]["a"], L.gp.edges[i].a.value());
     EXPECT_NEAR(gp["edges"][i]["length"].get<double>(), L.gp.edges[i].length, 1e-6);
   }
   int stations = 0;

@@ -29,7 +29,7 @@ void check_graph(const Scenario& s, const Layout& L) {
     EXPECT_TRUE(pairs.insert(std::minmax(e.a, e.b)).second) << s.name << " parallel edge " << e.a << "-" << e.b;
   }
   // Every station and shelf has its node, and all are reachable from the depot.
-  const std::vector<double> dist = gp.distances_from(gp.station_node[0]);
+  const NodeDistances dist = gp.distances_from(gp.station_node[0]);
   for (size_t i = 0; i < s.stations.size(); ++i) {
     ASSERT_NE(gp.station_node[i], kNoNode);
     EXPECT_TRUE(std::isfinite(dist[gp.station_node[i]])) << s.stations[i].id;

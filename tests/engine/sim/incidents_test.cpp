@@ -62,13 +62,13 @@ TEST(Incidents, ResponseTimeIsCtOverN) {
     while (!sim.done() && sim.state().incidents.front().state == IncidentState::scheduled) sim.step({});
     const Incident& inc = sim.state().incidents.front();
     ASSERT_EQ(inc.state, IncidentState::open) << "the failure did not happen";
-    ASSERT_GE(inc.agv, 0);
+    ASSERT_TRUE(inc.agv.valid());
     EXPECT_TRUE(sim.state().agvs[inc.agv].failed);
     // Every responder set to work on it at once: t_m = CT / n.
     SimState& st = sim.state_for_testing();
     const double start = st.time;
     const SimContext& c = sim.context();
-    const IncidentId id = 0;
+    const IncidentId id(0);
     double t = 0;
     while (st.incidents[id].state == IncidentState::open && t < 100) {
       for (Responder& r : st.responders) r.working_on = id;

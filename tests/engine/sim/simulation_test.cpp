@@ -141,7 +141,7 @@ TEST(Simulation, NonFinitePhysicsEndsTheEpisodeWithAReport) {
   for (int i = 0; i < 5 && !sim.done(); ++i) sim.step({});
   EXPECT_TRUE(sim.done());
   EXPECT_TRUE(sim.state().blew_up);
-  EXPECT_NE(sim.state().blow_up_message.find("body " + std::to_string(b)), std::string::npos)
+  EXPECT_NE(sim.state().blow_up_message.find("body " + std::to_string(b.value())), std::string::npos)
       << sim.state().blow_up_message;
   EXPECT_NE(sim.state().blow_up_message.find("step "), std::string::npos);
   EXPECT_EQ(sim.metrics().blew_up, 1);
