@@ -8,9 +8,8 @@
 
 #include <atomic>
 #include <cstdlib>
-#include <fstream>
+#include <malloc.h>
 #include <memory>
-#include <unistd.h>
 #include <new>
 
 #include "bench/bare_world.hpp"
@@ -87,30 +86,34 @@ void BM_VecEnv(benchmark::State& state) {
 }
 BENCHMARK(BM_VecEnv)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->MinTime(4.0)->UseRealTime();
 
-long resident_kib() {
-  std::ifstream in("/proc/self/statm");
-  long pages = 0, rss = 0;
-  in >> pages >> rss;
-  return rss * (sysconf(_SC_PAGESIZE) / 1024);
+
+// Heap bytes in use (glibc's count): unlike the resident set, it does not
+// depend on what earlier benchmarks freed and the allocator kept.
+double heap_mib() {
+  const struct mallinfo2 m = mallinfo2();
+  return static_cast<double>(m.uordblks + m.hblkhd) / (1024.0 * 1024.0);
 }
 
-// Memory of a VecEnv's environments: the first (with what every later one
-// shares: nothing, the model is built before) and each of the 2nd..8th. The
-// Model is shared, so each later one costs only its episode state and world.
+// Memory of a VecEnv's environments, as a user makes them: the first with
+// the Model it needs (scenario, layout, per-scenario context), then each of
+// the 2nd..8th, which share that Model and add only their world and state.
 void BM_VecEnvMemory(benchmark::State& state) {
   const int envs = 8;
-  fx();
-  double first = 0, rest = 0;
+  double first = 0, rest = 0, model_mib = 0;
   for (auto _ : state) {
+    const double before = heap_mib();
+    const ModelPtr model = Model::load(WIRE_SOURCE_DIR "/scenarios/layout-a-3x6.yaml");
+    const double with_model = heap_mib();
     std::vector<std::unique_ptr<Env>> made;
-    const long before = resident_kib();
-    made.push_back(std::make_unique<Env>(fx().model));
-    const long one = resident_kib();
-    for (int e = 1; e < envs; ++e) made.push_back(std::make_unique<Env>(fx().model));
-    const long all = resident_kib();
-    first = (one - before) / 1024.0;
-    rest = (all - one) / 1024.0 / (envs - 1);
+    made.push_back(std::make_unique<Env>(model));
+    const double one = heap_mib();
+    for (int e = 1; e < envs; ++e) made.push_back(std::make_unique<Env>(model));
+    const double all = heap_mib();
+    model_mib = with_model - before;
+    first = one - before;
+    rest = (all - one) / (envs - 1);
   }
+  state.counters["MiB model"] = model_mib;
   state.counters["MiB first env"] = first;
   state.counters["MiB each of envs 2..8"] = rest;
   state.counters["share of first"] = first > 0 ? rest / first : 0.0;

@@ -41,6 +41,7 @@ const std::map<std::string, std::vector<Spec>>& specs() {
            {"env.decisions", {"BM_EnvRandomActions", "decisions/s"}, "decisions/s", {"BM_BareBulletBound", "decisions/s bound"}, "bare Bullet stepping the same decision interval"},
            {"env.allocations", {"BM_EnvRandomActions", "allocs/step"}, "allocations/decision"},
            {"env.vecenv_2_threads", {"BM_VecEnv/2", "decisions/s"}, "decisions/s", {"BM_VecEnv/1", "decisions/s"}, "the same VecEnv on one thread"},
+           {"env.vecenv_memory_per_env", {"BM_VecEnvMemory", "MiB each of envs 2..8"}, "MiB", {"BM_VecEnvMemory", "MiB first env"}, "the first environment of the VecEnv"},
        }},
       {"render",
        {

@@ -14,8 +14,20 @@ double BodyState::yaw() const {
   return std::atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
 }
 
+// Bullet's default pools hold 4,096 contact manifolds and 4,096 collision
+// algorithms, allocated and touched up front: 5 MiB per world whether or not
+// anything touches, most of what an environment cost. An episode's falling
+// cargo needs a few hundred at most; past the pools Bullet takes more from
+// the heap, with the same results.
+btDefaultCollisionConstructionInfo pool_sizes() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 512;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 512;
+  return info;
+}
+
 struct PhysicsWorld::Impl {
-  btDefaultCollisionConfiguration config;
+  btDefaultCollisionConfiguration config{pool_sizes()};
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
