@@ -100,8 +100,9 @@ void step_fire(const SimContext& c, SimState& st, PhysicsWorld& world, double dt
   for (FireCluster& f : F.clusters) {
     if (!f.alive) continue;
     any_alive = true;
-    if (f.suppressed_by > 0) {
-      f.hrr *= std::exp(-f.suppressed_by * dt / fd.suppression_tau);
+    if (f.spray_seconds > 0) {
+      // Q' = -n Q / tau while n responders spray: exp(-(responder-seconds) / tau).
+      f.hrr *= std::exp(-f.spray_seconds / fd.suppression_tau);
       f.growth_time = std::sqrt(f.hrr / fd.alpha);  // regrowth starts from the Q reached
     } else {
       f.growth_time += dt;
@@ -124,7 +125,7 @@ void step_fire(const SimContext& c, SimState& st, PhysicsWorld& world, double dt
   for (uint32_t i : F.burning) {
     const int32_t k = F.cluster[i];
     const FireCluster& f = F.clusters[k];
-    if (f.suppressed_by > 0 && f.hrr < c.k.extinguished_hrr) {
+    if (f.spray_seconds > 0 && f.hrr < c.k.extinguished_hrr) {
       F.cluster[i] = -1;  // put out, and wet: well below ignition
       F.temperature[i] = static_cast<float>(cooled);
       continue;
@@ -177,7 +178,7 @@ void step_fire(const SimContext& c, SimState& st, PhysicsWorld& world, double dt
   //    update is enough. A cluster's reach: where its flux falls below
   //    0.1 kW/m^2 (2.5 K).
   if (++F.updates % c.k.heating_every != 0) {
-    for (FireCluster& f : F.clusters) f.suppressed_by = 0;
+    for (FireCluster& f : F.clusters) f.spray_seconds = 0;
     return;
   }
   const double heat_dt = dt * c.k.heating_every;
@@ -211,7 +212,7 @@ void step_fire(const SimContext& c, SimState& st, PhysicsWorld& world, double dt
     }
   }
   F.warm = warm;
-  for (FireCluster& f : F.clusters) f.suppressed_by = 0;
+  for (FireCluster& f : F.clusters) f.spray_seconds = 0;
 }
 
 double temperature_at(const SimContext& c, const SimState& st, Vec2 p) {

@@ -215,7 +215,9 @@ void drive_responders(const SimContext& c, SimState& st, PhysicsWorld& world, do
         r.working_on = id;
         Incident& inc = st.incidents[id];
         if (inc.type == IncidentType::fire) {
-          st.fire.clusters[inc.cluster].suppressed_by += 1;
+          // Responder-seconds: the fire update decays by exp(-spray / tau),
+          // n responders over its interval dt giving exp(-n dt / tau).
+          st.fire.clusters[inc.cluster].spray_seconds += dt;
           r.extinguishant -= dt;
           r.spraying = true;
           if (r.extinguishant <= 0) {

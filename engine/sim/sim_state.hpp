@@ -82,7 +82,7 @@ struct FireCluster {
   double ignited = 0;       // s
   double growth_time = 0;   // s of t-squared growth so far: Q = alpha t^2
   double hrr = 0;           // kW now
-  double suppressed_by = 0; // responders spraying it this step
+  double spray_seconds = 0; // responder-seconds of spraying since the last fire update
   bool alive = true;
   Vec2 centre;              // HRR-weighted centre of its burning cells
   int cells = 0;

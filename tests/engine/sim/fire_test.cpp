@@ -89,7 +89,7 @@ TEST(Fire, SuppressionDecaysAsExpMinusTOverTau) {
   ASSERT_GT(q0, 100);
   const double tau = f.s.fire.suppression_tau;
   for (int i = 1; i <= 4 * 60; ++i) {
-    f.st.fire.clusters[cl].suppressed_by = 1;  // one responder spraying
+    f.st.fire.clusters[cl].spray_seconds = 0.25;  // one responder spraying for the update
     f.step(0.25);
     const double t = i * 0.25, expected = q0 * std::exp(-t / tau);
     if (expected < 2) break;
@@ -101,7 +101,7 @@ TEST(Fire, SuppressionDecaysAsExpMinusTOverTau) {
   for (int i = 0; i < 4 * 200; ++i) g.step(0.25);
   const double q2 = g.st.fire.clusters[c2].hrr;
   for (int i = 0; i < 40; ++i) {
-    g.st.fire.clusters[c2].suppressed_by = 2;
+    g.st.fire.clusters[c2].spray_seconds = 2 * 0.25;
     g.step(0.25);
   }
   EXPECT_NEAR(g.st.fire.clusters[c2].hrr, q2 * std::exp(-2 * 10.0 / tau), 0.05 * q2 * std::exp(-20 / tau));
@@ -112,7 +112,7 @@ TEST(Fire, SuppressedToNothingTheFireIsOut) {
   const int cl = ignite(f.c, f.st, f.cell_at({10, 8}), 0);  // on shelf s1
   for (int i = 0; i < 4 * 60; ++i) f.step(0.25);
   for (int i = 0; i < 4 * 400 && f.st.fire.clusters[cl].alive; ++i) {
-    f.st.fire.clusters[cl].suppressed_by = 1;
+    f.st.fire.clusters[cl].spray_seconds = 0.25;
     f.step(0.25);
   }
   EXPECT_FALSE(f.st.fire.clusters[cl].alive);
