@@ -51,6 +51,7 @@ wire_test_suite(engine_sim_tests
   SOURCES
     engine/sim/fire_test.cpp
     engine/sim/incidents_test.cpp
+    engine/sim/metrics_test.cpp
     engine/sim/responders_test.cpp
     engine/sim/simulation_test.cpp
   LIBS wire_policy)

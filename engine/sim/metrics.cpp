@@ -11,17 +11,23 @@ EpisodeMetrics compute_metrics(const SimContext& c, const SimState& st) {
   // total count in place of n_O would cap at 1/N).
   const double total = static_cast<double>(st.tasks.size());
   m.rate_s = total > 0 ? k.ops_done / total : 1.0;
-  int n_vf = 0, n_vf_done = 0;
-  std::vector<int> open_or_failed(c.L.gp.nodes.size(), 0);
+  // V^f now (Defs. 4, 8): nodes with an incident open or failed.
+  IdVec<NodeId, uint8_t> in_vf(c.L.gp.nodes.size(), 0);
+  int unresolved = 0;
   for (const Incident& inc : st.incidents)
-    if (inc.state == IncidentState::open || inc.state == IncidentState::failed) open_or_failed[inc.node.index()] = 1;
+    if (inc.state == IncidentState::open || inc.state == IncidentState::failed) {
+      in_vf[inc.node] = 1;
+      ++unresolved;
+    }
+  int n_vf_now = 0, n_vf_ever = 0, n_vf_done = 0;
   for (size_t n = 0; n < st.vf_ever.size(); ++n) {
+    n_vf_now += in_vf[n];
     if (!st.vf_ever[n]) continue;
-    ++n_vf;
-    if (!open_or_failed[n]) ++n_vf_done;
+    ++n_vf_ever;
+    if (!in_vf[n]) ++n_vf_done;
   }
-  m.rate_f = c.L.gp.nodes.empty() ? 0.0 : static_cast<double>(n_vf) / c.L.gp.nodes.size();
-  m.rate_sf = n_vf > 0 ? static_cast<double>(n_vf_done) / n_vf : 1.0;
+  m.rate_f = c.L.gp.nodes.empty() ? 0.0 : static_cast<double>(n_vf_now) / c.L.gp.nodes.size();
+  m.rate_sf = n_vf_ever > 0 ? static_cast<double>(n_vf_done) / n_vf_ever : 1.0;
   m.loss = k.loss_value;
   m.ops_done = k.ops_done;
   m.ops_on_time = k.ops_on_time;
@@ -30,6 +36,7 @@ EpisodeMetrics compute_metrics(const SimContext& c, const SimState& st) {
   for (const Incident& inc : st.incidents)
     if (inc.state == IncidentState::open || inc.state == IncidentState::resolved || inc.state == IncidentState::failed)
       ++m.incidents;
+  m.rate_unresolved = m.incidents > 0 ? unresolved / m.incidents : 0.0;
   m.incidents_resolved = k.incidents_resolved;
   m.incidents_failed = k.incidents_failed;
   m.incidents_no_impact = k.incidents_no_impact;
@@ -49,6 +56,7 @@ std::vector<std::pair<std::string, double>> metric_list(const EpisodeMetrics& m)
           {"rate_s", m.rate_s},
           {"rate_f", m.rate_f},
           {"rate_sf", m.rate_sf},
+          {"rate_unresolved", m.rate_unresolved},
           {"loss", m.loss},
           {"ops_done", m.ops_done},
           {"ops_on_time", m.ops_on_time},

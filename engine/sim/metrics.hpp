@@ -1,5 +1,8 @@
 // The paper's evaluation indices (eqs. 3.18-3.21), exactly as written, plus
 // the losses, late operations and constraint violations of an episode.
+// V^f follows Defs. 4 and 8: a node joins when an incident occurs there and
+// leaves when its incidents are handled; so it is, at any time, the nodes
+// with an incident open or failed.
 #pragma once
 
 #include <string>
@@ -14,8 +17,9 @@ namespace wire::engine {
 struct EpisodeMetrics {
   double reward = 0;    // R (eq. 3.18): mean over responders of their episode reward
   double rate_s = 0;    // eq. 3.19: sum n_i / (n_O N), n_O operations per device
-  double rate_f = 0;    // eq. 3.20: n_vf / n_V, nodes ever in V^f over |V'|
-  double rate_sf = 0;   // eq. 3.21: n'_vf / n_vf, nodes whose incidents were all handled
+  double rate_f = 0;    // eq. 3.20: n_vf / n_V, |V^f| at the end (Defs. 4, 8: in on occurrence, out on success) over |V'|
+  double rate_sf = 0;   // eq. 3.21: n'_vf / n_vf, nodes whose incidents were all handled over nodes that had any
+  double rate_unresolved = 0;  // incidents not handled over incidents (with impact); 0 when there were none
   double loss = 0;      // value of goods destroyed
   double ops_done = 0, ops_on_time = 0, ops_late = 0, ops_missed = 0;
   double incidents = 0, incidents_resolved = 0, incidents_failed = 0, incidents_no_impact = 0, chain_fires = 0;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <set>
 
 #include "engine/layout/graph_io.hpp"
 #include "engine/policy/policy.hpp"
@@ -158,9 +159,16 @@ TEST(Simulation, MetricsFollowThePapersFormulas) {
   int done = 0;
   for (const Task& t : st.tasks) done += t.status == TaskStatus::done || t.status == TaskStatus::late_done;
   EXPECT_DOUBLE_EQ(m.rate_s, static_cast<double>(done) / st.tasks.size());
-  int n_vf = 0;
-  for (uint8_t v : st.vf_ever) n_vf += v;
-  EXPECT_DOUBLE_EQ(m.rate_f, static_cast<double>(n_vf) / L.gp.nodes.size());
+  // V^f at the end (Defs. 4, 8): the nodes with an incident not handled.
+  std::set<NodeId> vf;
+  int unresolved = 0;
+  for (const Incident& inc : st.incidents)
+    if (inc.state == IncidentState::failed || inc.state == IncidentState::open) {
+      vf.insert(inc.node);
+      ++unresolved;
+    }
+  EXPECT_DOUBLE_EQ(m.rate_f, static_cast<double>(vf.size()) / L.gp.nodes.size());
+  EXPECT_DOUBLE_EQ(m.rate_unresolved, m.incidents > 0 ? unresolved / m.incidents : 0.0);
   EXPECT_GE(m.rate_sf, 0.0);
   EXPECT_LE(m.rate_sf, 1.0);
   EXPECT_EQ(m.incidents, m.incidents_resolved + m.incidents_failed);
