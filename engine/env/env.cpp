@@ -20,6 +20,8 @@ namespace {
 
 constexpr int kAgentFeatures = 9;      // position 2, velocity 2, extinguishant, cargo, node position 2, at node
 constexpr int kIncidentFeatures = 10;  // present, type 3, distance, direction 2, severity, responders, age
+constexpr int kMoveFeatures = 6;       // per move slot: direction 2, path length, incident there, blocked, occupied
+constexpr double kOccupiedWithin = 1.0;  // m: a body this close to a slot's node occupies it
 constexpr int kEpisodeFeatures = 6;
 
 }  // namespace
@@ -110,7 +112,8 @@ Env::Env(ModelPtr model, const EnvConfig& cfg)
   shapes_.actions = act_.count;
   shapes_.grid = cfg_.grid;
   shapes_.grid_size = static_cast<size_t>(cfg_.grid) * cfg_.grid * kGridChannels;
-  shapes_.vector_size = kAgentFeatures + static_cast<size_t>(kIncidentFeatures) * cfg_.max_incidents + act_.count;
+  shapes_.vector_size = kAgentFeatures + static_cast<size_t>(kIncidentFeatures) * cfg_.max_incidents +
+                        static_cast<size_t>(kMoveFeatures) * cfg_.max_moves + act_.count;
   shapes_.state_size = shapes_.vector_size * na + kEpisodeFeatures;
   shapes_.nodes = L_.gp.nodes.size();
   actions_.resize(na);
@@ -300,7 +303,7 @@ void Env::observe_agent(int i, float* grid, float* v, uint8_t* mask, EnvWorkspac
   for (size_t k = 0; k < st.incidents.size(); ++k)
     if (st.incidents[k].state == IncidentState::open) order.push_back(static_cast<int32_t>(k));
   std::stable_sort(order.begin(), order.end(), [&](int32_t a, int32_t b) {
-    return node_dist[st.incidents[a].node.index()] < node_dist[st.incidents[b].node.index()];
+    return node_dist[st.incidents[a].node] < node_dist[st.incidents[b].node];
   });
   float* iv = v + kAgentFeatures;
   std::fill(iv, iv + static_cast<size_t>(kIncidentFeatures) * cfg_.max_incidents, 0.0f);
@@ -310,7 +313,7 @@ void Env::observe_agent(int i, float* grid, float* v, uint8_t* mask, EnvWorkspac
     const Vec2 p = incident_position(c, st, inc);
     const Vec2 d = p - me.pos;
     const double len = norm(d);
-    const double dist = node_dist[inc.node.index()];
+    const double dist = node_dist[inc.node];
     f[0] = 1;
     f[1 + static_cast<int>(inc.type)] = 1;
     f[4] = static_cast<float>(std::isfinite(dist) ? dist / (fs.x + fs.y) : 2.0);
@@ -320,8 +323,40 @@ void Env::observe_agent(int i, float* grid, float* v, uint8_t* mask, EnvWorkspac
     f[8] = static_cast<float>(static_cast<double>(inc.responders_present) / n_agents());
     f[9] = static_cast<float>((st.time - inc.onset) / s_.episode.duration);
   }
+  // Where each move slot leads (the slots' order differs from node to node,
+  // so an agent must see it): the unit direction to the slot's node, the
+  // path length to it, and what is there; zeros for an empty slot.
+  float* sv = iv + static_cast<size_t>(kIncidentFeatures) * cfg_.max_incidents;
+  std::fill(sv, sv + static_cast<size_t>(kMoveFeatures) * cfg_.max_moves, 0.0f);
+  const ActionOptions& opt = options_[i];
+  for (int k = 0; k < cfg_.max_moves && k < static_cast<int>(opt.moves.size()); ++k) {
+    const NodeId to = opt.moves[k];
+    const Vec2 p = L_.gp.nodes[to].pos;
+    const Vec2 d = p - me.pos;
+    const double len = norm(d);
+    double path;
+    if (me.place.at_node()) {
+      const EdgeId e = c.edge_between(me.place.from, to);
+      path = e.valid() ? c.edge_length(e) : len;
+    } else {
+      const double along = me.place.along, full = c.edge_length(me.place.edge);
+      path = to == me.place.to ? full - along : along;
+    }
+    bool occupied = false;
+    for (const Agv& a : st.agvs) occupied |= distance(a.pos, p) < kOccupiedWithin;
+    for (int j = 0; j < n_agents(); ++j) occupied |= j != i && distance(st.responders[j].pos, p) < kOccupiedWithin;
+    bool incident = false;
+    for (const Incident& inc : st.incidents) incident |= inc.state == IncidentState::open && inc.node == to;
+    float* f = sv + static_cast<size_t>(k) * kMoveFeatures;
+    f[0] = static_cast<float>(len > 0 ? d.x / len : 0.0);
+    f[1] = static_cast<float>(len > 0 ? d.y / len : 0.0);
+    f[2] = static_cast<float>(path / (fs.x + fs.y));
+    f[3] = incident ? 1.0f : 0.0f;
+    f[4] = st.node_blocked[to] ? 1.0f : 0.0f;
+    f[5] = occupied ? 1.0f : 0.0f;
+  }
   // The mask, in the vector part and in its own buffer.
-  float* mv = iv + static_cast<size_t>(kIncidentFeatures) * cfg_.max_incidents;
+  float* mv = sv + static_cast<size_t>(kMoveFeatures) * cfg_.max_moves;
   for (int k = 0; k < act_.count; ++k) {
     const bool ok = act_.allowed(k, options_[i]);
     mv[k] = ok ? 1.0f : 0.0f;

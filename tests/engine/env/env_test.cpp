@@ -35,7 +35,7 @@ TEST(Env, ShapesFollowTheConfig) {
   EXPECT_EQ(env.n_agents(), 3);
   EXPECT_EQ(env.n_actions(), 1 + 5 + 3);
   EXPECT_EQ(env.grid_size(), 9u * 9u * kGridChannels);
-  EXPECT_EQ(env.vector_size(), 9u + 10u * 4u + env.n_actions());
+  EXPECT_EQ(env.vector_size(), 9u + 10u * 4u + 6u * 5u + env.n_actions());
   EXPECT_EQ(env.state_size(), 3 * env.vector_size() + 6);
   EnvStorage b(env.shapes());
   env.reset(1, b.obs());
@@ -360,6 +360,46 @@ TEST(Env, ConcurrentConstCallsAgree) {
   for (auto& th : threads) th.join();
   for (int t = 0; t < 4; ++t) EXPECT_TRUE(same[t]) << t;
   EXPECT_TRUE(std::equal(grids.begin(), grids.end(), b.grid.begin())) << "stacked grids are the observation's grids";
+}
+
+TEST(Env, MoveSlotFeaturesSayWhereEachSlotLeads) {
+  const ModelPtr model = load_model("layout-a-3x6.yaml");
+  Env env(model);
+  EnvStorage b(env.shapes());
+  env.reset(4, b.obs());
+  HeuristicPolicy greedy(PolicyKind::greedy);
+  const Vec2 fs = model->scenario.floor.size;
+  const size_t slots = 9 + 10 * env.config().max_incidents;  // after the agent's and the incidents' features
+  int checked = 0;
+  for (int step = 0; step < 60 && !env.done(); ++step) {
+    for (int i = 0; i < env.n_agents(); ++i) {
+      const ActionOptions o = env.sim().options(ResponderId(i));
+      const Responder& me = env.sim().state().responders[i];
+      const float* f = b.vector.data() + i * env.vector_size() + slots;
+      for (int k = 0; k < env.config().max_moves; ++k, f += 6) {
+        if (k >= static_cast<int>(o.moves.size())) {
+          for (int j = 0; j < 6; ++j) ASSERT_EQ(f[j], 0.0f) << "an empty slot is zeros";
+          continue;
+        }
+        const Vec2 d = model->layout.gp.nodes[o.moves[k]].pos - me.pos;
+        const double len = norm(d);
+        ASSERT_GT(len, 0);
+        EXPECT_NEAR(f[0], d.x / len, 1e-5);
+        EXPECT_NEAR(f[1], d.y / len, 1e-5);
+        if (me.place.at_node()) {
+          const EdgeId e = model->context.edge_between(me.place.from, o.moves[k]);
+          EXPECT_NEAR(f[2], model->layout.gp.edges[e].length / (fs.x + fs.y), 1e-5) << "the edge's length";
+        }
+        EXPECT_EQ(f[4], env.sim().state().node_blocked[o.moves[k]] ? 1.0f : 0.0f);
+        ++checked;
+      }
+      // The mask is still the tail.
+      const float* tail = b.vector.data() + (i + 1) * env.vector_size() - env.n_actions();
+      for (int k = 0; k < env.n_actions(); ++k) EXPECT_EQ(tail[k], b.mask[i * env.n_actions() + k]);
+    }
+    env.step(greedy_actions(env, greedy), b.obs(), b.out());
+  }
+  EXPECT_GT(checked, 100);
 }
 
 }  // namespace
