@@ -57,12 +57,16 @@ Vec2 shelf_front(const SimContext& c, int shelf, Vec2* normal) {
 }
 
 // Mass of the incident's cargo still lying on free floor (boxes that came to
-// rest on a shelf are back in storage).
-double fallen_mass(const PhysicsWorld& world, const SimContext& c, const Incident& inc) {
+// rest on a shelf are back in storage), and those responders carry that are
+// not yet delivered to a drop zone (boxes cleared only count once delivered).
+double fallen_mass(const PhysicsWorld& world, const SimContext& c, const SimState& st, const Incident& inc) {
   double m = 0;
   const double unit = c.s.type_of(c.s.shelves[inc.shelf]).good_mass;
   for (BodyId b : inc.cargo)
     if (cargo_in_the_way(c, world, b)) m += unit;
+  for (const Responder& r : st.responders)
+    for (IncidentId from : r.carried_from)
+      if (from.valid() && &st.incidents[from] == &inc) m += unit;
   return m;
 }
 
@@ -113,7 +117,7 @@ std::array<double, 3> explanatory(const SimContext& c, const SimState& st, const
       break;
     }
     case IncidentType::shelf_anomaly:
-      x[1] = fallen_mass(world, c, inc) / 10;
+      x[1] = fallen_mass(world, c, st, inc) / 10;
       x[2] = thermal_margin(c, temperature_at(c, st, c.s.shelves[inc.shelf].pos));
       break;
     case IncidentType::fire: {

@@ -148,8 +148,17 @@ void begin_decision(const SimContext& c, SimState& st, PhysicsWorld& world, cons
           st.floor_cargo.erase(it);
           world.remove(o.pickup);
           ++r.carrying;
-          for (Incident& inc : st.incidents)
-            if (std::find(inc.cargo.begin(), inc.cargo.end(), o.pickup) != inc.cargo.end()) inc.responded = true;
+          // The unit stays the incident's until it is delivered to a drop zone.
+          IncidentId from = kNone;
+          for (size_t k = 0; k < st.incidents.size(); ++k) {
+            std::vector<BodyId>& cargo = st.incidents[k].cargo;
+            const auto at = std::find(cargo.begin(), cargo.end(), o.pickup);
+            if (at == cargo.end()) continue;
+            cargo.erase(at);
+            st.incidents[k].responded = true;
+            if (!from.valid()) from = IncidentId(k);
+          }
+          r.carried_from.push_back(from);
         }
         break;
       case ActionKind::drop:
@@ -164,10 +173,13 @@ void begin_decision(const SimContext& c, SimState& st, PhysicsWorld& world, cons
             const BodyId b = world.add_dynamic_box(size, c.s.shelf_types[type].good_mass,
                                                    {at.x, at.y, 0.5 * size.z + 0.02}, r.yaw, false);
             st.floor_cargo.push_back({b, type});
+            // Still the incident's fallen cargo: dropping it elsewhere clears nothing.
+            if (r.carried_from[k].valid()) st.incidents[r.carried_from[k]].cargo.push_back(b);
           }
         }
         r.carrying = 0;  // at a drop zone: delivered
         r.carried_types.clear();
+        r.carried_from.clear();
         break;
       case ActionKind::stay: break;
     }

@@ -149,6 +149,7 @@ struct Responder {
   double extinguishant = 0;     // s of spraying left
   int carrying = 0;             // cargo units on board
   std::vector<int> carried_types;    // shelf type of each unit carried
+  std::vector<IncidentId> carried_from;  // the shelf anomaly each unit fell in (none: no incident's)
   IncidentId working_on;
   bool spraying = false;
   int exhaustions = 0;          // times its tank ran dry or it was asked to carry too much

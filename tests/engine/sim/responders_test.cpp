@@ -1,12 +1,15 @@
 // Responders: suppression as the simulation runs it, 60 Hz physics under the
-// 4 Hz fire update, against Q(t) = Q0 exp(-n t / tau).
+// 4 Hz fire update, against Q(t) = Q0 exp(-n t / tau); cargo cleared only
+// when delivered to a drop zone.
 #include "engine/sim/responders.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/policy/policy.hpp"
+#include "engine/sim/incidents.hpp"
 #include "engine/sim/simulation.hpp"
 #include "support/test_files.hpp"
 
@@ -59,6 +62,61 @@ TEST(Responders, SuppressionAtTheRealStepRatioIsExpMinusNTOverTau) {
     // 1 s, exp(-n / tau), not exp(-60 n / tau) as a count of steps would give.
     EXPECT_NEAR(q1, q0 * std::exp(-n * 1.0 / tau), 1e-6 * q0) << n << " responders";
   }
+}
+
+// Stands responder r at the responder-reachable node nearest p.
+void stand_near(Simulation& sim, int r, Vec2 p) {
+  SimState& st = sim.state_for_testing();
+  const NodeId n = responder_node_near(sim.context(), p);
+  Responder& me = st.responders[r];
+  me.place = {n, n, kNoEdge, 0};
+  me.pos = sim.context().L.gp.nodes[n].pos;
+  me.speed = 0;
+}
+
+TEST(Responders, ADropOutsideADropZoneKeepsTheIncidentOpen) {
+  const ModelPtr model = Model::make(test::parse(test::minimal_scenario(
+      "fleet: {count: 2}\noperations: {count: 0}\n"
+      "responders: {count: 3, carry_capacity: 4}\n"
+      "incidents:\n  count: 1\n  types: {shelf_anomaly: 1}\n  onset: [3, 3]\n"
+      // Any box in the way, or carried and not yet delivered, has impact.
+      "  severity:\n    shelf_anomaly: {alpha: [0, -1, -5], beta: [[0,0,0],[0,5,0],[0,0,0]]}\n")));
+  Simulation sim(model);  // the scenario's seed
+  for (int i = 0; i < 10; ++i) sim.step({});
+  const SimState& st = sim.state();
+  const Incident& inc = st.incidents.front();
+  ASSERT_EQ(inc.state, IncidentState::open);
+  // The boxes in the way, picked up one by one and put down again away from
+  // any drop zone: the incident never resolves, and every box is its again.
+  std::vector<ResponderAction> act(st.responders.size());
+  int moved = 0;
+  for (int round = 0; round < 12 && inc.state == IncidentState::open; ++round) {
+    BodyId box = kNoBody;
+    for (BodyId b : inc.cargo)
+      if (cargo_in_the_way(sim.context(), sim.world(), b)) box = b;
+    if (!box.valid()) break;
+    const BodyState bs = sim.world().state(box);
+    stand_near(sim, 0, {bs.pos.x, bs.pos.y});
+    const BodyId reach = sim.options(ResponderId(0)).pickup;
+    if (std::find(inc.cargo.begin(), inc.cargo.end(), reach) == inc.cargo.end()) continue;  // none of its boxes in reach
+    act[0] = {ActionKind::pickup, kNoNode};
+    sim.step(act);
+    ASSERT_EQ(st.responders[0].carrying, 1);
+    EXPECT_EQ(inc.state, IncidentState::open) << "carried, not yet delivered";
+    ASSERT_FALSE(sim.options(ResponderId(0)).at_drop_zone);
+    act[0] = {ActionKind::drop, kNoNode};
+    sim.step(act);
+    EXPECT_EQ(inc.state, IncidentState::open) << "dropped where it is no safer";
+    EXPECT_TRUE(cargo_in_the_way(sim.context(), sim.world(), inc.cargo.back())) << "the dropped box is the incident's";
+    act[0] = {};
+    ++moved;
+  }
+  EXPECT_GT(moved, 0);
+  EXPECT_EQ(inc.state, IncidentState::open);
+  // Delivered to a drop zone, the boxes are cleared and the incident can end.
+  HeuristicPolicy greedy(PolicyKind::greedy);
+  while (!sim.done() && inc.state == IncidentState::open) sim.step(greedy.act(sim));
+  EXPECT_EQ(inc.state, IncidentState::resolved);
 }
 
 }  // namespace
