@@ -77,9 +77,7 @@ namespace {
 
 template <class T>
 void check_span(std::span<T> s, size_t expected, const char* call, const char* name, const char* shape) {
-  if (s.size() != expected)
-    throw ShapeError(std::string(call) + ": " + name + " has " + std::to_string(s.size()) + " elements, expected " +
-                     std::to_string(expected) + " (" + shape + ")");
+  check_size(s.size(), expected, call, name, shape);
 }
 
 const EnvConfig& checked(const EnvConfig& c) {
@@ -96,6 +94,12 @@ void random_allowed_actions(Rng& rng, std::span<const uint8_t> masks, int n_acti
       if (masks[i * n_actions + k] && rng.uniform_int(0, seen++) == 0) pick = k;
     out[i] = pick;
   }
+}
+
+void check_size(size_t got, size_t expected, const char* call, const char* name, const char* shape) {
+  if (got != expected)
+    throw ShapeError(std::string(call) + ": " + name + " has " + std::to_string(got) + " elements, expected " +
+                     std::to_string(expected) + " (" + shape + ")");
 }
 
 Env::Env(ModelPtr model) : Env(model, model->scenario.env) {}

@@ -45,6 +45,8 @@ class ShapeError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
 };
+// Throws ShapeError "call: name has N elements, expected M (shape)" unless got == expected.
+void check_size(size_t got, size_t expected, const char* call, const char* name, const char* shape);
 
 // The discrete actions, the one mapping between indices and what they do:
 // 0 stay, 1..max_moves move toward the k-th entry of ActionOptions::moves,

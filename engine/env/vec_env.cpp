@@ -21,9 +21,7 @@ ObsBuffers slice(const ObsBuffers& o, int e, const EnvShapes& sh) {
 
 template <class T>
 void check_span(std::span<T> s, size_t expected, const char* call, const char* name) {
-  if (s.size() != expected)
-    throw ShapeError(std::string(call) + ": " + name + " has " + std::to_string(s.size()) + " elements, expected " +
-                     std::to_string(expected) + " (n_envs x the env's shape)");
+  check_size(s.size(), expected, call, name, "n_envs x the env's shape");
 }
 
 }  // namespace

@@ -245,10 +245,10 @@ bool retreat(const SimContext& c, SimState& st, AgvId id, AgvId other) {
   Agv& a = st.agvs[id];
   const Agv& o = st.agvs[other];
   const OperationGraph& g = c.L.gp;
-  std::vector<uint8_t> in_way(g.nodes.size(), 0);
+  IdVec<NodeId, uint8_t> in_way(g.nodes.size(), 0);
   const auto mark = [&](NodeId n) {
-    in_way[n.index()] = 1;
-    for (NodeId m : c.node_conflicts[n]) in_way[m.index()] = 1;
+    in_way[n] = 1;
+    for (NodeId m : c.node_conflicts[n]) in_way[m] = 1;
   };
   mark(agv_node(o));
   for (NodeId n : o.route) mark(n);
@@ -256,28 +256,28 @@ bool retreat(const SimContext& c, SimState& st, AgvId id, AgvId other) {
   for (size_t i = 0; i < g.nodes.size(); ++i)
     if (g.nodes[i].roles & kStation) in_way[i] = 1;
   for (const Agv& x : st.agvs)
-    if (x.goal != kNoNode && x.task != kNone) in_way[x.goal.index()] = 1;
+    if (x.goal != kNoNode && x.task != kNone) in_way[x.goal] = 1;
   const auto held_by_other = [&](NodeId n) { return st.node_holder[n].valid() && st.node_holder[n] != id; };
-  std::vector<NodeId> prev(g.nodes.size(), kNoNode);
-  std::vector<uint8_t> seen(g.nodes.size(), 0);
+  IdVec<NodeId, NodeId> prev(g.nodes.size(), kNoNode);
+  IdVec<NodeId, uint8_t> seen(g.nodes.size(), 0);
   std::vector<NodeId> queue{a.place.from};
-  seen[a.place.from.index()] = 1;
+  seen[a.place.from] = 1;
   for (size_t qi = 0; qi < queue.size(); ++qi) {
     const NodeId n = queue[qi];
-    if (!in_way[n.index()] && n != a.place.from) {
+    if (!in_way[n] && n != a.place.from) {
       std::vector<NodeId> path;
-      for (NodeId m = n; m != a.place.from; m = prev[m.index()]) path.push_back(m);
+      for (NodeId m = n; m != a.place.from; m = prev[m]) path.push_back(m);
       std::reverse(path.begin(), path.end());
       a.route = path;
       a.sidestep = true;
       return true;
     }
     for (auto l = g.links_begin(n); l != g.links_end(n); ++l) {
-      if (seen[l->node.index()] || held_by_other(l->node) || st.node_blocked[l->node] || st.edge_blocked[l->edge]) continue;
+      if (seen[l->node] || held_by_other(l->node) || st.node_blocked[l->node] || st.edge_blocked[l->edge]) continue;
       // The first step must be free to take now, or the retreat goes nowhere.
       if (n == a.place.from && (!edge_available(c, st, l->edge, id) || !node_available(c, st, l->node, id))) continue;
-      seen[l->node.index()] = 1;
-      prev[l->node.index()] = n;
+      seen[l->node] = 1;
+      prev[l->node] = n;
       queue.push_back(l->node);
     }
   }
@@ -346,7 +346,7 @@ bool waiting(const Agv& a) { return !a.failed && a.place.at_node() && !a.moving 
 // An idle AGV parked in someone's way moves off it.
 void resolve_deadlocks(const SimContext& c, SimState& st, SimScratch& sc) {
   const size_t n = st.agvs.size();
-  std::vector<AgvId>& waits_for = sc.waits_for;
+  IdVec<AgvId, AgvId>& waits_for = sc.waits_for;
   waits_for.assign(n, kNone);
   for (size_t i = 0; i < n; ++i)
     if (waiting(st.agvs[i]) && st.agvs[i].waited >= 1.0) waits_for[i] = blocker_ahead(c, st, static_cast<AgvId>(i));
@@ -395,34 +395,34 @@ void resolve_deadlocks(const SimContext& c, SimState& st, SimScratch& sc) {
     a.sidestep = true;
     a.waited = 0;
   }
-  std::vector<uint8_t>& done = sc.done;
+  IdVec<AgvId, uint8_t>& done = sc.done;
   std::vector<AgvId>& chain = sc.chain;
-  std::vector<int>& pos = sc.pos;
+  IdVec<AgvId, int>& pos = sc.pos;
   done.assign(n, 0);
   for (size_t start = 0; start < n; ++start) {
     // Follow the waits-for chain; a repeat closes a cycle.
     chain.clear();
     pos.assign(n, -1);
     AgvId cur = static_cast<AgvId>(start);
-    while (cur.valid() && !done[cur.index()] && pos[cur.index()] < 0) {
-      pos[cur.index()] = static_cast<int>(chain.size());
+    while (cur.valid() && !done[cur] && pos[cur] < 0) {
+      pos[cur] = static_cast<int>(chain.size());
       chain.push_back(cur);
-      cur = waits_for[cur.index()];
+      cur = waits_for[cur];
     }
-    for (AgvId x : chain) done[x.index()] = 1;
-    if (!cur.valid() || pos[cur.index()] < 0) continue;
-    std::vector<AgvId> cycle(chain.begin() + pos[cur.index()], chain.end());
+    for (AgvId x : chain) done[x] = 1;
+    if (!cur.valid() || pos[cur] < 0) continue;
+    std::vector<AgvId> cycle(chain.begin() + pos[cur], chain.end());
     std::stable_sort(cycle.begin(), cycle.end(), [&](AgvId x, AgvId y) { return urgency(st, x) > urgency(st, y); });
     bool freed = false;
     for (AgvId x : cycle)
-      if ((freed = retreat(c, st, x, waits_for[x.index()]))) break;
+      if ((freed = retreat(c, st, x, waits_for[x]))) break;
     // Everyone in the cycle boxed in: move a neighbour that boxes one of them in.
     for (size_t k = 0; !freed && k < cycle.size(); ++k) {
       const AgvId x = cycle[k];
       const NodeId at = st.agvs[x].place.from;
       for (auto l = c.L.gp.links_begin(at); !freed && l != c.L.gp.links_end(at); ++l) {
         const AgvId y = st.node_holder[l->node];
-        if (!y.valid() || y == x || y == waits_for[x.index()] || st.agvs[y].failed || !st.agvs[y].place.at_node() ||
+        if (!y.valid() || y == x || y == waits_for[x] || st.agvs[y].failed || !st.agvs[y].place.at_node() ||
             st.agvs[y].dwell > 0 || st.agvs[y].moving)
           continue;
         freed = retreat(c, st, y, x);

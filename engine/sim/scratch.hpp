@@ -21,9 +21,10 @@ struct SimScratch {
   std::vector<TaskId> ready;
   std::vector<AgvId> idle;
   NodeDistances dist;
-  std::vector<AgvId> waits_for, chain;
-  std::vector<uint8_t> done;
-  std::vector<int> pos;
+  IdVec<AgvId, AgvId> waits_for;
+  std::vector<AgvId> chain;
+  IdVec<AgvId, uint8_t> done;
+  IdVec<AgvId, int> pos;
   // Fire: per cluster cell counts and centres; cells still burning; reach.
   std::vector<int> count;
   std::vector<uint32_t> still;

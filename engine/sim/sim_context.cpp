@@ -49,21 +49,21 @@ SimContext::SimContext(const Scenario& sc, const Layout& lay) : s(sc), L(lay) {
   std::vector<NodeId> key;
   for (size_t n = 0; n < gp.nodes.size(); ++n)
     if (gp.nodes[n].roles & (kAccess | kStation)) key.push_back(static_cast<NodeId>(n));
-  std::vector<double> through(gp.nodes.size(), 0.0);
+  IdVec<NodeId, double> through(gp.nodes.size(), 0.0);
   const size_t stride = std::max<size_t>(1, key.size() / 48);
   for (size_t k = 0; k < key.size(); k += stride) {
-    const std::vector<double> dist = gp.distances_from(key[k]);
+    const NodeDistances dist = gp.distances_from(key[k]);
     // Walk each key node back to the source along a shortest path.
     for (NodeId t : key) {
-      if (!std::isfinite(dist[t.index()])) continue;
+      if (!std::isfinite(dist[t])) continue;
       NodeId cur = t;
       for (size_t guard = 0; guard < gp.nodes.size() && cur != key[k]; ++guard) {
         NodeId best = kNoNode;
         for (auto l = gp.links_begin(cur); l != gp.links_end(cur); ++l)
-          if (std::abs(dist[l->node.index()] + gp.edges[l->edge].length - dist[cur.index()]) < 1e-9 && (best == kNoNode || l->node < best))
+          if (std::abs(dist[l->node] + gp.edges[l->edge].length - dist[cur]) < 1e-9 && (best == kNoNode || l->node < best))
             best = l->node;
         if (best == kNoNode) break;
-        if (best != key[k]) through[best.index()] += 1;
+        if (best != key[k]) through[best] += 1;
         cur = best;
       }
     }
@@ -78,17 +78,17 @@ SimContext::SimContext(const Scenario& sc, const Layout& lay) : s(sc), L(lay) {
     int rank = gp.degree(n) <= 1 ? 0 : gp.degree(n) == 2 ? 1 : 3;
     if (rank == 1 && (node.roles & kAccess)) rank = 2;
     if (node.roles & kStation) rank = 4;
-    return rank * 1e9 + through[n.index()];
+    return rank * 1e9 + through[n];
   };
   std::stable_sort(rest.begin(), rest.end(), [&](NodeId a, NodeId b) { return penalty(a) < penalty(b); });
   order.insert(order.end(), rest.begin(), rest.end());
-  std::vector<uint8_t> taken(gp.nodes.size(), 0);
+  IdVec<NodeId, uint8_t> taken(gp.nodes.size(), 0);
   for (NodeId n : order) {
     if (static_cast<int>(parking.size()) >= s.fleet.count) break;
-    if (taken[n.index()]) continue;
+    if (taken[n]) continue;
     parking.push_back(n);
-    taken[n.index()] = 1;
-    for (NodeId m : node_conflicts[n]) taken[m.index()] = 1;
+    taken[n] = 1;
+    for (NodeId m : node_conflicts[n]) taken[m] = 1;
   }
   for (NodeId n : order) {  // more AGVs than spread-out places: share what is left
     if (static_cast<int>(parking.size()) >= s.fleet.count) break;
