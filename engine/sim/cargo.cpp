@@ -58,6 +58,36 @@ int take_shelf_goods(SimState& st, PhysicsWorld& world, int shelf, int n) {
   return taken;
 }
 
+int level_goods(const SimContext& c, const SimState& st, int shelf, int level) {
+  const ShelfType& t = c.s.type_of(c.s.shelves[shelf]);
+  const int per = std::max(1, t.goods_per_level);
+  const auto& slots = st.shelf_cargo[shelf];
+  int n = 0;
+  for (const auto& sb : slots) n += sb.slot / per == level;
+  if (level == t.levels - 1) n += st.shelf_goods[shelf] - static_cast<int>(slots.size());
+  return n;
+}
+
+int take_level_goods(const SimContext& c, SimState& st, PhysicsWorld& world, int shelf, int level, int n) {
+  const ShelfType& t = c.s.type_of(c.s.shelves[shelf]);
+  const int per = std::max(1, t.goods_per_level);
+  auto& slots = st.shelf_cargo[shelf];
+  int taken = 0;
+  if (level == t.levels - 1) {  // goods without a body go first
+    const int unslotted = st.shelf_goods[shelf] - static_cast<int>(slots.size());
+    taken = std::min(n, unslotted);
+    st.shelf_goods[shelf] -= taken;
+  }
+  for (size_t k = slots.size(); k-- > 0 && taken < n;) {
+    if (slots[k].slot / per != level) continue;
+    world.remove(slots[k].body);
+    slots.erase(slots.begin() + static_cast<std::ptrdiff_t>(k));
+    --st.shelf_goods[shelf];
+    ++taken;
+  }
+  return taken;
+}
+
 void put_shelf_goods(const SimContext& c, SimState& st, PhysicsWorld& world, int shelf, int n) {
   const Shelf& sh = c.s.shelves[shelf];
   const int type = sh.shelf_type;

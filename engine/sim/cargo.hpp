@@ -17,6 +17,11 @@ void build_shelves(const SimContext& c, SimState& st, PhysicsWorld& world);
 // Takes up to n goods off a shelf (top levels first); returns how many.
 int take_shelf_goods(SimState& st, PhysicsWorld& world, int shelf, int n);
 
+// Goods on one level of a shelf (goods stored beyond its slots count on the
+// top level), and taking n of them (burnt); returns how many were taken.
+int level_goods(const SimContext& c, const SimState& st, int shelf, int level);
+int take_level_goods(const SimContext& c, SimState& st, PhysicsWorld& world, int shelf, int level, int n);
+
 // Puts n goods on a shelf, in free slots while there are any.
 void put_shelf_goods(const SimContext& c, SimState& st, PhysicsWorld& world, int shelf, int n);
 

@@ -8,50 +8,214 @@
 namespace wire::engine {
 namespace {
 
-double fuel_per_good(const SimContext& c, int shelf) {
-  const ShelfType& t = c.s.type_of(c.s.shelves[shelf]);
-  return t.good_mass * c.k.heat_of_combustion;
+constexpr double kSigma = 5.670374e-11;  // kW/(m^2 K^4)
+constexpr double kKelvin = 273.15;
+
+double good_energy(const SimContext& c, int shelf) { return c.s.type_of(c.s.shelves[shelf]).good_mass * c.k.heat_of_combustion; }
+
+// Effective diameter of a package's footprint (equal area).
+double diameter(const FuelPackage& p) { return std::sqrt(16 * p.half.x * p.half.y / M_PI); }
+
+// How far a package's footprint reaches from its centre along unit vector u.
+double support(const FuelPackage& p, Vec2 u) {
+  const Vec2 l = rotate(u, -p.yaw);
+  return std::abs(l.x) * p.half.x + std::abs(l.y) * p.half.y;
 }
 
-double cluster_radius(const SimContext& c, const FireCluster& f) {
-  const double cell = c.L.raster.grid.cell;
-  return std::sqrt(std::max(1, f.cells) * cell * cell / M_PI);
+// The point of a package's footprint nearest to q.
+Vec2 nearest_on(const FuelPackage& p, Vec2 q) {
+  Vec2 l = rotate(q - p.centre, -p.yaw);
+  l.x = std::clamp(l.x, -p.half.x, p.half.x);
+  l.y = std::clamp(l.y, -p.half.y, p.half.y);
+  return p.centre + rotate(l, p.yaw);
 }
 
-// Joins cell to a burning neighbour's cluster, or starts a new one.
-int join_or_start(const SimContext& c, SimState& st, size_t cell) {
-  const Grid& g = c.L.raster.grid;
+// Gap between src's footprint and q (0 inside or on it).
+double gap_to(const FuelPackage& src, Vec2 q) {
+  const Vec2 d = q - src.centre;
+  const double n = norm(d);
+  return n > 1e-9 ? std::max(0.0, n - support(src, (1.0 / n) * d)) : 0.0;
+}
+
+double flame_reach(const FuelPackage& src) { return std::max(flame_height(src.hrr, diameter(src)), src.height); }
+
+// Point-source radiation (Modak): chi_r Q / (4 pi R^2) from the flame's centre,
+// which stands D/2 behind src's face toward the target and half its height up.
+double point_source(const SimContext& c, const FuelPackage& src, double gap, double z) {
+  const double h = gap + 0.5 * diameter(src), dz = src.z0 + 0.5 * flame_reach(src) - z;
+  const double r2 = std::max(h * h + dz * dz, 0.01);
+  return c.k.radiative_fraction * src.hrr / (4 * M_PI * r2);
+}
+
+bool burning(const FuelPackage& p) { return p.cluster >= 0; }
+
+// Fuel a package holds now: its goods and anything extra.
+double fuel_now(const SimContext& c, const SimState& st, const FuelPackage& p) {
+  if (burning(p)) return std::max(0.0, p.fuel - p.released);
+  const double goods = p.shelf >= 0 ? level_goods(c, st, p.shelf, p.level) * good_energy(c, p.shelf) : 0.0;
+  return goods + p.extra_fuel;
+}
+
+// n goods of a package's shelf are lost: their value is loss at the shelf's
+// node (f(t)) and the fire's.
+void lose_goods(const SimContext& c, SimState& st, const FuelPackage& p, int n, int cluster) {
+  if (n <= 0) return;
+  const double value = n * c.s.type_of(c.s.shelves[p.shelf]).good_value;
+  st.counters.loss_value += value;
+  st.node_loss[c.L.gp.shelf_node[p.shelf]] += value;
+  if (cluster >= 0) st.fire.clusters[cluster].goods_lost += value;
+}
+
+// Sets package `pk` burning in `cluster`; false when it has nothing to burn.
+bool start_burning(const SimContext& c, SimState& st, size_t pk, int cluster) {
+  FuelPackage& p = st.fire.packages[pk];
+  const double fuel = fuel_now(c, st, p);
+  if (fuel <= 0) return false;
+  p.cluster = cluster;
+  p.hrr = p.growth_time = p.released = p.decay_hrr = p.peak_share = 0;
+  p.fuel = fuel;
+  p.ignited_at = st.time;
+  p.burnt = 0;
+  p.temperature = static_cast<float>(c.k.flame_temperature);
+  FireCluster& f = st.fire.clusters[cluster];
+  if (p.shelf >= 0 && std::find(f.shelves.begin(), f.shelves.end(), p.shelf) == f.shelves.end()) f.shelves.push_back(p.shelf);
+  return true;
+}
+
+// Goods a burning package loses: those whose mass has burnt (energy released /
+// energy per good), and those the flame covers (share Q_max / Q_peak of them).
+void burn_goods(const SimContext& c, SimState& st, PhysicsWorld& world, FuelPackage& p) {
+  if (p.shelf < 0) return;
+  const int present = level_goods(c, st, p.shelf, p.level);
+  const int at_ignition = present + p.burnt;
+  const int burnt = std::min(at_ignition, static_cast<int>(std::floor(p.released / good_energy(c, p.shelf) + 1e-9)));
+  if (burnt > p.burnt) {
+    const int taken = take_level_goods(c, st, world, p.shelf, p.level, burnt - p.burnt);
+    p.burnt = burnt;
+    const int were_lost = std::min(taken, p.lost_present);
+    p.lost_present -= were_lost;
+    lose_goods(c, st, p, taken - were_lost, p.cluster);
+  }
+  const int left = level_goods(c, st, p.shelf, p.level);
+  p.lost_present = std::min(p.lost_present, left);
+  const int covered = std::clamp(static_cast<int>(std::ceil(p.peak_share * at_ignition - 1e-9)) - p.burnt, 0, left);
+  if (covered > p.lost_present) {
+    lose_goods(c, st, p, covered - p.lost_present, p.cluster);
+    p.lost_present = covered;
+  }
+}
+
+// Per-cell views of the packages: which cells burn (and in which fire), their
+// temperature, the fuel left in them; clusters' totals.
+void refresh(const SimContext& c, SimState& st, std::vector<double>& weight) {
   FireField& F = st.fire;
-  const int x = g.cx(cell), y = g.cy(cell);
-  int cl = -1;
-  for (int dy = -1; dy <= 1 && cl < 0; ++dy)
-    for (int dx = -1; dx <= 1 && cl < 0; ++dx) {
-      if ((dx || dy) && g.inside(x + dx, y + dy)) {
-        const int32_t k = F.cluster[g.index(x + dx, y + dy)];
-        if (k >= 0 && F.clusters[k].alive) cl = k;
+  for (uint32_t i : F.burning) F.cluster[i] = -1;
+  F.burning.clear();
+  for (FireCluster& f : F.clusters) {
+    if (!f.alive) continue;
+    f.hrr = 0;
+    f.cells = f.packages = 0;
+    f.centre = Vec2{0, 0};
+  }
+  weight.assign(F.clusters.size(), 0.0);
+  for (const FuelPackage& p : F.packages) {
+    if (!burning(p)) continue;
+    FireCluster& f = F.clusters[p.cluster];
+    f.hrr += p.hrr;
+    ++f.packages;
+    const double w = std::max(p.hrr, 1e-6);
+    f.centre = f.centre + w * p.centre;
+    weight[p.cluster] += w;
+  }
+  for (size_t s = 0; s < c.s.shelves.size(); ++s) {
+    const auto& cells = c.shelf_cells[s];
+    if (cells.empty()) continue;
+    const int first = F.shelf_package[s], levels = c.s.type_of(c.s.shelves[s]).levels;
+    int cl = -1;
+    double T = c.k.ambient, fuel = 0;
+    for (int k = 0; k < levels; ++k) {
+      const FuelPackage& p = F.packages[first + k];
+      if (burning(p) && cl < 0) cl = p.cluster;
+      T = std::max<double>(T, p.temperature);
+      fuel += fuel_now(c, st, p);
+    }
+    const float per_cell = static_cast<float>(fuel / cells.size());
+    if (cl < 0 && F.temperature[cells[0]] == static_cast<float>(T) && F.fuel[cells[0]] == per_cell) continue;
+    for (uint32_t i : cells) {
+      F.temperature[i] = static_cast<float>(T);
+      F.fuel[i] = per_cell;
+      if (cl >= 0) {
+        F.cluster[i] = cl;
+        F.burning.push_back(i);
       }
     }
-  if (cl < 0) {
-    FireCluster f;
-    f.ignited = st.time;
-    f.centre = g.centre(cell);
-    F.clusters.push_back(f);
-    cl = static_cast<int>(F.clusters.size() - 1);
+    if (cl >= 0) F.clusters[cl].cells += static_cast<int>(cells.size());
   }
-  F.cluster[cell] = cl;
-  F.temperature[cell] = static_cast<float>(c.k.flame_temperature);
-  F.burning.push_back(static_cast<uint32_t>(cell));
-  ++F.clusters[cl].cells;
-  return cl;
+  for (size_t k = F.shelf_package.back(); k < F.packages.size(); ++k) {
+    const FuelPackage& p = F.packages[k];
+    if (p.shelf >= 0) continue;
+    F.fuel[p.cell] = static_cast<float>(fuel_now(c, st, p));
+    F.temperature[p.cell] = p.temperature;
+    if (burning(p)) {
+      F.cluster[p.cell] = p.cluster;
+      F.burning.push_back(p.cell);
+      ++F.clusters[p.cluster].cells;
+    }
+  }
+  F.total_hrr = 0;
+  for (size_t k = 0; k < F.clusters.size(); ++k) {
+    FireCluster& f = F.clusters[k];
+    if (!f.alive) continue;
+    if (f.packages == 0) {
+      f.alive = false;
+      f.hrr = 0;
+      continue;
+    }
+    f.centre = (1.0 / weight[k]) * f.centre;
+    F.total_hrr += f.hrr;
+  }
 }
 
 }  // namespace
 
-double radiant_flux(const SimContext& c, const FireCluster& f, Vec2 p) {
-  if (!f.alive || f.hrr <= 0) return 0;
-  const double cell = c.L.raster.grid.cell;
-  const double r = std::max(distance(p, f.centre) - cluster_radius(c, f), 0.5 * cell);
-  return c.s.fire.spread_scale * c.k.radiative_fraction * f.hrr / (4 * M_PI * r * r);
+double flame_height(double Q, double D) { return std::max(0.0, 0.235 * std::pow(std::max(Q, 0.0), 0.4) - 1.02 * D); }
+
+double flame_emissive_power(const SimContext& c) { return kSigma * std::pow(c.k.flame_temperature + kKelvin, 4); }
+
+double package_flux(const SimContext& c, const FuelPackage& src, Vec2 p, double z) {
+  if (!burning(src) || src.hrr <= 0) return 0;
+  return point_source(c, src, gap_to(src, p), z);
+}
+
+double package_flux(const SimContext& c, const FuelPackage& src, const FuelPackage& dst) {
+  if (!burning(src) || src.hrr <= 0) return 0;
+  const double gap = gap_to(src, nearest_on(dst, src.centre));
+  // Flames that reach a package above or beside them touch it.
+  if (gap < 0.05 && dst.z0 >= src.z0 && dst.z0 < src.z0 + flame_height(src.hrr, diameter(src))) return flame_emissive_power(c);
+  return point_source(c, src, gap, dst.z0 + 0.5 * dst.height);
+}
+
+double flux_at(const SimContext& c, const SimState& st, Vec2 p) {
+  if (st.fire.total_hrr <= 0) return 0;
+  double q = 0;
+  for (const FuelPackage& src : st.fire.packages)
+    if (burning(src)) q += package_flux(c, src, p, c.k.target_height);
+  return std::min(c.s.fire.spread_scale * q, flame_emissive_power(c));
+}
+
+double surface_temperature(const SimContext& c, double q) {
+  // Solve convection (T - Ta) + sigma (T^4 - Ta^4) = q by Newton's method from
+  // the linearised guess, which lies above the root (the loss is convex).
+  const double Ta = c.k.ambient + kKelvin;
+  const double loss_a = kSigma * std::pow(Ta, 4);
+  double T = Ta + q / (c.k.convection + 4 * kSigma * Ta * Ta * Ta);
+  for (int i = 0; i < 30; ++i) {
+    const double f = c.k.convection * (T - Ta) + kSigma * std::pow(T, 4) - loss_a - q;
+    const double step = f / (c.k.convection + 4 * kSigma * T * T * T);
+    T -= step;
+    if (std::abs(step) < 1e-6) break;
+  }
+  return T - kKelvin;
 }
 
 void init_fire(const SimContext& c, SimState& st) {
@@ -63,156 +227,161 @@ void init_fire(const SimContext& c, SimState& st) {
   F.cluster.assign(n, -1);
   F.shelf.assign(n, -1);
   for (size_t s = 0; s < c.s.shelves.size(); ++s) {
+    const Shelf& sh = c.s.shelves[s];
+    const ShelfType& t = c.s.type_of(sh);
+    const auto& tops = c.level_tops[sh.shelf_type];
     const auto& cells = c.shelf_cells[s];
+    F.shelf_package.push_back(static_cast<int>(F.packages.size()));
+    for (int k = 0; k < t.levels; ++k) {
+      FuelPackage p;
+      p.shelf = static_cast<int>(s);
+      p.level = k;
+      p.cell = cells.empty() ? 0 : cells[0];
+      p.centre = sh.pos;
+      p.half = {0.5 * t.size.x, 0.5 * t.size.y};
+      p.yaw = deg_to_rad(sh.yaw);
+      p.z0 = tops[k];
+      p.height = (k + 1 < t.levels ? tops[k + 1] : t.size.z) - tops[k];
+      p.temperature = static_cast<float>(c.k.ambient);
+      F.packages.push_back(p);
+    }
     if (cells.empty()) continue;
-    const double per_cell = st.shelf_goods[s] * fuel_per_good(c, static_cast<int>(s)) / cells.size();
+    const double per_cell = st.shelf_goods[s] * good_energy(c, static_cast<int>(s)) / cells.size();
     for (uint32_t i : cells) {
       F.fuel[i] = static_cast<float>(per_cell);
       F.shelf[i] = static_cast<int32_t>(s);
       F.fuel_cells.push_back(i);
     }
   }
+  F.shelf_package.push_back(static_cast<int>(F.packages.size()));  // one past the last shelf's
   std::sort(F.fuel_cells.begin(), F.fuel_cells.end());
   F.fuel_initial = F.fuel;
 }
 
 int ignite(const SimContext& c, SimState& st, size_t cell, double extra_fuel) {
   FireField& F = st.fire;
-  if (extra_fuel > 0) {
-    if (F.fuel[cell] <= 0 && F.shelf[cell] < 0) F.fuel_cells.push_back(static_cast<uint32_t>(cell));
-    F.fuel[cell] += static_cast<float>(extra_fuel);
+  const int32_t s = F.shelf[cell];
+  size_t pk;
+  if (s >= 0) {
+    // The lowest level with goods, where equipment on the floor meets the shelf.
+    const int first = F.shelf_package[s], levels = c.s.type_of(c.s.shelves[s]).levels;
+    pk = static_cast<size_t>(first);
+    for (int k = 0; k < levels; ++k)
+      if (level_goods(c, st, s, k) > 0) {
+        pk = static_cast<size_t>(first + k);
+        break;
+      }
+    F.packages[pk].extra_fuel += extra_fuel;
+  } else {
+    FuelPackage p;
+    p.cell = static_cast<uint32_t>(cell);
+    p.centre = c.L.raster.grid.centre(cell);
+    p.half = {0.5 * c.s.fleet.size.x, 0.5 * c.s.fleet.size.y};
+    p.height = c.s.fleet.size.z;
+    p.extra_fuel = extra_fuel;
+    p.temperature = static_cast<float>(c.k.ambient);
+    F.packages.push_back(p);
+    pk = F.packages.size() - 1;
+    if (F.fuel_initial[cell] <= 0) F.fuel_cells.push_back(static_cast<uint32_t>(cell));
     F.fuel_initial[cell] += static_cast<float>(extra_fuel);
   }
-  if (F.cluster[cell] >= 0) return F.cluster[cell];
-  return join_or_start(c, st, cell);
+  if (burning(F.packages[pk])) return F.packages[pk].cluster;
+  FireCluster f;
+  f.ignited = st.time;
+  f.centre = F.packages[pk].centre;
+  f.origin_shelf = s;
+  F.clusters.push_back(f);
+  const int cl = static_cast<int>(F.clusters.size() - 1);
+  if (!start_burning(c, st, pk, cl)) F.clusters[cl].alive = false;  // nothing there to burn
+  std::vector<double> weight;
+  refresh(c, st, weight);
+  return cl;
 }
 
 void step_fire(const SimContext& c, SimState& st, PhysicsWorld& world, double dt, SimScratch& scratch) {
   std::vector<size_t>& ignited = scratch.ignited;
   ignited.clear();
   FireField& F = st.fire;
-  const Grid& g = c.L.raster.grid;
   const FireDef& fd = c.s.fire;
-  const size_t nk = F.clusters.size();
+  if (F.total_hrr <= 0 && !F.warm && std::none_of(F.packages.begin(), F.packages.end(), burning)) return;
 
-  // 1. Each cluster's heat release: t-squared growth, or decay under suppression.
-  bool any_alive = false;
-  for (FireCluster& f : F.clusters) {
-    if (!f.alive) continue;
-    any_alive = true;
-    if (f.spray_seconds > 0) {
-      // Q' = -n Q / tau while n responders spray: exp(-(responder-seconds) / tau).
-      f.hrr *= std::exp(-f.spray_seconds / fd.suppression_tau);
-      f.growth_time = std::sqrt(f.hrr / fd.alpha);  // regrowth starts from the Q reached
-    } else {
-      f.growth_time += dt;
-      f.hrr = std::min(fd.alpha * f.growth_time * f.growth_time, fd.peak_hrr);
-    }
-  }
-  if (!any_alive && !F.warm) return;
-
-  // 2. Burning cells share their cluster's heat release and use up fuel; burnt
-  //    goods come off their shelf (w_i) and their value is loss at the node (f(t)).
-  // The simulation's scratch (a step allocates nothing once warm).
-  std::vector<int>& count = scratch.count;
-  std::vector<uint32_t>& still = scratch.still;
-  std::vector<Vec2>& sum = scratch.sum;
-  std::vector<double>& reach2 = scratch.reach2;
-  count.assign(nk, 0);
-  for (uint32_t i : F.burning) ++count[F.cluster[i]];
-  still.clear();
+  // 1. Each burning package: t-squared growth to its peak, decay for want of
+  //    fuel once decay_fraction of it is released (linear in time: Q falls as
+  //    the square root of the fuel left), or exp(-n t / tau) under suppression.
   const double cooled = c.k.ambient + 0.5 * (fd.ignition_temperature - c.k.ambient);
-  for (uint32_t i : F.burning) {
-    const int32_t k = F.cluster[i];
-    const FireCluster& f = F.clusters[k];
-    if (f.spray_seconds > 0 && f.hrr < c.k.extinguished_hrr) {
-      F.cluster[i] = -1;  // put out, and wet: well below ignition
-      F.temperature[i] = static_cast<float>(cooled);
-      continue;
+  const double tail = 1 - c.k.decay_fraction;
+  for (FuelPackage& p : F.packages) {
+    if (!burning(p)) continue;
+    const FireCluster& f = F.clusters[p.cluster];
+    const double left = std::max(0.0, p.fuel - p.released);
+    if (f.spray_seconds > 0) {
+      p.hrr *= std::exp(-f.spray_seconds / fd.suppression_tau);
+      p.growth_time = std::sqrt(p.hrr / fd.alpha);  // regrowth starts from the Q reached
+      if (p.decay_hrr > 0) p.decay_hrr = p.hrr / std::max(std::sqrt(left / (tail * p.fuel)), 1e-9);
+    } else if (p.decay_hrr == 0) {
+      p.growth_time += dt;
+      p.hrr = std::min(fd.alpha * p.growth_time * p.growth_time, fd.peak_hrr);
+    } else {
+      p.hrr = p.decay_hrr * std::sqrt(left / (tail * p.fuel));
     }
-    const double use = std::min<double>(F.fuel[i], f.hrr * dt / count[k]);
-    F.fuel[i] -= static_cast<float>(use);
-    const int32_t s = F.shelf[i];
-    if (s >= 0 && use > 0) {
-      double shelf_fuel = 0;
-      for (uint32_t j : c.shelf_cells[s]) shelf_fuel += F.fuel[j];
-      const int left = static_cast<int>(std::ceil(shelf_fuel / fuel_per_good(c, s) - 1e-6));
-      if (left < st.shelf_goods[s]) {
-        const int burnt = take_shelf_goods(st, world, s, st.shelf_goods[s] - left);
-        const double value = burnt * c.s.type_of(c.s.shelves[s]).good_value;
-        st.counters.loss_value += value;
-        st.node_loss[c.L.gp.shelf_node[s]] += value;
+    p.released = std::min(p.fuel, p.released + p.hrr * dt);
+    if (p.decay_hrr == 0 && p.released >= c.k.decay_fraction * p.fuel) p.decay_hrr = std::max(p.hrr, 1e-9);
+    p.peak_share = std::max(p.peak_share, p.hrr / fd.peak_hrr);
+    burn_goods(c, st, world, p);
+    const bool spent = p.released >= p.fuel;
+    if (spent || (f.spray_seconds > 0 && p.hrr < c.k.extinguished_hrr)) {
+      // Burnt out, or put out and wet (well below ignition).
+      p.extra_fuel = std::max(0.0, p.extra_fuel - p.released);
+      p.cluster = -1;
+      p.hrr = 0;
+      p.temperature = static_cast<float>(spent ? c.k.ambient : cooled);
+    }
+  }
+
+  // 2. Heating and ignition, every heating_every-th update (surfaces change
+  //    over tens of seconds): each package not burning takes in the flux of
+  //    every flame (capped at a flame's emissive power) and loses heat by
+  //    convection and re-radiation; past damage_temperature its goods are
+  //    lost, past ignition_temperature it burns, in the fire that heats it most.
+  if (++F.updates % c.k.heating_every == 0) {
+    const double heat_dt = dt * c.k.heating_every, ef = flame_emissive_power(c);
+    const double Ta = c.k.ambient, loss_a = kSigma * std::pow(Ta + kKelvin, 4);
+    std::vector<uint32_t>& flames = scratch.flames;
+    flames.clear();
+    for (size_t k = 0; k < F.packages.size(); ++k)
+      if (burning(F.packages[k]) && F.packages[k].hrr > 0) flames.push_back(static_cast<uint32_t>(k));
+    bool warm = false;
+    for (size_t k = 0; k < F.packages.size(); ++k) {
+      FuelPackage& p = F.packages[k];
+      if (burning(p)) continue;
+      double q = 0, most = 0;
+      int by = -1;
+      for (uint32_t b : flames) {
+        const double qb = package_flux(c, F.packages[b], p);
+        q += qb;
+        if (qb > most) {
+          most = qb;
+          by = F.packages[b].cluster;
+        }
       }
+      q = std::min(fd.spread_scale * q, ef);
+      double T = p.temperature;
+      if (q == 0 && T == Ta) continue;
+      T += heat_dt * (q - c.k.convection * (T - Ta) - (kSigma * std::pow(T + kKelvin, 4) - loss_a)) / c.k.surface_capacity;
+      if (std::abs(T - Ta) < 0.05) T = Ta;
+      p.temperature = static_cast<float>(T);
+      warm |= T > Ta + 1;
+      if (p.shelf >= 0 && T >= c.k.damage_temperature) {
+        const int present = level_goods(c, st, p.shelf, p.level);
+        lose_goods(c, st, p, present - p.lost_present, by);
+        p.lost_present = std::max(p.lost_present, present);
+      }
+      if (T >= fd.ignition_temperature && by >= 0 && start_burning(c, st, k, by)) ignited.push_back(p.cell);
     }
-    if (F.fuel[i] <= 0) {
-      F.cluster[i] = -1;  // burnt out
-      continue;
-    }
-    still.push_back(i);
+    F.warm = warm;
   }
-  F.burning.swap(still);
-
-  // Clusters: cells left and their centre; none left means the fire is over.
-  sum.assign(nk, Vec2{0, 0});
-  std::fill(count.begin(), count.end(), 0);
-  for (uint32_t i : F.burning) {
-    ++count[F.cluster[i]];
-    sum[F.cluster[i]] = sum[F.cluster[i]] + g.centre(i);
-  }
-  F.total_hrr = 0;
-  for (size_t k = 0; k < nk; ++k) {
-    FireCluster& f = F.clusters[k];
-    if (!f.alive) continue;
-    f.cells = count[k];
-    if (f.cells == 0) {
-      f.alive = false;
-      f.hrr = 0;
-      continue;
-    }
-    f.centre = (1.0 / f.cells) * sum[k];
-    F.total_hrr += f.hrr;
-  }
-
-  // 3. Fuel cells follow the radiant heat they receive; hot enough, they
-  //    ignite. Temperatures change slowly (tau 8 s): every heating_every-th
-  //    update is enough. A cluster's reach: where its flux falls below
-  //    0.1 kW/m^2 (2.5 K).
-  if (++F.updates % c.k.heating_every != 0) {
-    for (FireCluster& f : F.clusters) f.spray_seconds = 0;
-    return;
-  }
-  const double heat_dt = dt * c.k.heating_every;
-  const double h = c.k.heat_transfer, relax = 1 - std::exp(-heat_dt / c.k.heating_tau);
-  reach2.assign(nk, -1.0);
-  for (size_t k = 0; k < nk; ++k) {
-    const FireCluster& f = F.clusters[k];
-    if (!f.alive || f.hrr <= 0) continue;
-    const double r = std::sqrt(fd.spread_scale * c.k.radiative_fraction * f.hrr / (4 * M_PI * 0.1)) + cluster_radius(c, f);
-    reach2[k] = r * r;
-  }
-  bool warm = false;
-  for (uint32_t i : F.fuel_cells) {
-    if (F.cluster[i] >= 0) continue;
-    double q = 0;
-    const Vec2 p = g.centre(i);
-    for (size_t k = 0; k < nk; ++k) {
-      if (reach2[k] < 0) continue;
-      const Vec2 d = p - F.clusters[k].centre;
-      if (dot(d, d) <= reach2[k]) q += radiant_flux(c, F.clusters[k], p);
-    }
-    float& T = F.temperature[i];
-    if (q == 0 && T == static_cast<float>(c.k.ambient)) continue;
-    const double target = c.k.ambient + q / h;
-    T = static_cast<float>(T + (target - T) * relax);
-    if (std::abs(T - c.k.ambient) < 0.05) T = static_cast<float>(c.k.ambient);
-    warm |= T > c.k.ambient + 1;
-    if (T >= fd.ignition_temperature && F.fuel[i] > 0) {
-      join_or_start(c, st, i);
-      ignited.push_back(i);
-    }
-  }
-  F.warm = warm;
   for (FireCluster& f : F.clusters) f.spray_seconds = 0;
+  refresh(c, st, scratch.weight);
 }
 
 double temperature_at(const SimContext& c, const SimState& st, Vec2 p) {
@@ -223,10 +392,8 @@ double temperature_at(const SimContext& c, const SimState& st, Vec2 p) {
     if (st.fire.cluster[i] >= 0) return c.k.flame_temperature;
     if (st.fire.fuel_initial[i] > 0) return st.fire.temperature[i];
   }
-  double q = 0;
-  for (const FireCluster& f : st.fire.clusters)
-    if (f.alive) q += radiant_flux(c, f, p);
-  return c.k.ambient + q / c.k.heat_transfer;
+  if (st.fire.total_hrr <= 0) return c.k.ambient;
+  return surface_temperature(c, flux_at(c, st, p));
 }
 
 }  // namespace wire::engine

@@ -25,12 +25,10 @@ struct SimScratch {
   std::vector<AgvId> chain;
   IdVec<AgvId, uint8_t> done;
   IdVec<AgvId, int> pos;
-  // Fire: per cluster cell counts and centres; cells still burning; reach.
-  std::vector<int> count;
-  std::vector<uint32_t> still;
-  std::vector<Vec2> sum;
-  std::vector<double> reach2;
-  std::vector<size_t> ignited;  // cells ignited by the last fire update
+  // Fire: packages burning, clusters' HRR weights, cells ignited by the last update.
+  std::vector<uint32_t> flames;
+  std::vector<double> weight;
+  std::vector<size_t> ignited;
   // Responders: what one may do now.
   ActionOptions options;
 };

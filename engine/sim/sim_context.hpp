@@ -19,8 +19,11 @@ struct ModelConstants {
   double heat_of_combustion = 20000;   // kJ/kg of goods
   double agv_fuel = 300000;            // kJ: an AGV on fire (battery, plastics)
   double radiative_fraction = 0.35;    // chi_r
-  double heat_transfer = 0.04;         // kW/(m^2 K): target surface losses
-  double heating_tau = 8;              // s: how fast a cell follows its heat flux
+  double convection = 0.015;           // kW/(m^2 K): a heated surface's convective loss
+  double surface_capacity = 5.0;       // kJ/(m^2 K): heat capacity of goods' heated surface layer
+  double damage_temperature = 150;     // C: goods heated past this are lost (thermal damage)
+  double decay_fraction = 0.7;         // a package decays once this share of its fuel is released
+  double target_height = 0.5;          // m: height of a floor target (responder, AGV) for flux
   double fire_dt = 0.25;               // s between fire-field updates (growth, decay, fuel)
   int heating_every = 4;               // heating and ignition every this many updates (1 s)
   double extinguished_hrr = 1.0;       // kW: below this a suppressed fire is out

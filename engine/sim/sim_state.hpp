@@ -78,18 +78,51 @@ struct Agv {
 
 // --- fire field -----------------------------------------------------------------
 
+// A fire (one incident's flames): the burning fuel packages it has reached.
 struct FireCluster {
   double ignited = 0;       // s
-  double growth_time = 0;   // s of t-squared growth so far: Q = alpha t^2
-  double hrr = 0;           // kW now
+  double hrr = 0;           // kW now: the sum of its packages'
   double spray_seconds = 0; // responder-seconds of spraying since the last fire update
   bool alive = true;
-  Vec2 centre;              // HRR-weighted centre of its burning cells
-  int cells = 0;
+  Vec2 centre;              // HRR-weighted centre of its burning packages
+  int cells = 0;            // raster cells burning
+  int packages = 0;         // packages burning
+  std::vector<int> shelves; // the shelves it has set burning (ever), in order
+  int origin_shelf = -1;    // the shelf it started on (-1: a device)
+  double goods_lost = 0;    // value of goods it burnt or damaged
+};
+
+// One fuel package (a shelf level, or a burning device): its own t-squared
+// growth to its own peak, a fuel-limited decay, a surface temperature while it
+// is not burning, and the goods it has lost.
+struct FuelPackage {
+  int shelf = -1;           // -1: a device (an AGV on fire) at `cell`
+  int level = 0;
+  uint32_t cell = 0;
+  Vec2 centre, half;        // footprint centre and half extents (shelf frame)
+  double yaw = 0;           // rad
+  double z0 = 0, height = 0;// m: its level's board and clear height
+  double extra_fuel = 0;    // kJ beyond its goods (a device's battery and plastics)
+  // Burning:
+  int cluster = -1;         // its fire; -1 when not burning
+  double ignited_at = 0;    // s
+  double hrr = 0;           // kW
+  double growth_time = 0;   // s along Q = alpha t^2
+  double fuel = 0;          // kJ when it ignited
+  double released = 0;      // kJ released since it ignited
+  double decay_hrr = 0;     // kW when its decay began (0: still growing)
+  double peak_share = 0;    // largest Q / Q_peak so far: the share of it the flame has covered
+  // Not burning:
+  float temperature = 20;   // C, its goods' surface
+  int lost_present = 0;     // goods on it already counted lost (damaged, not yet burnt)
+  int burnt = 0;            // goods it has burnt since it ignited
 };
 
 struct FireField {
-  // Per raster cell (hot, dense): fuel energy left, temperature, cluster.
+  std::vector<FuelPackage> packages;  // shelf levels first (shelf-major), then devices
+  std::vector<int> shelf_package;     // first package of each shelf
+  // Per raster cell, derived from the packages for views (observations,
+  // pictures): fuel left, temperature, burning cluster.
   std::vector<float> fuel;          // kJ
   std::vector<float> fuel_initial;  // kJ, for burnt fractions
   std::vector<float> temperature;   // C
@@ -100,7 +133,7 @@ struct FireField {
   std::vector<FireCluster> clusters;
   double next_update = 0;           // s
   double total_hrr = 0;             // kW
-  bool warm = false;                // some fuel cell is above ambient
+  bool warm = false;                // some package is above ambient
   int64_t updates = 0;              // field updates so far
 };
 
