@@ -248,7 +248,7 @@ struct SceneRenderer::Impl {
     // Open incidents: a marker above the place and a ring on the floor.
     const double marker_z = shelf_top + 0.9;
     for (const auto& inc : st.incidents) {
-      if (inc.state != engine::IncidentState::open) continue;
+      if (!engine::active(inc)) continue;
       const Vec2 p = engine::incident_position(ctx, st, inc);
       const Rgba c = col::incident(inc.type);
       const double r = 0.45, h = 0.6;

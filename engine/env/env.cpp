@@ -269,7 +269,7 @@ void Env::observe_grid(int i, float* grid) const {
     if (distance(p, me.pos) < reach) stamp(grid, me.pos, p, 0.0, kChCargo, 1);
   }
   for (const Incident& inc : st.incidents) {
-    if (inc.state != IncidentState::open) continue;
+    if (!active(inc)) continue;
     const Vec2 p = incident_position(c, st, inc);
     if (distance(p, me.pos) < reach) stamp(grid, me.pos, p, 0.5 * cfg_.cell, kChIncidentA + static_cast<int>(inc.type), 1);
   }
@@ -298,14 +298,14 @@ void Env::observe_agent(int i, float* grid, float* v, uint8_t* mask, EnvWorkspac
   v[6] = static_cast<float>(L_.gp.nodes[node].pos.x / fs.x);
   v[7] = static_cast<float>(L_.gp.nodes[node].pos.y / fs.y);
   v[8] = me.place.at_node() ? 1.0f : 0.0f;
-  // Open incidents, nearest by path first.
+  // Incidents to respond to (open, or failed with their hazard left), nearest by path first.
   const auto reachable = [&](NodeId x) { return L_.responder_reachable[x] != 0; };
   NodeDistances& node_dist = ws.node_dist;
   std::vector<int32_t>& order = ws.incident_order;
   L_.gp.distances_from(node, node_dist, ws.search, reachable);
   order.clear();
   for (size_t k = 0; k < st.incidents.size(); ++k)
-    if (st.incidents[k].state == IncidentState::open) order.push_back(static_cast<int32_t>(k));
+    if (active(st.incidents[k])) order.push_back(static_cast<int32_t>(k));
   std::stable_sort(order.begin(), order.end(), [&](int32_t a, int32_t b) {
     return node_dist[st.incidents[a].node] < node_dist[st.incidents[b].node];
   });
@@ -318,7 +318,7 @@ void Env::observe_agent(int i, float* grid, float* v, uint8_t* mask, EnvWorkspac
     const Vec2 d = p - me.pos;
     const double len = norm(d);
     const double dist = node_dist[inc.node];
-    f[0] = 1;
+    f[0] = inc.state == IncidentState::open ? 1.0f : 0.5f;  // 0.5: failed, its hazard still there
     f[1 + static_cast<int>(inc.type)] = 1;
     f[4] = static_cast<float>(std::isfinite(dist) ? dist / (fs.x + fs.y) : 2.0);
     f[5] = static_cast<float>(len > 0 ? d.x / len : 0.0);
@@ -350,7 +350,7 @@ void Env::observe_agent(int i, float* grid, float* v, uint8_t* mask, EnvWorkspac
     for (const Agv& a : st.agvs) occupied |= distance(a.pos, p) < kOccupiedWithin;
     for (int j = 0; j < n_agents(); ++j) occupied |= j != i && distance(st.responders[j].pos, p) < kOccupiedWithin;
     bool incident = false;
-    for (const Incident& inc : st.incidents) incident |= inc.state == IncidentState::open && inc.node == to;
+    for (const Incident& inc : st.incidents) incident |= active(inc) && inc.node == to;
     float* f = sv + static_cast<size_t>(k) * kMoveFeatures;
     f[0] = static_cast<float>(len > 0 ? d.x / len : 0.0);
     f[1] = static_cast<float>(len > 0 ? d.y / len : 0.0);
@@ -376,7 +376,7 @@ void Env::compute_costs(float* costs) const {
   // the deadline.
   double late = 0;
   for (const Incident& inc : st.incidents) {
-    if (inc.state != IncidentState::open || !inc.agv.valid()) continue;
+    if (!active(inc) || !inc.agv.valid()) continue;
     const Agv& a = st.agvs[inc.agv];
     if (a.task == kNone) continue;
     const Task& t = st.tasks[a.task];
@@ -453,7 +453,7 @@ void Env::graph_snapshot(std::span<float> out) const {
     n[3] = st.node_blocked[k];
   }
   for (const Incident& inc : st.incidents) {
-    if (inc.state != IncidentState::open) continue;
+    if (!active(inc)) continue;
     f[inc.node.index() * kNodeFeatures + 4] = 1;
     f[inc.node.index() * kNodeFeatures + 5] = static_cast<float>(1 + static_cast<int>(inc.type)) / 3.0f;
   }

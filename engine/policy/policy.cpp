@@ -206,7 +206,7 @@ std::vector<ResponderAction> HeuristicPolicy::act(const Simulation& sim) {
   if (kind_ == PolicyKind::idle) return out;
   std::vector<IncidentId> open;
   for (size_t i = 0; i < st.incidents.size(); ++i)
-    if (st.incidents[i].state == IncidentState::open) open.push_back(static_cast<IncidentId>(i));
+    if (active(st.incidents[i])) open.push_back(static_cast<IncidentId>(i));
   // Greedy re-chooses every decision; assign when the set of incidents changes.
   if (kind_ == PolicyKind::greedy || open != last_open_ || target_.size() != st.responders.size()) {
     choose_targets(sim, open);

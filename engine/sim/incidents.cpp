@@ -19,6 +19,17 @@ const char* to_string(IncidentState s) {
   return "?";
 }
 
+const char* to_string(FailCause c) {
+  switch (c) {
+    case FailCause::none: return "none";
+    case FailCause::spread: return "spread";
+    case FailCause::deadline: return "deadline";
+    case FailCause::time_limit: return "time_limit";
+    case FailCause::episode_end: return "episode_end";
+  }
+  return "?";
+}
+
 std::array<double, 3> severity(const SeverityModel& m, const std::array<double, 3>& x) {
   std::array<double, 3> u{};
   for (int k = 0; k < 3; ++k) u[k] = m.alpha[k] + m.beta[k][0] * x[0] + m.beta[k][1] * x[1] + m.beta[k][2] * x[2];
@@ -85,6 +96,48 @@ void open_incident(SimState& st, Incident& inc) {
   inc.state = IncidentState::open;
   ++st.counters.incidents_open;
   st.vf_ever[inc.node] = 1;
+}
+
+// Failure is decided when it happens, and -r_s is paid then (not at the end).
+void fail(const SimContext& c, SimState& st, Incident& inc, FailCause cause) {
+  inc.state = IncidentState::failed;
+  inc.failed_at = st.time;
+  inc.cause = cause;
+  --st.counters.incidents_open;
+  ++st.counters.incidents_failed;
+  st.pending.succ -= c.s.reward.r_s;
+}
+
+// An operation held up by the incident has missed its deadline: the stopped
+// device's own, or one whose AGV's way on is blocked within reach of the
+// fallen cargo.
+bool cost_a_deadline(const SimContext& c, const SimState& st, const Incident& inc) {
+  const auto missed = [&](const Agv& a) {
+    if (!a.task.valid()) return false;
+    const Task& t = st.tasks[a.task];
+    return st.time >= t.deadline && t.status != TaskStatus::done && t.status != TaskStatus::late_done;
+  };
+  if (inc.type == IncidentType::device_failure) return missed(st.agvs[inc.agv]);
+  if (inc.type != IncidentType::shelf_anomaly) return false;
+  const Vec2 at = c.L.gp.nodes[inc.node].pos;
+  for (const Agv& a : st.agvs) {
+    if (!missed(a)) continue;
+    for (NodeId n : a.route)
+      if (st.node_blocked[n] && distance(c.L.gp.nodes[n].pos, at) <= 4.0) return true;
+  }
+  return false;
+}
+
+// Whether an open incident has failed now, and why.
+FailCause failure(const SimContext& c, const SimState& st, const Incident& inc) {
+  if (inc.type == IncidentType::fire && inc.cluster >= 0) {
+    // Spread beyond where it started: to any shelf from a device, to a second
+    // shelf from a shelf.
+    if (st.fire.clusters[inc.cluster].shelves.size() > inc.shelves_burning) return FailCause::spread;
+  }
+  if (cost_a_deadline(c, st, inc)) return FailCause::deadline;
+  if (st.time - inc.onset >= c.k.incident_time_limit) return FailCause::time_limit;
+  return FailCause::none;
 }
 
 }  // namespace
@@ -244,6 +297,7 @@ void start_due_incidents(const SimContext& c, SimState& st, PhysicsWorld& world,
         } else {
           inc.cluster = ignite(c, st, static_cast<size_t>(inc.cell), 0);
         }
+        inc.shelves_burning = st.fire.clusters[inc.cluster].shelves.size();
         break;
       }
     }
@@ -257,8 +311,7 @@ void chain_fires(const SimContext& c, SimState& st, const PhysicsWorld& world, c
     if (shelf < 0) continue;
     const NodeId node = c.L.gp.shelf_node[shelf];
     const bool covered = std::any_of(st.incidents.begin(), st.incidents.end(), [&](const Incident& i) {
-      return i.state == IncidentState::open && i.type == IncidentType::fire &&
-             (i.node == node || (i.shelf == shelf));
+      return active(i) && i.type == IncidentType::fire && i.shelf == shelf;
     });
     if (covered) continue;
     Incident inc;
@@ -269,6 +322,7 @@ void chain_fires(const SimContext& c, SimState& st, const PhysicsWorld& world, c
     inc.chain = true;
     inc.cell = static_cast<int>(cell);
     inc.cluster = st.fire.cluster[cell];
+    inc.shelves_burning = st.fire.clusters[inc.cluster].shelves.size();
     inc.x = explanatory(c, st, world, inc);
     inc.p = severity(c.s.incidents.severity[static_cast<int>(IncidentType::fire)], inc.x);
     ++st.counters.chain_fires;
@@ -280,7 +334,7 @@ void chain_fires(const SimContext& c, SimState& st, const PhysicsWorld& world, c
 void update_incidents(const SimContext& c, SimState& st, const PhysicsWorld& world, double dt) {
   for (size_t id = 0; id < st.incidents.size(); ++id) {
     Incident& inc = st.incidents[id];
-    if (inc.state != IncidentState::open) continue;
+    if (!active(inc)) continue;
     inc.responders_present = 0;
     for (const Responder& r : st.responders)
       if (r.working_on == static_cast<IncidentId>(id)) ++inc.responders_present;
@@ -293,18 +347,32 @@ void update_incidents(const SimContext& c, SimState& st, const PhysicsWorld& wor
       if (inc.shelf >= 0)
         for (uint32_t i : c.shelf_cells[inc.shelf])
           if (st.fire.cluster[i] >= 0) inc.cluster = st.fire.cluster[i];
+      if (inc.cluster >= 0) inc.shelves_burning = st.fire.clusters[inc.cluster].shelves.size();
+    }
+    if (inc.state == IncidentState::failed && inc.type == IncidentType::fire && inc.cluster < 0) {
+      inc.cleared = true;  // burnt out or put out: nothing left to fight
+      continue;
+    }
+    if (inc.state == IncidentState::open) {
+      const FailCause cause = failure(c, st, inc);
+      if (cause != FailCause::none) fail(c, st, inc, cause);
     }
     if (inc.type == IncidentType::device_failure && inc.work < c.s.incidents.response_time) continue;
     inc.x = explanatory(c, st, world, inc);
     inc.p = severity(c.s.incidents.severity[static_cast<int>(inc.type)], inc.x);
     // Handled (Def. 8) when P(I) is largest again after a response; a fire
-    // that burns itself out has not been handled.
+    // that burns itself out has not been handled. A failed incident's hazard
+    // can still be removed, for no reward.
     if (!has_impact(inc.p) && inc.responded) {
-      inc.state = IncidentState::resolved;
-      inc.resolved_at = st.time;
-      --st.counters.incidents_open;
-      ++st.counters.incidents_resolved;
-      st.pending.succ += c.s.reward.r_s;
+      if (inc.state == IncidentState::open) {
+        inc.state = IncidentState::resolved;
+        inc.resolved_at = st.time;
+        --st.counters.incidents_open;
+        ++st.counters.incidents_resolved;
+        st.pending.succ += c.s.reward.r_s;
+      } else {
+        inc.cleared = true;
+      }
       if (inc.agv.valid() && inc.type == IncidentType::device_failure) st.agvs[inc.agv].failed = false;
     }
   }
@@ -316,11 +384,7 @@ void finish_incidents(const SimContext& c, SimState& st) {
       inc.state = IncidentState::no_impact;  // its onset lies beyond the episode
       continue;
     }
-    if (inc.state != IncidentState::open) continue;
-    inc.state = IncidentState::failed;
-    --st.counters.incidents_open;
-    ++st.counters.incidents_failed;
-    st.pending.succ -= c.s.reward.r_s;
+    if (inc.state == IncidentState::open) fail(c, st, inc, FailCause::episode_end);
   }
 }
 

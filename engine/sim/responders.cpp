@@ -48,7 +48,7 @@ IncidentId respond_target(const SimContext& c, const SimState& st, const Respond
   double best_d = 1e300;
   for (size_t i = 0; i < st.incidents.size(); ++i) {
     const Incident& inc = st.incidents[i];
-    if (inc.state != IncidentState::open) continue;
+    if (!active(inc)) continue;
     double d = 1e300;
     if (inc.type == IncidentType::device_failure) {
       if (inc.work >= c.s.incidents.response_time) continue;  // repaired, waiting for conditions

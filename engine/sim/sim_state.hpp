@@ -142,6 +142,10 @@ struct FireField {
 enum class IncidentState : uint8_t { scheduled, no_impact, open, resolved, failed };
 const char* to_string(IncidentState s);
 
+// Why an incident failed (docs/model.md): decided when it happens.
+enum class FailCause : uint8_t { none, spread, deadline, time_limit, episode_end };
+const char* to_string(FailCause c);
+
 struct Incident {
   IncidentType type = IncidentType::device_failure;
   double onset = 0;               // St
@@ -151,6 +155,7 @@ struct Incident {
   AgvId agv;                      // device failures and equipment fires
   int shelf = -1;                 // shelf anomalies (and shelf fires)
   int cluster = -1;               // fires
+  size_t shelves_burning = 0;     // fires: shelves its cluster had reached when it took it on
   int cell = -1;                  // fires: where it started (an equipment fire's cell)
   double onset_speed = 0;         // device failures: X's speed until repaired
   std::array<double, 3> x{};      // X = [speed, load, environment] (docs/model.md)
@@ -159,8 +164,17 @@ struct Incident {
   bool responded = false;         // a responder has worked on it (handled needs a response)
   int responders_present = 0;
   double resolved_at = -1;
+  double failed_at = -1;
+  FailCause cause = FailCause::none;
+  bool cleared = false;           // failed, and its hazard since removed (no reward)
   std::vector<BodyId> cargo;      // shelf anomalies: the bodies that fell
 };
+
+// Something to respond to: open, or failed with its hazard (a fire, fallen
+// cargo, a stopped device) still there.
+inline bool active(const Incident& inc) {
+  return inc.state == IncidentState::open || (inc.state == IncidentState::failed && !inc.cleared);
+}
 
 // --- responders ---------------------------------------------------------------------
 

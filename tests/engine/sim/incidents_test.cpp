@@ -139,5 +139,64 @@ TEST(Incidents, EquipmentFireSpreadsIntoChainIncidentsWhenLeftAlone) {
   EXPECT_EQ(m.incidents_resolved, 0);
 }
 
+// Steps a simulation with nobody responding; returns each decision's reward.
+std::vector<double> idle_rewards(Simulation& sim) {
+  std::vector<double> r;
+  while (!sim.done()) r.push_back(sim.step({}));
+  return r;
+}
+
+TEST(Incidents, FailurePaysMinusRsWhenItHappensNotAtTheEnd) {
+  // A device failure nobody repairs, no operations (no R_work), no fire (no
+  // R_loss): the only reward is -alpha r_s, at the decision where the
+  // incident has been open incident_time_limit seconds.
+  const ModelPtr model = Model::make(test::parse(test::minimal_scenario(
+      "fleet: {count: 2}\noperations: {count: 0}\n"
+      "incidents:\n  count: 1\n  types: {device_failure: 1}\n  onset: [10, 10]\n"
+      "  severity:\n    device_failure: {alpha: [-5, 5, 5]}\n"
+      "episode: {duration: 300}\n")));
+  Simulation sim(model);
+  sim.reset(1);
+  const std::vector<double> r = idle_rewards(sim);
+  const Incident& inc = sim.state().incidents.front();
+  ASSERT_EQ(inc.state, IncidentState::failed);
+  EXPECT_EQ(inc.cause, FailCause::time_limit);
+  EXPECT_NEAR(inc.failed_at, inc.onset + sim.context().k.incident_time_limit, 1.0);
+  const double penalty = -model->scenario.reward.alpha * model->scenario.reward.r_s;
+  int paid = 0;
+  for (size_t k = 0; k < r.size(); ++k) {
+    if (r[k] == 0) continue;
+    ++paid;
+    EXPECT_DOUBLE_EQ(r[k], penalty);
+    EXPECT_NEAR((k + 1) * model->scenario.episode.decision_interval, inc.failed_at, 1.0) << "paid at the failure's step";
+  }
+  EXPECT_EQ(paid, 1) << "once, when it failed";
+  EXPECT_LT(inc.failed_at, 200) << "long before the episode's end";
+  EXPECT_EQ(sim.metrics().incidents_failed, 1);
+}
+
+TEST(Incidents, AFireFailsWhenItReachesAShelf) {
+  // A burning AGV among shelves, fast spread: the equipment fire has failed
+  // the moment it sets a shelf burning (the shelf's fire is a new incident).
+  const Scenario s = test::parse(test::minimal_scenario(
+      "fleet: {count: 4}\noperations: {count: 8, release: [0, 1]}\n"
+      "incidents:\n  count: 1\n  types: {fire: 1}\n  onset: [6, 6]\n"
+      "  severity:\n    fire: {alpha: [-5, 5, 5]}\n"
+      "fire: {growth: ultrafast, spread_scale: 3}\nepisode: {duration: 300}\n"));
+  Simulation sim(Model::make(s));
+  sim.reset(2);
+  double first_chain = -1;
+  while (!sim.done()) {
+    sim.step({});
+    for (const Incident& i : sim.state().incidents)
+      if (i.chain && first_chain < 0) first_chain = i.onset;
+  }
+  const Incident& inc = sim.state().incidents.front();
+  ASSERT_GT(first_chain, 0) << "the fire reached a shelf";
+  ASSERT_EQ(inc.state, IncidentState::failed);
+  EXPECT_EQ(inc.cause, FailCause::spread);
+  EXPECT_NEAR(inc.failed_at, first_chain, 0.26) << "decided at the fire update that spread it";
+}
+
 }  // namespace
 }  // namespace wire::engine
