@@ -85,6 +85,9 @@ incidents:
   types: {device_failure: 1, shelf_anomaly: 1, fire: 1}
   onset: [10, 180]
   response_time: 20
+  severity:                     # eq. 3.1: the format's defaults, but a device failing at cruising
+                                # speed has impact (docs/model.md, "Severity")
+    device_failure: {alpha: [0.0, -0.25, -1.2]}
 
 fire:
   growth: fast

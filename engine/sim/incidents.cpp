@@ -244,13 +244,20 @@ void start_due_incidents(const SimContext& c, SimState& st, PhysicsWorld& world,
       g.cell_of(at, x, y);
       inc.cell = static_cast<int>(g.index(std::clamp(x, 0, g.nx - 1), std::clamp(y, 0, g.ny - 1)));
     }
-    // Severity at onset: a fire is judged as just ignited (at ignition temperature).
+    // Severity at onset, judged on what is at stake then: a device's speed and
+    // load and its surroundings' heat; for a fire, the burning device's speed
+    // and load in surroundings not yet heated by it; for a shelf anomaly, the
+    // mass of the boxes that fall (one to half the shelf's).
     inc.x = explanatory(c, st, world, inc);
-    if (inc.type == IncidentType::fire) inc.x[2] = std::max(inc.x[2], 0.0);
+    int falling = 0;
+    if (inc.type == IncidentType::fire && inc.agv.valid()) {
+      inc.x[0] = inc.onset_speed;
+      inc.x[1] = carried_mass(c, st, st.agvs[inc.agv]) / 10;
+    }
     if (inc.type == IncidentType::shelf_anomaly) {
-      // The mass about to fall is what is at stake.
-      const int n = std::min<int>(st.shelf_goods[inc.shelf], static_cast<int>(st.shelf_cargo[inc.shelf].size()));
-      inc.x[1] = n * c.s.type_of(c.s.shelves[inc.shelf]).good_mass / 10;
+      const int n = static_cast<int>(st.shelf_cargo[inc.shelf].size());
+      falling = static_cast<int>(rng.uniform_int(1, std::max(1, n / 2)));
+      inc.x[1] = falling * c.s.type_of(c.s.shelves[inc.shelf]).good_mass / 10;
     }
     inc.p = severity(c.s.incidents.severity[static_cast<int>(inc.type)], inc.x);
     if (!has_impact(inc.p)) {
@@ -269,8 +276,7 @@ void start_due_incidents(const SimContext& c, SimState& st, PhysicsWorld& world,
         // Cargo really falls: a part of the shelf's goods is thrown off toward
         // the aisle its access point is in, and Bullet does the rest.
         auto& slots = st.shelf_cargo[inc.shelf];
-        const int n = static_cast<int>(slots.size());
-        const int k = static_cast<int>(rng.uniform_int(std::max(1, (n + 3) / 4), n));
+        const int k = falling;
         Vec2 normal;
         shelf_front(c, inc.shelf, &normal);
         for (int i = 0; i < k; ++i) {

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdio>
+
 #include <cmath>
 
 #include "engine/policy/policy.hpp"
@@ -127,6 +130,7 @@ TEST(Incidents, EquipmentFireSpreadsIntoChainIncidentsWhenLeftAlone) {
   const Scenario s = test::parse(test::minimal_scenario(
       "fleet: {count: 4}\noperations: {count: 8, release: [0, 1]}\n"
       "incidents:\n  count: 1\n  types: {fire: 1}\n  onset: [6, 6]\n"
+      "  severity:\n    fire: {alpha: [-5, 5, 5]}\n"
       "fire: {growth: ultrafast, spread_scale: 3}\nepisode: {duration: 400}\n"));
   const Layout L = derive_layout(s);
   Simulation sim(Model::make(s, L));
@@ -196,6 +200,27 @@ TEST(Incidents, AFireFailsWhenItReachesAShelf) {
   ASSERT_EQ(inc.state, IncidentState::failed);
   EXPECT_EQ(inc.cause, FailCause::spread);
   EXPECT_NEAR(inc.failed_at, first_chain, 0.26) << "decided at the fire update that spread it";
+}
+
+TEST(Incidents, ShippedSeverityGivesEveryTypeAMixOfOutcomes) {
+  // Layout A's eq. 3.1 over 8 episodes: each type both happens
+  // and passes without impact, depending on what is at stake.
+  const ModelPtr model = Model::load(test::repo_path("scenarios/layout-a-3x6.yaml"));
+  std::array<int, 3> impact{}, none{};
+  for (uint64_t e = 0; e < 8; ++e) {
+    Simulation sim(model);
+    sim.reset(100 + e);
+    while (!sim.done() && sim.state().time < 200) sim.step({});
+    for (const Incident& i : sim.state().incidents) {
+      if (i.chain || i.state == IncidentState::scheduled) continue;
+      ++(i.state == IncidentState::no_impact ? none : impact)[static_cast<int>(i.type)];
+    }
+  }
+  for (int t = 0; t < 3; ++t) {
+    std::printf("type %d: %d with impact, %d without\n", t, impact[t], none[t]);
+    EXPECT_GT(impact[t], 0) << "type " << t;
+    EXPECT_GT(none[t], 0) << "type " << t;
+  }
 }
 
 }  // namespace
