@@ -1,5 +1,6 @@
 // wire simulate SCENARIO --policy P --episodes N --seed S --out DIR: run
 // episodes with a heuristic policy, print the metrics, write them.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -16,6 +17,7 @@
 #include "engine/policy/policy.hpp"
 #include "engine/scenario/scenario.hpp"
 #include "engine/sim/simulation.hpp"
+#include "engine/sim/trace.hpp"
 #include "tools/commands.hpp"
 #include "tools/progress.hpp"
 
@@ -30,6 +32,7 @@ struct SimulateArgs {
   uint64_t seed = 0;
   bool seed_given = false;
   std::string out;
+  std::string trace;
   int threads = 1;
 };
 
@@ -69,6 +72,7 @@ int run_simulate(const SimulateArgs& a) {
   install_interrupt_handler();
   std::vector<engine::EpisodeMetrics> results(a.episodes);
   std::vector<uint8_t> finished(a.episodes, 0);
+  std::vector<std::string> traces(a.trace.empty() ? 0 : a.episodes);
   std::atomic<int> next{0}, done{0};
   std::atomic<long> steps{0};
   std::mutex report;
@@ -78,12 +82,19 @@ int run_simulate(const SimulateArgs& a) {
   auto worker = [&] {
     engine::Simulation sim(model);
     engine::HeuristicPolicy policy(kind);
+    sim.set_trace(!a.trace.empty());
+    std::vector<engine::TraceEvent> events;
     for (int e; (e = next.fetch_add(1)) < a.episodes && !interrupted();) {
       sim.reset(engine::episode_seed(base, 0, e));
       policy.reset();
       while (!sim.done() && !interrupted()) {
-        sim.step(policy.act(sim));
+        const double r = sim.step(policy.act(sim));
         steps.fetch_add(1);
+        if (a.trace.empty()) continue;
+        std::string& t = traces[e];
+        sim.take_trace(events);
+        for (const engine::TraceEvent& ev : events) (t += engine::trace_event_json(sim.context(), sim.state(), ev, e)) += '\n';
+        (t += engine::trace_step_json(sim.state(), r, e)) += '\n';
       }
       if (interrupted() && !sim.done()) break;
       results[e] = sim.metrics();
@@ -148,6 +159,13 @@ int run_simulate(const SimulateArgs& a) {
     engine::write_file_atomic((dir / "episodes.csv").string(), csv.str());
     std::printf("  wrote %s/{metrics.json, episodes.csv}\n", a.out.c_str());
   }
+  if (!a.trace.empty()) {
+    std::string all;
+    for (int e : kept) all += traces[e];
+    engine::write_file_atomic(a.trace, all);
+    std::printf("  wrote %s (%zu lines, %.1f KiB)\n", a.trace.c_str(), static_cast<size_t>(std::count(all.begin(), all.end(), '\n')),
+                all.size() / 1024.0);
+  }
   if (interrupted()) {
     std::fprintf(stderr, "interrupted: %zu of %d episodes done and written\n", kept.size(), a.episodes);
     return kInterrupted;
@@ -162,7 +180,8 @@ void add_simulate(CLI::App& app, Action& action) {
       "Each episode is seeded from --seed (default: the scenario's seed) and its index, so results do not\n"
       "depend on --threads. Writes DIR/metrics.json (every metric as {mean, std, n}, with the scenario,\n"
       "policy and seed) and DIR/episodes.csv (one row per episode). Ctrl-C stops after the running\n"
-      "episodes' current step and writes the episodes already finished.");
+      "episodes' current step and writes the episodes already finished. --trace FILE.jsonl writes every\n"
+      "episode's timeline: one JSON line per decision and per event (docs/model.md, \"Trace\").");
   cmd->add_option("SCENARIO", a->file, "Scenario YAML file")->required();
   cmd->add_option("-p,--policy", a->policy, "idle | greedy | assign")
       ->check(CLI::IsMember({"idle", "greedy", "assign"}))
@@ -170,6 +189,7 @@ void add_simulate(CLI::App& app, Action& action) {
   cmd->add_option("-n,--episodes", a->episodes, "Episodes to run")->check(CLI::Range(1, 1000000))->capture_default_str();
   cmd->add_option("-s,--seed", a->seed, "Base seed (default: the scenario's)")->each([a](const std::string&) { a->seed_given = true; });
   cmd->add_option("-o,--out", a->out, "Output folder for metrics.json and episodes.csv");
+  cmd->add_option("--trace", a->trace, "Write the episodes' timelines here (JSON lines)");
   cmd->add_option("-j,--threads", a->threads, "Episodes run in parallel")->check(CLI::Range(1, 256))->capture_default_str();
   cmd->callback([&action, a] { action = [a] { return run_simulate(*a); }; });
 }

@@ -10,5 +10,6 @@ add_library(wire_sim STATIC
   responders.cpp
   sim_context.cpp
   simulation.cpp
+  trace.cpp
 )
 target_link_libraries(wire_sim PUBLIC wire_layout wire_physics)

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/sim/cargo.hpp"
+#include "engine/sim/trace.hpp"
 
 namespace wire::engine {
 namespace {
@@ -64,6 +65,8 @@ void lose_goods(const SimContext& c, SimState& st, const FuelPackage& p, int n, 
   st.counters.loss_value += value;
   st.node_loss[c.L.gp.shelf_node[p.shelf]] += value;
   if (cluster >= 0) st.fire.clusters[cluster].goods_lost += value;
+  TraceEvent e{st.time, TraceKind::goods_lost, -1, n, value, cluster, p.shelf};
+  record(st, e);
 }
 
 // Sets package `pk` burning in `cluster`; false when it has nothing to burn.

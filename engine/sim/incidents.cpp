@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/sim/fire.hpp"
+#include "engine/sim/trace.hpp"
 #include "engine/sim/motion.hpp"
 
 namespace wire::engine {
@@ -92,10 +93,15 @@ double max_temperature(const SimContext& c, const SimState& st, const Incident& 
   return T;
 }
 
+int id_of(const SimState& st, const Incident& inc) { return static_cast<int>(&inc - st.incidents.data()); }
+
 void open_incident(SimState& st, Incident& inc) {
   inc.state = IncidentState::open;
   ++st.counters.incidents_open;
   st.vf_ever[inc.node] = 1;
+  TraceEvent e{st.time, TraceKind::onset, id_of(st, inc)};
+  e.value = 1 - inc.p[0];
+  record(st, e);
 }
 
 // Failure is decided when it happens, and -r_s is paid then (not at the end).
@@ -106,6 +112,9 @@ void fail(const SimContext& c, SimState& st, Incident& inc, FailCause cause) {
   --st.counters.incidents_open;
   ++st.counters.incidents_failed;
   st.pending.succ -= c.s.reward.r_s;
+  TraceEvent e{st.time, TraceKind::failed, id_of(st, inc)};
+  e.cause = cause;
+  record(st, e);
 }
 
 // An operation held up by the incident has missed its deadline: the stopped
@@ -341,9 +350,11 @@ void update_incidents(const SimContext& c, SimState& st, const PhysicsWorld& wor
   for (size_t id = 0; id < st.incidents.size(); ++id) {
     Incident& inc = st.incidents[id];
     if (!active(inc)) continue;
+    const int before = inc.responders_present;
     inc.responders_present = 0;
     for (const Responder& r : st.responders)
       if (r.working_on == static_cast<IncidentId>(id)) ++inc.responders_present;
+    if (inc.responders_present != before) record(st, {st.time, TraceKind::responders, static_cast<int>(id), inc.responders_present});
     if (inc.responders_present > 0) inc.responded = true;
     // t_m = CT / n: n responders do n responder-seconds of work per second.
     if (inc.type == IncidentType::device_failure) inc.work += inc.responders_present * dt;
@@ -357,6 +368,7 @@ void update_incidents(const SimContext& c, SimState& st, const PhysicsWorld& wor
     }
     if (inc.state == IncidentState::failed && inc.type == IncidentType::fire && inc.cluster < 0) {
       inc.cleared = true;  // burnt out or put out: nothing left to fight
+      record(st, {st.time, TraceKind::cleared, static_cast<int>(id)});
       continue;
     }
     if (inc.state == IncidentState::open) {
@@ -376,8 +388,10 @@ void update_incidents(const SimContext& c, SimState& st, const PhysicsWorld& wor
         --st.counters.incidents_open;
         ++st.counters.incidents_resolved;
         st.pending.succ += c.s.reward.r_s;
+        record(st, {st.time, TraceKind::resolved, static_cast<int>(id)});
       } else {
         inc.cleared = true;
+        record(st, {st.time, TraceKind::cleared, static_cast<int>(id)});
       }
       if (inc.agv.valid() && inc.type == IncidentType::device_failure) st.agvs[inc.agv].failed = false;
     }

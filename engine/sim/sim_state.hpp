@@ -73,6 +73,7 @@ struct Agv {
   bool waiting_claim = false; // waiting for its goal, held or claimed by another
   double goal_since = 0;      // s: when it set out for its goal
   bool next_ready = false;    // holds the way on past this edge: drive through
+  bool route_blocked = false; // fallen cargo lies on its way on (traced)
   NodeId home = kNoNode;      // where it parks when idle
 };
 
@@ -219,6 +220,24 @@ struct EpisodeCounters {
 };
 
 // Reward terms earned since the last decision (eq. 3.12 before weighting).
+// --- trace (engine/sim/trace.hpp) ---------------------------------------------------
+
+enum class TraceKind : uint8_t { onset, responders, goods_lost, failed, resolved, cleared, op_blocked, op_released };
+struct TraceEvent {
+  double time = 0;
+  TraceKind kind = TraceKind::onset;
+  int incident = -1;
+  int count = 0;      // responders present; goods lost; the task of an operation
+  double value = 0;   // severity 1 - P(I) at onset; value of goods lost
+  int cluster = -1;   // goods lost: the fire
+  int where = -1;     // goods lost: the shelf; operations: the AGV
+  FailCause cause = FailCause::none;
+};
+struct TraceLog {
+  bool on = false;
+  std::vector<TraceEvent> events;  // since the caller last drained them
+};
+
 struct PendingReward {
   double succ = 0;  // +r_s per incident handled, -r_s per incident failed
   double work = 0;  // +r_w per operation done in time, -r_w per deadline missed
@@ -251,6 +270,7 @@ struct SimState {
   std::vector<FloorCargo> floor_cargo;  // cargo bodies off their shelves
   FireField fire;
   EpisodeCounters counters;
+  TraceLog trace;
   IdVec<NodeId, uint8_t> vf_ever;      // node ever in V^f (n_vf)
   bool blew_up = false;                // physics went non-finite; the episode ended
   std::string blow_up_message;

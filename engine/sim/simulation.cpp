@@ -7,6 +7,7 @@
 
 #include "engine/sim/cargo.hpp"
 #include "engine/sim/fire.hpp"
+#include "engine/sim/trace.hpp"
 #include "engine/sim/incidents.hpp"
 #include "engine/sim/operations.hpp"
 
@@ -25,6 +26,7 @@ void Simulation::reset(uint64_t seed) {
   const Layout& L = ctx_.L;
   world_ = std::make_unique<PhysicsWorld>(PhysicsSettings{s.episode.physics_rate, 10, 9.81});
   st_ = SimState{};
+  st_.trace.on = trace_;
   rng_.reseed(seed);
   Rng task_rng = rng_.fork(1), incident_rng = rng_.fork(2);
   const size_t nn = L.gp.nodes.size(), ne = L.gp.edges.size();
@@ -136,6 +138,20 @@ void Simulation::update_blocking() {
           break;
         }
     }
+  }
+  if (!st_.trace.on) return;
+  // Operations held up by fallen cargo on their way, and set free again.
+  for (size_t i = 0; i < st_.agvs.size(); ++i) {
+    Agv& a = st_.agvs[i];
+    bool blocked = false;
+    if (a.task.valid())
+      for (NodeId n : a.route) blocked |= st_.node_blocked[n] != 0;
+    if (blocked == a.route_blocked) continue;
+    a.route_blocked = blocked;
+    TraceEvent e{st_.time, blocked ? TraceKind::op_blocked : TraceKind::op_released};
+    e.count = a.task.valid() ? static_cast<int>(a.task.value()) : -1;
+    e.where = static_cast<int>(i);
+    record(st_, e);
   }
 }
 

@@ -43,6 +43,13 @@ class Simulation {
   ActionOptions options(ResponderId r) const { return action_options(ctx_, st_, *world_, r); }
   EpisodeMetrics metrics() const { return compute_metrics(ctx_, st_); }
   int substeps() const { return substeps_; }
+  // Tracing (engine/sim/trace.hpp): events are recorded from the next reset
+  // on; take_trace moves those since the last call into `out`.
+  void set_trace(bool on) { trace_ = on; }
+  void take_trace(std::vector<TraceEvent>& out) {
+    out.clear();
+    out.swap(st_.trace.events);
+  }
   // Fault injection for tests (a NaN, a lost body); not for normal use.
   PhysicsWorld& physics_for_testing() { return *world_; }
   SimState& state_for_testing() { return st_; }
@@ -64,6 +71,7 @@ class Simulation {
   double last_loss_frac_ = 0;
   std::vector<uint8_t> pair_close_;  // responder x AGV pairs inside d
   SimScratch scratch_;               // the one scratch arena of this simulation
+  bool trace_ = false;
 };
 
 }  // namespace wire::engine

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "support/test_files.hpp"
 
@@ -148,6 +149,73 @@ TEST(Cli, SimulateWritesMetricsAndEpisodes) {
   }
   const std::string csv = slurp(out + "/episodes.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);  // header + 3 episodes
+}
+
+TEST(Cli, SimulateTraceIsATimelineThatAddsUpToTheMetrics) {
+  test::ScratchDir dir;
+  const std::string out = (dir.path() / "sim").string(), trace = (dir.path() / "t.jsonl").string();
+  const std::string base = "simulate " + test::repo_path("scenarios/layout-a-3x6.yaml") + " --policy greedy --episodes 2 --seed 3";
+  const CmdResult r = run(base + " --threads 2 --out " + out + " --trace " + trace);
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::ifstream in(trace);
+  std::string line;
+  std::array<int, 2> steps{}, onsets{}, decided{}, failed{};
+  std::array<double, 2> reward{}, last_t{}, lost{};
+  while (std::getline(in, line)) {
+    const auto j = nlohmann::json::parse(line);  // every line is one JSON object
+    const int e = j["episode"];
+    ASSERT_TRUE(e == 0 || e == 1);
+    EXPECT_GE(j["t"].get<double>(), last_t[e] - 1.0) << "in time order: " << line;
+    last_t[e] = std::max(last_t[e], j["t"].get<double>());
+    const std::string ev = j["event"];
+    if (ev == "step") {
+      ++steps[e];
+      reward[e] += j["reward"].get<double>();
+      for (const auto& f : j["fires"]) EXPECT_GE(f["hrr"].get<double>(), 0);
+    } else if (ev == "onset") {
+      ++onsets[e];
+      EXPECT_TRUE(j.contains("type") && j.contains("severity") && j.contains("p"));
+    } else if (ev == "resolved" || ev == "failed") {
+      ++decided[e];
+      failed[e] += ev == "failed";
+      if (ev == "failed") EXPECT_TRUE(j.contains("cause"));
+    } else if (ev == "goods_lost") {
+      lost[e] += j["value"].get<double>();
+    } else if (ev == "responders") {
+      EXPECT_TRUE(j.contains("spraying") || j.contains("working"));
+    } else {
+      EXPECT_TRUE(ev == "cleared" || ev == "op_blocked" || ev == "op_released") << line;
+    }
+  }
+  const std::string csv = slurp(out + "/episodes.csv");
+  std::istringstream rows(csv);
+  std::string header, row;
+  std::getline(rows, header);
+  std::vector<std::string> names;
+  for (std::istringstream h(header); std::getline(h, row, ',');) names.push_back(row);
+  const auto column = [&](const std::string& text, const std::string& name) {
+    std::istringstream cells(text);
+    std::string cell;
+    for (const std::string& n : names) {
+      std::getline(cells, cell, ',');
+      if (n == name) return std::stod(cell);
+    }
+    return -1.0;
+  };
+  for (int e = 0; e < 2; ++e) {
+    ASSERT_TRUE(std::getline(rows, row));
+    EXPECT_EQ(steps[e], 300) << "one line per decision of a 300 s episode";
+    EXPECT_NEAR(reward[e], column(row, "reward"), 1e-3);
+    EXPECT_EQ(onsets[e], column(row, "incidents"));
+    EXPECT_EQ(decided[e], column(row, "incidents_resolved") + column(row, "incidents_failed"));
+    EXPECT_EQ(failed[e], column(row, "incidents_failed"));
+    EXPECT_NEAR(lost[e], column(row, "loss"), 1e-6);
+  }
+  EXPECT_LT(std::filesystem::file_size(trace), 2u * 200 * 1024) << "under 200 KiB per 300 s episode";
+  // The same with one thread: the trace does not depend on the thread count.
+  const std::string trace1 = (dir.path() / "t1.jsonl").string();
+  ASSERT_EQ(run(base + " --threads 1 --trace " + trace1).status, 0);
+  EXPECT_EQ(slurp(trace), slurp(trace1));
 }
 
 TEST(Cli, SimulateIsDeterministicWhateverTheThreadCount) {
