@@ -27,11 +27,14 @@ const char* to_string(PolicyKind k) {
   return "?";
 }
 
-NodeId responder_node_near(const SimContext& c, Vec2 p) {
+NodeId responder_node_near(const SimContext& c, Vec2 p) { return responder_node_near(c, nullptr, p); }
+
+NodeId responder_node_near(const SimContext& c, const SimState* st, Vec2 p) {
   NodeId best = kNoNode;
   double best_d = 1e300;
   for (size_t n = 0; n < c.L.gp.nodes.size(); ++n) {
     if (!c.L.responder_reachable[n]) continue;
+    if (st && !responder_may_enter(c, *st, static_cast<NodeId>(n))) continue;
     const double d = distance(c.L.gp.nodes[n].pos, p);
     if (d < best_d) {
       best_d = d;
@@ -44,7 +47,7 @@ NodeId responder_node_near(const SimContext& c, Vec2 p) {
 ResponderAction move_toward(const SimContext& c, const SimState& st, ResponderId rid, NodeId goal) {
   const Responder& r = st.responders[rid];
   if (goal == kNoNode) return {};
-  auto ok = [&](NodeId n) { return c.L.responder_reachable[n] != 0; };
+  auto ok = [&](NodeId n) { return responder_may_enter(c, st, n); };
   if (r.place.at_node()) {
     if (r.place.from == goal) return {};
     const std::vector<NodeId> path = plan_route(c, r.place.from, goal, ok);
@@ -69,7 +72,7 @@ namespace {
 // Where a responder goes for an incident, and how far that is.
 NodeId goal_for(const SimContext& c, const SimState& st, const PhysicsWorld& world, const Incident& inc, Vec2 from) {
   switch (inc.type) {
-    case IncidentType::device_failure: return responder_node_near(c, st.agvs[inc.agv].pos);
+    case IncidentType::device_failure: return responder_node_near(c, &st, st.agvs[inc.agv].pos);
     case IncidentType::shelf_anomaly: {
       // The nearest box still on the floor.
       Vec2 best = incident_position(c, st, inc);
@@ -83,16 +86,16 @@ NodeId goal_for(const SimContext& c, const SimState& st, const PhysicsWorld& wor
           best = {s.pos.x, s.pos.y};
         }
       }
-      return responder_node_near(c, best);
+      return responder_node_near(c, &st, best);
     }
-    case IncidentType::fire: return responder_node_near(c, incident_position(c, st, inc));
+    case IncidentType::fire: return responder_node_near(c, &st, incident_position(c, st, inc));
   }
   return kNoNode;
 }
 
 double travel(const SimContext& c, const SimState& st, ResponderId r, NodeId goal) {
   if (goal == kNoNode) return 1e9;
-  auto ok = [&](NodeId n) { return c.L.responder_reachable[n] != 0; };
+  auto ok = [&](NodeId n) { return responder_may_enter(c, st, n); };
   const NodeId from = nearest_node(c, st.responders[r].place);
   const double d = route_distances(c, from, ok)[goal];
   return std::isfinite(d) ? d / c.s.responders.max_speed : 1e9;

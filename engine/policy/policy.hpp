@@ -36,5 +36,7 @@ ResponderAction move_toward(const SimContext& c, const SimState& st, ResponderId
 
 // The responder-reachable node nearest a floor point.
 NodeId responder_node_near(const SimContext& c, Vec2 p);
+// The same among the nodes a responder may enter now (no cargo, no fire).
+NodeId responder_node_near(const SimContext& c, const SimState* st, Vec2 p);
 
 }  // namespace wire::engine

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/sim/fire.hpp"
+#include "engine/sim/operations.hpp"
 #include "engine/sim/trace.hpp"
 #include "engine/sim/motion.hpp"
 
@@ -306,8 +307,9 @@ void start_due_incidents(const SimContext& c, SimState& st, PhysicsWorld& world,
       case IncidentType::fire: {
         if (inc.agv.valid()) {
           Agv& a = st.agvs[inc.agv];
-          a.failed = true;  // a burning AGV halts
+          a.failed = true;  // a burning AGV halts, for good: others take over its work
           a.speed = 0;
+          hand_over(st, inc.agv);
           inc.cluster = ignite(c, st, static_cast<size_t>(inc.cell), c.k.agv_fuel);
         } else {
           inc.cluster = ignite(c, st, static_cast<size_t>(inc.cell), 0);
@@ -347,6 +349,11 @@ void chain_fires(const SimContext& c, SimState& st, const PhysicsWorld& world, c
 }
 
 void update_incidents(const SimContext& c, SimState& st, const PhysicsWorld& world, double dt) {
+  // A fire's end leaves its burnt AGV standing: a device failure to clear.
+  std::vector<AgvId> burnt;
+  const auto fire_over = [&](const Incident& inc) {
+    if (inc.type == IncidentType::fire && inc.agv.valid() && st.agvs[inc.agv].failed) burnt.push_back(inc.agv);
+  };
   for (size_t id = 0; id < st.incidents.size(); ++id) {
     Incident& inc = st.incidents[id];
     if (!active(inc)) continue;
@@ -369,6 +376,7 @@ void update_incidents(const SimContext& c, SimState& st, const PhysicsWorld& wor
     if (inc.state == IncidentState::failed && inc.type == IncidentType::fire && inc.cluster < 0) {
       inc.cleared = true;  // burnt out or put out: nothing left to fight
       record(st, {st.time, TraceKind::cleared, static_cast<int>(id)});
+      fire_over(inc);
       continue;
     }
     if (inc.state == IncidentState::open) {
@@ -394,7 +402,20 @@ void update_incidents(const SimContext& c, SimState& st, const PhysicsWorld& wor
         record(st, {st.time, TraceKind::cleared, static_cast<int>(id)});
       }
       if (inc.agv.valid() && inc.type == IncidentType::device_failure) st.agvs[inc.agv].failed = false;
+      fire_over(inc);
     }
+  }
+  for (AgvId a : burnt) {
+    Incident inc;
+    inc.type = IncidentType::device_failure;
+    inc.onset = st.time;
+    inc.agv = a;
+    inc.node = nearest_node(c, st.agvs[a].place);
+    inc.chain = true;  // follows from the fire; it has impact: the AGV cannot move
+    inc.x = explanatory(c, st, world, inc);
+    inc.p = severity(c.s.incidents.severity[static_cast<int>(IncidentType::device_failure)], inc.x);
+    st.incidents.push_back(inc);
+    open_incident(st, st.incidents.back());
   }
 }
 

@@ -450,6 +450,29 @@ void release_all(SimState& st, AgvId id) {
     if (h == id) h = kNone;
 }
 
+void hand_over(SimState& st, AgvId id) {
+  Agv& a = st.agvs[id];
+  release_all(st, id);
+  a.route.clear();
+  if (a.place.at_node()) {
+    st.node_holder[a.place.from] = id;
+  } else {
+    st.edge_holder[a.place.edge] = id;  // repaired, it drives the edge to its end and stops
+    st.node_holder[a.place.to] = id;
+    a.route.push_back(a.place.to);
+  }
+  a.moving = a.moving && !a.place.at_node();
+  a.next_ready = a.held_from = false;
+  if (a.task.valid() && a.carrying == 0) {
+    Task& t = st.tasks[a.task];
+    t.status = TaskStatus::pending;
+    t.agv = kNone;
+    t.started = -1;
+    a.task = kNone;
+    a.mode = AgvMode::idle;
+  }
+}
+
 void generate_tasks(const SimContext& c, SimState& st, Rng& rng) {
   const Scenario& s = c.s;
   const OperationsDef& op = s.operations;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/sim/fire.hpp"
 #include "engine/sim/incidents.hpp"
 #include "engine/sim/motion.hpp"
 
@@ -97,6 +98,11 @@ void place_responders(const SimContext& c, SimState& st, PhysicsWorld& world) {
   }
 }
 
+bool responder_may_enter(const SimContext& c, const SimState& st, NodeId n) {
+  if (!c.L.responder_reachable[n] || st.node_blocked[n]) return false;
+  return temperature_at(c, st, c.L.gp.nodes[n].pos) < c.k.impassable_temperature;
+}
+
 ActionOptions action_options(const SimContext& c, const SimState& st, const PhysicsWorld& world, ResponderId id) {
   ActionOptions o;
   action_options(c, st, world, id, o);
@@ -108,12 +114,14 @@ void action_options(const SimContext& c, const SimState& st, const PhysicsWorld&
   o.moves.clear();
   o.respond = kNone;
   o.pickup = kNoBody;
+  // Fallen boxes and fire are obstacles: no move into them (turning back on
+  // an edge is always possible).
   if (r.place.at_node()) {
     for (auto l = c.L.gp.links_begin(r.place.from); l != c.L.gp.links_end(r.place.from); ++l)
-      if (c.L.responder_reachable[l->node]) o.moves.push_back(l->node);
+      if (!st.edge_blocked[l->edge] && responder_may_enter(c, st, l->node)) o.moves.push_back(l->node);
   } else {
     o.moves.push_back(r.place.from);
-    o.moves.push_back(r.place.to);
+    if (responder_may_enter(c, st, r.place.to)) o.moves.push_back(r.place.to);
   }
   o.respond = respond_target(c, st, r);
   if (r.carrying < c.s.responders.carry_capacity) o.pickup = pickup_target(c, st, world, r);

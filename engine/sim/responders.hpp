@@ -11,6 +11,10 @@
 
 namespace wire::engine {
 
+// Whether a responder may enter node n now: on its floor, no fallen cargo
+// there, and cooler than impassable_temperature (not in or beside a fire).
+bool responder_may_enter(const SimContext& c, const SimState& st, NodeId n);
+
 // Responders start at the depot, tanks full.
 void place_responders(const SimContext& c, SimState& st, PhysicsWorld& world);
 

@@ -27,6 +27,7 @@ struct ModelConstants {
   double fire_dt = 0.25;               // s between fire-field updates (growth, decay, fuel)
   int heating_every = 4;               // heating and ignition every this many updates (1 s)
   double extinguished_hrr = 1.0;       // kW: below this a suppressed fire is out
+  double impassable_temperature = 200; // C at a node (5 kW/m^2 of radiant heat): responders cannot enter
   double incident_time_limit = 120;    // s an incident may stay open before it has failed
   double agv_accel = 1.0;              // m/s^2
   double responder_accel = 2.0;        // m/s^2

@@ -7,8 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "engine/policy/policy.hpp"
+#include "engine/sim/fire.hpp"
 #include "engine/sim/incidents.hpp"
 #include "engine/sim/simulation.hpp"
 #include "support/test_files.hpp"
@@ -117,6 +119,106 @@ TEST(Responders, ADropOutsideADropZoneKeepsTheIncidentOpen) {
   HeuristicPolicy greedy(PolicyKind::greedy);
   while (!sim.done() && inc.state == IncidentState::open) sim.step(greedy.act(sim));
   EXPECT_EQ(inc.state, IncidentState::resolved);
+}
+
+// Stands responder 0 at a node from which a neighbour is shut (`closed`, or
+// the edge to it blocked by cargo) and asks it to move there; false when no
+// such pair exists. The move must not be offered, nor made.
+bool try_to_enter(Simulation& sim, const std::function<bool(NodeId)>& closed) {
+  const SimContext& c = sim.context();
+  for (size_t m = 0; m < c.L.gp.nodes.size(); ++m) {
+    const NodeId from(static_cast<int32_t>(m));
+    if (!responder_may_enter(c, sim.state(), from)) continue;
+    for (auto l = c.L.gp.links_begin(from); l != c.L.gp.links_end(from); ++l) {
+      const NodeId to = l->node;
+      if (!c.L.responder_reachable[to] || !(closed(to) || sim.state().edge_blocked[l->edge])) continue;
+      stand_near(sim, 0, c.L.gp.nodes[from].pos);
+      if (sim.state().responders[0].place.from != from) continue;
+      const auto moves = sim.options(ResponderId(0)).moves;
+      EXPECT_EQ(std::find(moves.begin(), moves.end(), to), moves.end()) << "node " << to << " offered";
+      std::vector<ResponderAction> act(sim.state().responders.size());
+      act[0] = {ActionKind::move, to};
+      const double before = distance(sim.state().responders[0].pos, c.L.gp.nodes[to].pos);
+      sim.step(act);
+      EXPECT_GE(distance(sim.state().responders[0].pos, c.L.gp.nodes[to].pos), before - 1e-6) << "it did not go in";
+      return true;
+    }
+  }
+  return false;
+}
+
+TEST(Responders, CannotPassAFallenBox) {
+  const ModelPtr model = Model::make(test::parse(test::minimal_scenario(
+      "fleet: {count: 2}\noperations: {count: 0}\n"
+      "incidents:\n  count: 1\n  types: {shelf_anomaly: 1}\n  onset: [3, 3]\n"
+      "  severity:\n    shelf_anomaly: {alpha: [0, -1, -5], beta: [[0,0,0],[0,5,0],[0,0,0]]}\n")));
+  Simulation sim(model);
+  for (int i = 0; i < 10; ++i) sim.step({});
+  ASSERT_TRUE(try_to_enter(sim, [&](NodeId n) { return sim.state().node_blocked[n] != 0; })) << "no box on a node";
+}
+
+TEST(Responders, CannotEnterTheFire) {
+  const ModelPtr model = Model::make(test::parse(test::minimal_scenario(
+      "fleet: {count: 2}\noperations: {count: 2, release: [0, 1]}\n"
+      "incidents:\n  count: 1\n  types: {fire: 1}\n  onset: [6, 6]\n"
+      "  severity:\n    fire: {alpha: [-5, 5, 5]}\n"
+      "fire: {growth: ultrafast}\nepisode: {duration: 200}\n")));
+  Simulation sim(model);
+  for (int i = 0; i < 90; ++i) sim.step({});
+  const auto hot = [&](NodeId n) {
+    return temperature_at(sim.context(), sim.state(), sim.context().L.gp.nodes[n].pos) >= sim.context().k.impassable_temperature;
+  };
+  ASSERT_TRUE(try_to_enter(sim, hot)) << "no node hot enough beside a cool one";
+}
+
+TEST(Responders, AFireDisabledAgvIsClearedAndItsOperationGoesToAnother) {
+  // An equipment fire on an AGV at work; greedy responders. Over a few seeds
+  // some burning AGV had an operation whose goods it had not yet loaded.
+  const ModelPtr model = Model::make(test::parse(test::minimal_scenario(
+      "fleet: {count: 4}\noperations: {count: 12, release: [0, 20], deadline_slack: [4, 6]}\n"
+      "incidents:\n  count: 1\n  types: {fire: 1}\n  onset: [15, 15]\n"
+      "  severity:\n    fire: {alpha: [-5, 5, 5]}\n"
+      "fire: {spread_scale: 0.01}\nepisode: {duration: 300}\n")));
+  int handed_over = 0, repaired = 0;
+  for (uint64_t seed = 1; seed <= 6; ++seed) {
+    Simulation sim(model);
+    sim.reset(seed);
+    HeuristicPolicy greedy(PolicyKind::greedy);
+    const SimState& st = sim.state();
+    std::vector<std::pair<TaskId, int>> before(st.agvs.size());  // each AGV's task and load just before the fire
+    TaskId unloaded = kNone;
+    while (!sim.done()) {
+      const bool waiting = st.incidents.front().state == IncidentState::scheduled;
+      if (waiting)
+        for (size_t i = 0; i < st.agvs.size(); ++i) before[i] = {st.agvs[AgvId(static_cast<int32_t>(i))].task, st.agvs[AgvId(static_cast<int32_t>(i))].carrying};
+      sim.step(greedy.act(sim));
+      const Incident& fire = st.incidents.front();
+      if (waiting && fire.state != IncidentState::scheduled && fire.agv.valid()) {
+        const auto [task, load] = before[static_cast<size_t>(fire.agv.value())];
+        if (task.valid() && load == 0 && st.agvs[fire.agv].carrying == 0) unloaded = task;
+        EXPECT_FALSE(st.agvs[fire.agv].task.valid() && st.agvs[fire.agv].carrying == 0) << "seed " << seed << ": it gave its task up";
+      }
+    }
+    const Incident& fire = st.incidents.front();
+    if (fire.type != IncidentType::fire || !fire.agv.valid()) continue;
+    if (unloaded.valid()) {
+      EXPECT_NE(st.tasks[unloaded].agv, fire.agv) << "seed " << seed;
+      handed_over += st.tasks[unloaded].agv.valid();
+    }
+    // The fire's end left a device failure at the burnt AGV to clear.
+    const auto repair = std::find_if(st.incidents.begin(), st.incidents.end(), [&](const Incident& i) {
+      return i.type == IncidentType::device_failure && i.agv == fire.agv && i.chain;
+    });
+    if (fire.state == IncidentState::resolved || fire.cleared) {
+      ASSERT_NE(repair, st.incidents.end()) << "seed " << seed;
+      if (repair->state == IncidentState::resolved || repair->cleared) {
+        ++repaired;
+        EXPECT_FALSE(st.agvs[fire.agv].failed) << "seed " << seed << ": repaired, it drives again";
+      }
+    }
+  }
+  EXPECT_GT(handed_over, 0) << "another AGV took an operation over";
+  EXPECT_GT(repaired, 0) << "a burnt AGV was cleared";
 }
 
 }  // namespace
