@@ -38,7 +38,7 @@ double gap_to(const FuelPackage& src, Vec2 q) {
   return n > 1e-9 ? std::max(0.0, n - support(src, (1.0 / n) * d)) : 0.0;
 }
 
-double flame_reach(const FuelPackage& src) { return std::max(flame_height(src.hrr, diameter(src)), src.height); }
+double flame_reach(const FuelPackage& src) { return src.flame; }
 
 // Point-source radiation (Modak): chi_r Q / (4 pi R^2) from the flame's centre,
 // which stands D/2 behind src's face toward the target and half its height up.
@@ -76,6 +76,7 @@ bool start_burning(const SimContext& c, SimState& st, size_t pk, int cluster) {
   if (fuel <= 0) return false;
   p.cluster = cluster;
   p.hrr = p.growth_time = p.released = p.decay_hrr = p.peak_share = 0;
+  p.flame = p.height;
   p.fuel = fuel;
   p.ignited_at = st.time;
   p.burnt = 0;
@@ -121,8 +122,11 @@ void refresh(const SimContext& c, SimState& st, std::vector<double>& weight) {
     f.centre = Vec2{0, 0};
   }
   weight.assign(F.clusters.size(), 0.0);
-  for (const FuelPackage& p : F.packages) {
+  F.flames.clear();
+  for (size_t k = 0; k < F.packages.size(); ++k) {
+    const FuelPackage& p = F.packages[k];
     if (!burning(p)) continue;
+    F.flames.push_back(static_cast<uint32_t>(k));
     FireCluster& f = F.clusters[p.cluster];
     f.hrr += p.hrr;
     ++f.packages;
@@ -177,6 +181,11 @@ void refresh(const SimContext& c, SimState& st, std::vector<double>& weight) {
     f.centre = (1.0 / weight[k]) * f.centre;
     F.total_hrr += f.hrr;
   }
+  // Where responders cannot go, once per update rather than per query.
+  F.node_hot.assign(c.L.gp.nodes.size(), 0);
+  if (F.total_hrr > 0 || F.warm)
+    for (size_t n = 0; n < c.L.gp.nodes.size(); ++n)
+      F.node_hot[n] = temperature_at(c, st, c.L.gp.nodes[n].pos) >= c.k.impassable_temperature;
 }
 
 }  // namespace
@@ -201,8 +210,7 @@ double package_flux(const SimContext& c, const FuelPackage& src, const FuelPacka
 double flux_at(const SimContext& c, const SimState& st, Vec2 p) {
   if (st.fire.total_hrr <= 0) return 0;
   double q = 0;
-  for (const FuelPackage& src : st.fire.packages)
-    if (burning(src)) q += package_flux(c, src, p, c.k.target_height);
+  for (uint32_t k : st.fire.flames) q += package_flux(c, st.fire.packages[k], p, c.k.target_height);
   return std::min(c.s.fire.spread_scale * q, flame_emissive_power(c));
 }
 
@@ -327,6 +335,7 @@ void step_fire(const SimContext& c, SimState& st, PhysicsWorld& world, double dt
     } else {
       p.hrr = p.decay_hrr * std::sqrt(left / (tail * p.fuel));
     }
+    p.flame = std::max(flame_height(p.hrr, diameter(p)), p.height);
     p.released = std::min(p.fuel, p.released + p.hrr * dt);
     if (p.decay_hrr == 0 && p.released >= c.k.decay_fraction * p.fuel) p.decay_hrr = std::max(p.hrr, 1e-9);
     p.peak_share = std::max(p.peak_share, p.hrr / fd.peak_hrr);

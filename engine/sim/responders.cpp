@@ -100,7 +100,7 @@ void place_responders(const SimContext& c, SimState& st, PhysicsWorld& world) {
 
 bool responder_may_enter(const SimContext& c, const SimState& st, NodeId n) {
   if (!c.L.responder_reachable[n] || st.node_blocked[n]) return false;
-  return temperature_at(c, st, c.L.gp.nodes[n].pos) < c.k.impassable_temperature;
+  return st.fire.node_hot.empty() || !st.fire.node_hot[n];  // fire.cpp marks hot nodes each update
 }
 
 ActionOptions action_options(const SimContext& c, const SimState& st, const PhysicsWorld& world, ResponderId id) {

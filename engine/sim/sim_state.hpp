@@ -108,6 +108,7 @@ struct FuelPackage {
   int cluster = -1;         // its fire; -1 when not burning
   double ignited_at = 0;    // s
   double hrr = 0;           // kW
+  double flame = 0;         // m: max(flame height, its own height) at this Q
   double growth_time = 0;   // s along Q = alpha t^2
   double fuel = 0;          // kJ when it ignited
   double released = 0;      // kJ released since it ignited
@@ -131,6 +132,8 @@ struct FireField {
   std::vector<int32_t> shelf;       // shelf index whose goods the cell holds, -1 for floor
   std::vector<uint32_t> fuel_cells; // cells that can burn (shelf cells and device cells)
   std::vector<uint32_t> burning;    // cells burning now
+  std::vector<uint32_t> flames;     // packages burning now
+  IdVec<NodeId, uint8_t> node_hot;  // per G' node: at or above impassable_temperature (each update)
   std::vector<FireCluster> clusters;
   double next_update = 0;           // s
   double total_hrr = 0;             // kW

@@ -170,6 +170,7 @@ TEST(Fire, RadiantFluxMatchesAHandComputedPointSourceAndIsCapped) {
   src.height = 1;
   src.cluster = 0;
   src.hrr = 1000;
+  src.flame = std::max(flame_height(src.hrr, 2.256758), src.height);  // kept by step_fire for burning packages
   // By hand: D = sqrt(4 * 4 / pi) = 2.2568 m; flame height 0.235 Q^0.4 -
   // 1.02 D = 3.72466 - 2.30189 = 1.42261 m, its centre 0.71130 m up. A target
   // 5 m from the centre, 0.5 m up: the flame's centre lies D/2 behind the near
