@@ -1,7 +1,9 @@
 #include "engine/base/geometry.hpp"
 
 #include <algorithm>
+#include <array>
 #include <limits>
+#include <span>
 
 namespace wire::engine {
 
@@ -64,7 +66,7 @@ ConvexPolygon convex_hull(std::vector<Vec2> pts) {
 namespace {
 
 // Overlap of the projections of a and b on axis (not necessarily unit length).
-double projected_overlap(const std::vector<Vec2>& a, const std::vector<Vec2>& b, Vec2 axis) {
+double projected_overlap(std::span<const Vec2> a, std::span<const Vec2> b, Vec2 axis) {
   const double len = norm(axis);
   if (len == 0) return std::numeric_limits<double>::infinity();
   double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
@@ -81,8 +83,7 @@ double projected_overlap(const std::vector<Vec2>& a, const std::vector<Vec2>& b,
   return (std::min(amax, bmax) - std::max(amin, bmin)) / len;
 }
 
-double min_overlap_on_edges(const std::vector<Vec2>& poly, const std::vector<Vec2>& a,
-                            const std::vector<Vec2>& b) {
+double min_overlap_on_edges(std::span<const Vec2> poly, std::span<const Vec2> a, std::span<const Vec2> b) {
   double best = std::numeric_limits<double>::infinity();
   const size_t n = poly.size();
   for (size_t i = 0; i < n; ++i) {
@@ -98,6 +99,17 @@ double penetration(const ConvexPolygon& a, const ConvexPolygon& b) {
   if (a.points.size() < 3 || b.points.size() < 3) return -1;
   return std::min(min_overlap_on_edges(a.points, a.points, b.points),
                   min_overlap_on_edges(b.points, a.points, b.points));
+}
+
+double rect_penetration(Vec2 ca, Vec2 sa, double ya, Vec2 cb, Vec2 sb, double yb) {
+  // oriented_rect's corners without the heap: this runs per pair per step.
+  const auto corners = [](Vec2 c, Vec2 s, double yaw) {
+    const double hx = 0.5 * s.x, hy = 0.5 * s.y;
+    return std::array<Vec2, 4>{c + rotate({-hx, -hy}, yaw), c + rotate({hx, -hy}, yaw), c + rotate({hx, hy}, yaw),
+                               c + rotate({-hx, hy}, yaw)};
+  };
+  const std::array<Vec2, 4> a = corners(ca, sa, ya), b = corners(cb, sb, yb);
+  return std::min(min_overlap_on_edges(a, a, b), min_overlap_on_edges(b, a, b));
 }
 
 double point_segment_distance(Vec2 p, Vec2 a, Vec2 b) {

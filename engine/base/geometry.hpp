@@ -68,6 +68,8 @@ ConvexPolygon convex_hull(std::vector<Vec2> points);
 // interiors overlap by that much along the best separating axis, <= 0 when they
 // are apart or only touch.
 double penetration(const ConvexPolygon& a, const ConvexPolygon& b);
+// The same for two oriented rectangles (centre, extent, yaw), allocating nothing.
+double rect_penetration(Vec2 ca, Vec2 sa, double ya, Vec2 cb, Vec2 sb, double yb);
 
 // Distance from p to the segment ab.
 double point_segment_distance(Vec2 p, Vec2 a, Vec2 b);

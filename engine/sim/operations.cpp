@@ -241,11 +241,12 @@ AgvId blocker_ahead(const SimContext& c, const SimState& st, AgvId me) {
 // Sends `id` to the nearest node off `other`'s way (its node, its route and
 // anything close to them), over nodes no one else holds. False when there is
 // no such place.
-bool retreat(const SimContext& c, SimState& st, AgvId id, AgvId other) {
+bool retreat(const SimContext& c, SimState& st, SimScratch& sc, AgvId id, AgvId other) {
   Agv& a = st.agvs[id];
   const Agv& o = st.agvs[other];
   const OperationGraph& g = c.L.gp;
-  IdVec<NodeId, uint8_t> in_way(g.nodes.size(), 0);
+  IdVec<NodeId, uint8_t>& in_way = sc.in_way;
+  in_way.assign(g.nodes.size(), 0);
   const auto mark = [&](NodeId n) {
     in_way[n] = 1;
     for (NodeId m : c.node_conflicts[n]) in_way[m] = 1;
@@ -258,17 +259,19 @@ bool retreat(const SimContext& c, SimState& st, AgvId id, AgvId other) {
   for (const Agv& x : st.agvs)
     if (x.goal != kNoNode && x.task != kNone) in_way[x.goal] = 1;
   const auto held_by_other = [&](NodeId n) { return st.node_holder[n].valid() && st.node_holder[n] != id; };
-  IdVec<NodeId, NodeId> prev(g.nodes.size(), kNoNode);
-  IdVec<NodeId, uint8_t> seen(g.nodes.size(), 0);
-  std::vector<NodeId> queue{a.place.from};
+  IdVec<NodeId, NodeId>& prev = sc.prev;
+  IdVec<NodeId, uint8_t>& seen = sc.seen;
+  std::vector<NodeId>& queue = sc.queue;
+  prev.assign(g.nodes.size(), kNoNode);
+  seen.assign(g.nodes.size(), 0);
+  queue.assign(1, a.place.from);
   seen[a.place.from] = 1;
   for (size_t qi = 0; qi < queue.size(); ++qi) {
     const NodeId n = queue[qi];
     if (!in_way[n] && n != a.place.from) {
-      std::vector<NodeId> path;
-      for (NodeId m = n; m != a.place.from; m = prev[m]) path.push_back(m);
-      std::reverse(path.begin(), path.end());
-      a.route = path;
+      a.route.clear();
+      for (NodeId m = n; m != a.place.from; m = prev[m]) a.route.push_back(m);
+      std::reverse(a.route.begin(), a.route.end());
       a.sidestep = true;
       return true;
     }
@@ -330,7 +333,7 @@ bool nudge(const SimContext& c, SimState& st, SimScratch& sc, AgvId o, AgvId req
     a.route.clear();
     a.goal = a.place.from;
   }
-  if (retreat(c, st, o, requester)) return true;
+  if (retreat(c, st, sc, o, requester)) return true;
   if (depth >= 6) return false;
   const NodeId at = st.agvs[o].place.from;
   for (auto l = c.L.gp.links_begin(at); l != c.L.gp.links_end(at); ++l) {
@@ -357,7 +360,7 @@ void resolve_deadlocks(const SimContext& c, SimState& st, SimScratch& sc) {
   // An AGV waiting for its goal to be free, standing in another's way, steps off it.
   for (size_t i = 0; i < n; ++i) {
     const AgvId b = waits_for[i];
-    if (b.valid() && st.agvs[b].waiting_claim && waiting(st.agvs[b])) retreat(c, st, b, static_cast<AgvId>(i));
+    if (b.valid() && st.agvs[b].waiting_claim && waiting(st.agvs[b])) retreat(c, st, sc, b, static_cast<AgvId>(i));
   }
   // An idle AGV standing on another's goal goes home (or anywhere else).
   for (size_t i = 0; i < n; ++i) {
@@ -371,13 +374,13 @@ void resolve_deadlocks(const SimContext& c, SimState& st, SimScratch& sc) {
       o.mode = AgvMode::parking;
       set_route(c, st, sc, h, o.home);
     } else {
-      retreat(c, st, h, static_cast<AgvId>(i));
+      retreat(c, st, sc, h, static_cast<AgvId>(i));
     }
   }
   // Waiting long on anything at all: step back out of the blocker's way.
   for (size_t i = 0; i < n; ++i)
     if (waits_for[i].valid() && st.agvs[i].waited >= c.k.give_way_wait) {
-      if (retreat(c, st, static_cast<AgvId>(i), waits_for[i])) st.agvs[i].waited = 0;
+      if (retreat(c, st, sc, static_cast<AgvId>(i), waits_for[i])) st.agvs[i].waited = 0;
     }
   // Jammed for long all the same: a step to a neighbour picked at random (but
   // reproducibly) breaks the symmetry that keeps a knot tied.
@@ -415,7 +418,7 @@ void resolve_deadlocks(const SimContext& c, SimState& st, SimScratch& sc) {
     std::stable_sort(cycle.begin(), cycle.end(), [&](AgvId x, AgvId y) { return urgency(st, x) > urgency(st, y); });
     bool freed = false;
     for (AgvId x : cycle)
-      if ((freed = retreat(c, st, x, waits_for[x]))) break;
+      if ((freed = retreat(c, st, sc, x, waits_for[x]))) break;
     // Everyone in the cycle boxed in: move a neighbour that boxes one of them in.
     for (size_t k = 0; !freed && k < cycle.size(); ++k) {
       const AgvId x = cycle[k];
@@ -425,7 +428,7 @@ void resolve_deadlocks(const SimContext& c, SimState& st, SimScratch& sc) {
         if (!y.valid() || y == x || y == waits_for[x] || st.agvs[y].failed || !st.agvs[y].place.at_node() ||
             st.agvs[y].dwell > 0 || st.agvs[y].moving)
           continue;
-        freed = retreat(c, st, y, x);
+        freed = retreat(c, st, sc, y, x);
       }
     }
   }

@@ -25,6 +25,9 @@ struct SimScratch {
   std::vector<AgvId> chain;
   IdVec<AgvId, uint8_t> done;
   IdVec<AgvId, int> pos;
+  IdVec<NodeId, uint8_t> in_way, seen;  // retreat's search
+  IdVec<NodeId, NodeId> prev;
+  std::vector<NodeId> queue;
   // Fire: packages burning, clusters' HRR weights, cells ignited by the last update.
   std::vector<uint32_t> flames;
   std::vector<double> weight;

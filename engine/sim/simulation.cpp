@@ -177,8 +177,7 @@ void Simulation::count_distances(double dt) {
     for (size_t j = i + 1; j < na; ++j) {
       const double cd = distance(st_.agvs[i].pos, st_.agvs[j].pos);
       if (cd > reach) continue;
-      const double depth = penetration(oriented_rect(st_.agvs[i].pos, fs, st_.agvs[i].yaw),
-                                       oriented_rect(st_.agvs[j].pos, fs, st_.agvs[j].yaw));
+      const double depth = rect_penetration(st_.agvs[i].pos, fs, st_.agvs[i].yaw, st_.agvs[j].pos, fs, st_.agvs[j].yaw);
       st_.counters.min_agv_gap = std::min(st_.counters.min_agv_gap, -depth);
       if (depth > 1e-3) ++st_.counters.agv_contacts;
     }
