@@ -48,16 +48,19 @@ ResponderAction move_toward(const SimContext& c, const SimState& st, ResponderId
   const Responder& r = st.responders[rid];
   if (goal == kNoNode) return {};
   auto ok = [&](NodeId n) { return responder_may_enter(c, st, n); };
+  auto edge_ok = [&](EdgeId e) { return !st.edge_blocked[e]; };  // the moves action_options allows
   if (r.place.at_node()) {
     if (r.place.from == goal) return {};
-    const std::vector<NodeId> path = plan_route(c, r.place.from, goal, ok);
+    const std::vector<NodeId> path = plan_route(c, r.place.from, goal, ok, edge_ok);
     if (path.size() < 2) return {};
     return {ActionKind::move, path[1]};
   }
-  // On an edge: carry on, or turn back if the goal lies behind.
+  // On an edge: carry on, or turn back if the goal lies behind or the way on
+  // is shut.
   const double len = c.edge_length(r.place.edge);
   const NodeDistances d = route_distances(c, goal, ok);
-  const double ahead = (len - r.place.along) + d[r.place.to];
+  const bool shut = st.edge_blocked[r.place.edge] || !ok(r.place.to);
+  const double ahead = shut ? 1e300 : (len - r.place.along) + d[r.place.to];
   const double behind = r.place.along + d[r.place.from];
   return {ActionKind::move, ahead <= behind ? r.place.to : r.place.from};
 }

@@ -17,12 +17,6 @@ double good_energy(const SimContext& c, int shelf) { return c.s.type_of(c.s.shel
 // Effective diameter of a package's footprint (equal area).
 double diameter(const FuelPackage& p) { return std::sqrt(16 * p.half.x * p.half.y / M_PI); }
 
-// How far a package's footprint reaches from its centre along unit vector u.
-double support(const FuelPackage& p, Vec2 u) {
-  const Vec2 l = rotate(u, -p.yaw);
-  return std::abs(l.x) * p.half.x + std::abs(l.y) * p.half.y;
-}
-
 // The point of a package's footprint nearest to q.
 Vec2 nearest_on(const FuelPackage& p, Vec2 q) {
   Vec2 l = rotate(q - p.centre, -p.yaw);
@@ -32,11 +26,7 @@ Vec2 nearest_on(const FuelPackage& p, Vec2 q) {
 }
 
 // Gap between src's footprint and q (0 inside or on it).
-double gap_to(const FuelPackage& src, Vec2 q) {
-  const Vec2 d = q - src.centre;
-  const double n = norm(d);
-  return n > 1e-9 ? std::max(0.0, n - support(src, (1.0 / n) * d)) : 0.0;
-}
+double gap_to(const FuelPackage& src, Vec2 q) { return distance(q, nearest_on(src, q)); }
 
 double flame_reach(const FuelPackage& src) { return src.flame; }
 
@@ -92,7 +82,9 @@ void burn_goods(const SimContext& c, SimState& st, PhysicsWorld& world, FuelPack
   if (p.shelf < 0) return;
   const int present = level_goods(c, st, p.shelf, p.level);
   const int at_ignition = present + p.burnt;
-  const int burnt = std::min(at_ignition, static_cast<int>(std::floor(p.released / good_energy(c, p.shelf) + 1e-9)));
+  // The goods' share of what has burnt (a burning AGV's own fuel is the rest).
+  const double goods_released = p.fuel > 0 ? p.released * (p.fuel - p.extra_fuel) / p.fuel : 0.0;
+  const int burnt = std::min(at_ignition, static_cast<int>(std::floor(goods_released / good_energy(c, p.shelf) + 1e-9)));
   if (burnt > p.burnt) {
     const int taken = take_level_goods(c, st, world, p.shelf, p.level, burnt - p.burnt);
     p.burnt = burnt;
@@ -201,7 +193,8 @@ double package_flux(const SimContext& c, const FuelPackage& src, Vec2 p, double 
 
 double package_flux(const SimContext& c, const FuelPackage& src, const FuelPackage& dst) {
   if (!burning(src) || src.hrr <= 0) return 0;
-  const double gap = gap_to(src, nearest_on(dst, src.centre));
+  const Vec2 near_dst = nearest_on(dst, src.centre);
+  const double gap = gap_to(src, nearest_on(dst, nearest_on(src, near_dst)));
   // Flames that reach a package above or beside them touch it.
   if (gap < 0.05 && dst.z0 >= src.z0 && dst.z0 < src.z0 + flame_height(src.hrr, diameter(src))) return flame_emissive_power(c);
   return point_source(c, src, gap, dst.z0 + 0.5 * dst.height);
@@ -319,7 +312,9 @@ void step_fire(const SimContext& c, SimState& st, PhysicsWorld& world, double dt
   // 1. Each burning package: t-squared growth to its peak, decay for want of
   //    fuel once decay_fraction of it is released (linear in time: Q falls as
   //    the square root of the fuel left), or exp(-n t / tau) under suppression.
-  const double cooled = c.k.ambient + 0.5 * (fd.ignition_temperature - c.k.ambient);
+  // Put out and wet: half-way from ambient to the lower of damage and
+  // ignition temperature, so that what is left on it is saved.
+  const double cooled = c.k.ambient + 0.5 * (std::min(fd.ignition_temperature, c.k.damage_temperature) - c.k.ambient);
   const double tail = 1 - c.k.decay_fraction;
   for (FuelPackage& p : F.packages) {
     if (!burning(p)) continue;
@@ -342,8 +337,9 @@ void step_fire(const SimContext& c, SimState& st, PhysicsWorld& world, double dt
     burn_goods(c, st, world, p);
     const bool spent = p.released >= p.fuel;
     if (spent || (f.spray_seconds > 0 && p.hrr < c.k.extinguished_hrr)) {
-      // Burnt out, or put out and wet (well below ignition).
-      p.extra_fuel = std::max(0.0, p.extra_fuel - p.released);
+      // Burnt out, or put out and wet (below damage and ignition).
+      p.extra_fuel = spent || p.fuel <= 0 ? 0.0 : p.extra_fuel * (1 - p.released / p.fuel);
+      F.clusters[p.cluster].put_out = !spent;
       p.cluster = -1;
       p.hrr = 0;
       p.temperature = static_cast<float>(spent ? c.k.ambient : cooled);
@@ -388,7 +384,13 @@ void step_fire(const SimContext& c, SimState& st, PhysicsWorld& world, double dt
         lose_goods(c, st, p, present - p.lost_present, by);
         p.lost_present = std::max(p.lost_present, present);
       }
-      if (T >= fd.ignition_temperature && by >= 0 && start_burning(c, st, k, by)) ignited.push_back(p.cell);
+      if (T >= fd.ignition_temperature && by >= 0) {
+        // A shelf burns as one fire: a level joins the fire already on its shelf.
+        if (p.shelf >= 0)
+          for (int j = F.shelf_package[p.shelf]; j < F.shelf_package[p.shelf + 1]; ++j)
+            if (burning(F.packages[j])) by = F.packages[j].cluster;
+        if (start_burning(c, st, k, by)) ignited.push_back(p.cell);
+      }
     }
     F.warm = warm;
   }

@@ -102,6 +102,7 @@ void open_incident(SimState& st, Incident& inc) {
   st.vf_ever[inc.node] = 1;
   TraceEvent e{st.time, TraceKind::onset, id_of(st, inc)};
   e.value = 1 - inc.p[0];
+  e.p = inc.p;
   record(st, e);
 }
 
@@ -118,34 +119,40 @@ void fail(const SimContext& c, SimState& st, Incident& inc, FailCause cause) {
   record(st, e);
 }
 
-// An operation held up by the incident has missed its deadline: the stopped
-// device's own, or one whose AGV's way on is blocked within reach of the
-// fallen cargo.
-bool cost_a_deadline(const SimContext& c, const SimState& st, const Incident& inc) {
+// An operation held up by the incident has missed its deadline since the
+// incident began: the stopped device's own, or one whose AGV's way on runs
+// through a node the incident's own fallen boxes block.
+bool cost_a_deadline(const SimContext& c, const SimState& st, const PhysicsWorld& world, const Incident& inc) {
   const auto missed = [&](const Agv& a) {
     if (!a.task.valid()) return false;
     const Task& t = st.tasks[a.task];
-    return st.time >= t.deadline && t.status != TaskStatus::done && t.status != TaskStatus::late_done;
+    return t.deadline >= inc.onset && st.time >= t.deadline && t.status != TaskStatus::done && t.status != TaskStatus::late_done;
   };
   if (inc.type == IncidentType::device_failure) return missed(st.agvs[inc.agv]);
   if (inc.type != IncidentType::shelf_anomaly) return false;
-  const Vec2 at = c.L.gp.nodes[inc.node].pos;
+  const double reach = c.cargo_reach(c.s.shelves[inc.shelf].shelf_type);
   for (const Agv& a : st.agvs) {
     if (!missed(a)) continue;
-    for (NodeId n : a.route)
-      if (st.node_blocked[n] && distance(c.L.gp.nodes[n].pos, at) <= 4.0) return true;
+    for (NodeId n : a.route) {
+      if (!st.node_blocked[n]) continue;
+      for (BodyId b : inc.cargo) {
+        if (!cargo_in_the_way(c, world, b)) continue;
+        const BodyState s = world.state(b);
+        if (distance(c.L.gp.nodes[n].pos, {s.pos.x, s.pos.y}) < reach) return true;
+      }
+    }
   }
   return false;
 }
 
 // Whether an open incident has failed now, and why.
-FailCause failure(const SimContext& c, const SimState& st, const Incident& inc) {
+FailCause failure(const SimContext& c, const SimState& st, const PhysicsWorld& world, const Incident& inc) {
   if (inc.type == IncidentType::fire && inc.cluster >= 0) {
     // Spread beyond where it started: to any shelf from a device, to a second
     // shelf from a shelf.
     if (st.fire.clusters[inc.cluster].shelves.size() > inc.shelves_burning) return FailCause::spread;
   }
-  if (cost_a_deadline(c, st, inc)) return FailCause::deadline;
+  if (cost_a_deadline(c, st, world, inc)) return FailCause::deadline;
   if (st.time - inc.onset >= c.k.incident_time_limit) return FailCause::time_limit;
   return FailCause::none;
 }
@@ -367,6 +374,7 @@ void update_incidents(const SimContext& c, SimState& st, const PhysicsWorld& wor
     if (inc.type == IncidentType::device_failure) inc.work += inc.responders_present * dt;
     if (inc.type == IncidentType::fire && inc.cluster >= 0 && !st.fire.clusters[inc.cluster].alive) {
       // Burning cells of the node's shelves may belong to another cluster now.
+      inc.put_out = st.fire.clusters[inc.cluster].put_out;
       inc.cluster = -1;
       if (inc.shelf >= 0)
         for (uint32_t i : c.shelf_cells[inc.shelf])
@@ -380,16 +388,16 @@ void update_incidents(const SimContext& c, SimState& st, const PhysicsWorld& wor
       continue;
     }
     if (inc.state == IncidentState::open) {
-      const FailCause cause = failure(c, st, inc);
+      const FailCause cause = failure(c, st, world, inc);
       if (cause != FailCause::none) fail(c, st, inc, cause);
     }
     if (inc.type == IncidentType::device_failure && inc.work < c.s.incidents.response_time) continue;
     inc.x = explanatory(c, st, world, inc);
     inc.p = severity(c.s.incidents.severity[static_cast<int>(inc.type)], inc.x);
     // Handled (Def. 8) when P(I) is largest again after a response; a fire
-    // that burns itself out has not been handled. A failed incident's hazard
-    // can still be removed, for no reward.
-    if (!has_impact(inc.p) && inc.responded) {
+    // must have been put out (one that burns itself out has not been
+    // handled). A failed incident's hazard can still be removed, for no reward.
+    if (!has_impact(inc.p) && inc.responded && (inc.type != IncidentType::fire || inc.put_out)) {
       if (inc.state == IncidentState::open) {
         inc.state = IncidentState::resolved;
         inc.resolved_at = st.time;

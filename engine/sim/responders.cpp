@@ -121,7 +121,7 @@ void action_options(const SimContext& c, const SimState& st, const PhysicsWorld&
       if (!st.edge_blocked[l->edge] && responder_may_enter(c, st, l->node)) o.moves.push_back(l->node);
   } else {
     o.moves.push_back(r.place.from);
-    if (responder_may_enter(c, st, r.place.to)) o.moves.push_back(r.place.to);
+    if (!st.edge_blocked[r.place.edge] && responder_may_enter(c, st, r.place.to)) o.moves.push_back(r.place.to);
   }
   o.respond = respond_target(c, st, r);
   if (r.carrying < c.s.responders.carry_capacity) o.pickup = pickup_target(c, st, world, r);

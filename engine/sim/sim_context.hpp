@@ -4,6 +4,7 @@
 // constant for every episode.
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include "engine/layout/layout.hpp"
@@ -80,6 +81,11 @@ struct SimContext {
   // Position and heading at `along` metres on edge e driven from node `from`.
   Vec2 edge_point(EdgeId e, NodeId from, double along, double* heading = nullptr) const;
   double edge_length(EdgeId e) const { return L.gp.edges[e].length; }
+  // How far a fallen box of shelf type `type` blocks G' nodes and edges: an
+  // AGV's half-width plus the box's half-diagonal.
+  double cargo_reach(int type) const {
+    return L.agv_half_width + 0.5 * std::hypot(cargo_size[type].x, cargo_size[type].y);
+  }
   EdgeId edge_between(NodeId a, NodeId b) const;
 };
 

@@ -74,6 +74,7 @@ struct Agv {
   double goal_since = 0;      // s: when it set out for its goal
   bool next_ready = false;    // holds the way on past this edge: drive through
   bool route_blocked = false; // fallen cargo lies on its way on (traced)
+  TaskId blocked_task;        // the operation it was on when that began (traced)
   NodeId home = kNoNode;      // where it parks when idle
 };
 
@@ -91,6 +92,7 @@ struct FireCluster {
   std::vector<int> shelves; // the shelves it has set burning (ever), in order
   int origin_shelf = -1;    // the shelf it started on (-1: a device)
   double goods_lost = 0;    // value of goods it burnt or damaged
+  bool put_out = false;     // its last package to go out was put out (not burnt out)
 };
 
 // One fuel package (a shelf level, or a burning device): its own t-squared
@@ -171,6 +173,7 @@ struct Incident {
   double failed_at = -1;
   FailCause cause = FailCause::none;
   bool cleared = false;           // failed, and its hazard since removed (no reward)
+  bool put_out = false;           // fires: its flames were put out (not burnt out)
   std::vector<BodyId> cargo;      // shelf anomalies: the bodies that fell
 };
 
@@ -235,6 +238,7 @@ struct TraceEvent {
   int cluster = -1;   // goods lost: the fire
   int where = -1;     // goods lost: the shelf; operations: the AGV
   FailCause cause = FailCause::none;
+  std::array<double, 3> p{};  // onset: P(I), P(II), P(III) then
 };
 struct TraceLog {
   bool on = false;

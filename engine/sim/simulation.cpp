@@ -126,8 +126,7 @@ void Simulation::update_blocking() {
     const Vec2 p{b.pos.x, b.pos.y};
     int x, y;
     if (b.pos.z > 1.0 || !g.cell_of(p, x, y) || ctx_.L.raster.solid(g.index(x, y))) continue;  // still on a shelf
-    const Vec3 sz = ctx_.cargo_size[fc.type];
-    const double reach = ctx_.L.agv_half_width + 0.5 * std::hypot(sz.x, sz.y);
+    const double reach = ctx_.cargo_reach(fc.type);
     for (size_t n = 0; n < gp.nodes.size(); ++n)
       if (distance(gp.nodes[n].pos, p) < reach) st_.node_blocked[n] = 1;
     for (size_t e = 0; e < gp.edges.size(); ++e) {
@@ -148,8 +147,9 @@ void Simulation::update_blocking() {
       for (NodeId n : a.route) blocked |= st_.node_blocked[n] != 0;
     if (blocked == a.route_blocked) continue;
     a.route_blocked = blocked;
+    if (blocked) a.blocked_task = a.task;
     TraceEvent e{st_.time, blocked ? TraceKind::op_blocked : TraceKind::op_released};
-    e.count = a.task.valid() ? static_cast<int>(a.task.value()) : -1;
+    e.count = a.blocked_task.valid() ? static_cast<int>(a.blocked_task.value()) : -1;
     e.where = static_cast<int>(i);
     record(st_, e);
   }

@@ -45,8 +45,8 @@ std::string trace_event_json(const SimContext& c, const SimState& st, const Trac
     const Incident& inc = st.incidents[static_cast<size_t>(e.incident)];
     add(s, ",\"incident\":%d,\"type\":\"%s\"", e.incident, type_name(inc.type));
     if (e.kind == TraceKind::onset) {
-      add(s, ",\"node\":%d,\"severity\":%.4f,\"p\":[%.4f,%.4f,%.4f],\"chain\":%s", inc.node.value(), e.value, inc.p[0], inc.p[1],
-          inc.p[2], inc.chain ? "true" : "false");
+      add(s, ",\"node\":%d,\"severity\":%.4f,\"p\":[%.4f,%.4f,%.4f],\"chain\":%s", inc.node.value(), e.value, e.p[0], e.p[1],
+          e.p[2], inc.chain ? "true" : "false");
       if (inc.agv.valid()) add(s, ",\"agv\":%d", inc.agv.value());
       if (inc.shelf >= 0) add(s, ",\"shelf\":\"%s\"", c.s.shelves[static_cast<size_t>(inc.shelf)].id.c_str());
     }

@@ -278,6 +278,23 @@ TEST(Fire, BurntAndHeatDamagedGoodsCountAsLoss) {
   EXPECT_EQ(f.st.shelf_cargo[0].size(), static_cast<size_t>(f.st.shelf_goods[0]));
 }
 
+TEST(Fire, PuttingALevelOutSavesWhatIsLeftOnIt) {
+  Field f(two_shelves(8, 1.0, "ultrafast"));
+  const int cl = ignite(f.c, f.st, f.cell_at({10, 8}), 0);
+  while (f.st.fire.clusters[cl].hrr < 300) f.step(0.25);
+  for (int i = 0; i < 4 * 400 && f.st.fire.clusters[cl].alive; ++i) {
+    f.st.fire.clusters[cl].spray_seconds = 3 * 0.25;
+    f.step(0.25);
+  }
+  ASSERT_FALSE(f.st.fire.clusters[cl].alive);
+  EXPECT_TRUE(f.st.fire.clusters[cl].put_out);
+  const double lost = f.st.counters.loss_value;
+  for (int i = 0; i < 4 * 120; ++i) f.step(0.25);
+  EXPECT_EQ(f.st.counters.loss_value, lost) << "wet goods are not lost to heat afterwards";
+  EXPECT_LT(lost, 32 * 100.0) << "most of the shelf's 32 units are saved";
+  for (const FuelPackage& p : f.st.fire.packages) EXPECT_LT(p.temperature, f.c.k.damage_temperature);
+}
+
 // Loss 300 s after a burning AGV stops in the aisle beside a shelf row, with
 // two responders spraying from `delay` s on (never when negative).
 double loss_after_response(double delay) {
