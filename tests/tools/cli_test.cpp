@@ -178,7 +178,9 @@ TEST(Cli, SimulateTraceIsATimelineThatAddsUpToTheMetrics) {
     } else if (ev == "resolved" || ev == "failed") {
       ++decided[e];
       failed[e] += ev == "failed";
-      if (ev == "failed") EXPECT_TRUE(j.contains("cause"));
+      if (ev == "failed") {
+        EXPECT_TRUE(j.contains("cause"));
+      }
     } else if (ev == "goods_lost") {
       lost[e] += j["value"].get<double>();
     } else if (ev == "responders") {
