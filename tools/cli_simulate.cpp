@@ -68,6 +68,12 @@ int run_simulate(const SimulateArgs& a) {
   const engine::PolicyKind kind = engine::parse_policy(a.policy);
   const uint64_t base = a.seed_given ? a.seed : s.seed;
   if (!a.out.empty()) engine::make_output_dir(a.out);
+  if (!a.trace.empty()) {
+    // Found out now, not after the episodes have run.
+    const std::filesystem::path t(a.trace), dir = t.has_parent_path() ? t.parent_path() : std::filesystem::path(".");
+    if (std::filesystem::is_directory(t)) throw engine::OutputError("cannot write " + a.trace + ": it is a directory");
+    if (!std::filesystem::is_directory(dir)) throw engine::OutputError("cannot write " + a.trace + ": no folder " + dir.string());
+  }
 
   install_interrupt_handler();
   std::vector<engine::EpisodeMetrics> results(a.episodes);

@@ -316,7 +316,7 @@ void start_due_incidents(const SimContext& c, SimState& st, PhysicsWorld& world,
           Agv& a = st.agvs[inc.agv];
           a.failed = true;  // a burning AGV halts, for good: others take over its work
           a.speed = 0;
-          hand_over(st, inc.agv);
+          hand_over(c, st, inc.agv);
           inc.cluster = ignite(c, st, static_cast<size_t>(inc.cell), c.k.agv_fuel);
         } else {
           inc.cluster = ignite(c, st, static_cast<size_t>(inc.cell), 0);

@@ -453,19 +453,33 @@ void release_all(SimState& st, AgvId id) {
     if (h == id) h = kNone;
 }
 
-void hand_over(SimState& st, AgvId id) {
+void hand_over(const SimContext& c, SimState& st, AgvId id) {
   Agv& a = st.agvs[id];
-  release_all(st, id);
+  // It keeps what lies within touching distance of where it stands (as every
+  // AGV's reservations do) and lets the rest of its way go.
+  const OperationGraph& g = c.L.gp;
+  for (size_t n = 0; n < g.nodes.size(); ++n)
+    if (st.node_holder[n] == id && distance(g.nodes[n].pos, a.pos) >= c.agv_clearance) st.node_holder[n] = kNone;
+  for (size_t e = 0; e < g.edges.size(); ++e) {
+    if (st.edge_holder[e] != id) continue;
+    const auto& path = g.edges[e].path;
+    double d = 1e300;
+    for (size_t k = 1; k < path.size(); ++k) d = std::min(d, point_segment_distance(a.pos, path[k - 1], path[k]));
+    if (d >= c.agv_clearance) st.edge_holder[e] = kNone;
+  }
   a.route.clear();
   if (a.place.at_node()) {
     st.node_holder[a.place.from] = id;
+    a.held_from = false;
   } else {
     st.edge_holder[a.place.edge] = id;  // repaired, it drives the edge to its end and stops
     st.node_holder[a.place.to] = id;
+    st.node_holder[a.place.from] = id;  // it may still stand within touching distance of it
+    a.held_from = true;
     a.route.push_back(a.place.to);
   }
   a.moving = a.moving && !a.place.at_node();
-  a.next_ready = a.held_from = false;
+  a.next_ready = false;
   if (a.task.valid() && a.carrying == 0) {
     Task& t = st.tasks[a.task];
     t.status = TaskStatus::pending;

@@ -31,9 +31,10 @@ void judge_deadlines(const SimContext& c, SimState& st, bool final);
 // Frees every reservation an AGV holds (used when it is stopped for good).
 void release_all(SimState& st, AgvId id);
 
-// An AGV disabled where it is (a fire): it keeps only the node or edge it
-// stands on, drops its route, and an operation whose goods it has not yet
-// loaded goes back to be dispatched to another AGV.
-void hand_over(SimState& st, AgvId id);
+// An AGV disabled where it is (a fire): it keeps the reservations within
+// touching distance of where it stands, lets its way ahead go, drops its
+// route, and an operation whose goods it has not yet loaded goes back to be
+// dispatched to another AGV.
+void hand_over(const SimContext& c, SimState& st, AgvId id);
 
 }  // namespace wire::engine

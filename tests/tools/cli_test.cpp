@@ -214,6 +214,11 @@ TEST(Cli, SimulateTraceIsATimelineThatAddsUpToTheMetrics) {
     EXPECT_NEAR(lost[e], column(row, "loss"), 1e-6);
   }
   EXPECT_LT(std::filesystem::file_size(trace), 2u * 200 * 1024) << "under 200 KiB per 300 s episode";
+  // A trace that cannot be written is an error before anything runs.
+  const CmdResult bad = run(base + " --trace " + (dir.path() / "no/such/t.jsonl").string());
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.out.find("no folder"), std::string::npos) << bad.out;
+  EXPECT_EQ(bad.out.find("rate_s"), std::string::npos) << "nothing ran";
   // The same with one thread: the trace does not depend on the thread count.
   const std::string trace1 = (dir.path() / "t1.jsonl").string();
   ASSERT_EQ(run(base + " --threads 1 --trace " + trace1).status, 0);

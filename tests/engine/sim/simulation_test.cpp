@@ -1,5 +1,6 @@
 // Whole episodes: operations without incidents, baselines against idle,
 // determinism, and a physics blow-up ending an episode cleanly.
+#include "engine/base/rng.hpp"
 #include "engine/sim/simulation.hpp"
 
 #include <gtest/gtest.h>
@@ -35,6 +36,26 @@ std::string without_incidents(const std::string& file, int ops, double duration)
   set("operations", "count", std::to_string(ops));
   set("episode", "duration", std::to_string(duration));
   return t;
+}
+
+TEST(Simulation, AgvsNeverTouchABurntAgv) {
+  // Equipment fires only, nobody responding: every burnt AGV stands where it
+  // stopped while the others drive round it.
+  for (const char* file : {"layout-a-4x8.yaml", "layout-b-2x4.yaml"}) {
+    std::string text = test::slurp(test::repo_path(std::string("scenarios/") + file));
+    const std::string mix = "types: {device_failure: 1, shelf_anomaly: 1, fire: 1}";
+    ASSERT_NE(text.find(mix), std::string::npos);
+    text.replace(text.find(mix), mix.size(), "types: {fire: 1}");
+    const ModelPtr model = Model::make(test::parse(text, test::repo_path(std::string("scenarios/") + file)));
+    for (int e = 0; e < 3; ++e) {
+      const uint64_t seed = episode_seed(42, 0, e);  // wire simulate's first episodes
+      Simulation sim(model);
+      sim.reset(seed);
+      while (!sim.done()) sim.step({});
+      EXPECT_GT(sim.metrics().incidents, 0) << file;
+      EXPECT_EQ(sim.metrics().agv_contacts, 0) << file << " seed " << seed;
+    }
+  }
 }
 
 TEST(Simulation, WithoutIncidentsEveryTaskFinishesAndAgvsNeverTouch) {
