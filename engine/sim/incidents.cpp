@@ -145,6 +145,26 @@ bool cost_a_deadline(const SimContext& c, const SimState& st, const PhysicsWorld
   return false;
 }
 
+// A burning AGV's load is lost once its flames cover half of it (its
+// package past half its peak): the value counts as loss where it stands, and
+// its operation, with nothing left to deliver, goes to another AGV.
+void burn_load(const SimContext& c, SimState& st, const Incident& inc) {
+  Agv& a = st.agvs[inc.agv];
+  if (a.carrying == 0 || !a.task.valid()) return;
+  const auto it = std::find_if(st.fire.packages.begin(), st.fire.packages.end(), [&](const FuelPackage& p) {
+    return p.shelf < 0 && p.cell == static_cast<uint32_t>(inc.cell);
+  });
+  if (it == st.fire.packages.end() || it->peak_share < 0.5) return;
+  const double value = a.carrying * c.s.type_of(c.s.shelves[st.tasks[a.task].shelf]).good_value;
+  st.counters.loss_value += value;
+  st.node_loss[inc.node] += value;
+  if (inc.cluster >= 0) st.fire.clusters[inc.cluster].goods_lost += value;
+  TraceEvent e{st.time, TraceKind::goods_lost, id_of(st, inc), a.carrying, value, inc.cluster, -1};
+  record(st, e);
+  a.carrying = 0;
+  hand_over(c, st, inc.agv);
+}
+
 // Whether an open incident has failed now, and why.
 FailCause failure(const SimContext& c, const SimState& st, const PhysicsWorld& world, const Incident& inc) {
   if (inc.type == IncidentType::fire && inc.cluster >= 0) {
@@ -381,6 +401,7 @@ void update_incidents(const SimContext& c, SimState& st, const PhysicsWorld& wor
           if (st.fire.cluster[i] >= 0) inc.cluster = st.fire.cluster[i];
       if (inc.cluster >= 0) inc.shelves_burning = st.fire.clusters[inc.cluster].shelves.size();
     }
+    if (inc.type == IncidentType::fire && inc.agv.valid()) burn_load(c, st, inc);
     if (inc.state == IncidentState::failed && inc.type == IncidentType::fire && inc.cluster < 0) {
       inc.cleared = true;  // burnt out or put out: nothing left to fight
       record(st, {st.time, TraceKind::cleared, static_cast<int>(id)});

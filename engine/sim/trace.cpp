@@ -54,8 +54,8 @@ std::string trace_event_json(const SimContext& c, const SimState& st, const Trac
   switch (e.kind) {
     case TraceKind::responders: add(s, ",\"%s\":%d", st.incidents[e.incident].type == IncidentType::fire ? "spraying" : "working", e.count); break;
     case TraceKind::goods_lost:
-      add(s, ",\"goods\":%d,\"value\":%.6g,\"shelf\":\"%s\",\"fire\":%d", e.count, e.value, c.s.shelves[static_cast<size_t>(e.where)].id.c_str(),
-          e.cluster);
+      add(s, ",\"goods\":%d,\"value\":%.6g,\"fire\":%d", e.count, e.value, e.cluster);
+      if (e.where >= 0) add(s, ",\"shelf\":\"%s\"", c.s.shelves[static_cast<size_t>(e.where)].id.c_str());  // else an AGV's load (its incident)
       break;
     case TraceKind::failed: add(s, ",\"cause\":\"%s\"", to_string(e.cause)); break;
     case TraceKind::op_blocked:

@@ -223,5 +223,40 @@ TEST(Incidents, ShippedSeverityGivesEveryTypeAMixOfOutcomes) {
   }
 }
 
+TEST(Incidents, ABurningAgvsLoadIsLostOnceItsFlamesCoverHalfOfIt) {
+  // Equipment fires on AGVs at work, nobody responding, no spread: where the
+  // AGV was loaded, its load counts as loss and its operation goes elsewhere.
+  const ModelPtr model = Model::make(test::parse(test::minimal_scenario(
+      "fleet: {count: 4}\noperations: {count: 16, release: [0, 10], deadline_slack: [4, 6]}\n"
+      "incidents:\n  count: 1\n  types: {fire: 1}\n  onset: [25, 25]\n"
+      "  severity:\n    fire: {alpha: [-5, 5, 5]}\n"
+      "fire: {growth: ultrafast, spread_scale: 0.01}\nepisode: {duration: 200}\n")));
+  int loaded = 0;
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    Simulation sim(model);
+    sim.reset(seed);
+    const SimState& st = sim.state();
+    int load = -1;
+    TaskId task;
+    while (!sim.done()) {
+      const bool before = st.incidents.front().state == IncidentState::scheduled;
+      sim.step({});
+      const Incident& fire = st.incidents.front();
+      if (before && fire.state != IncidentState::scheduled && fire.agv.valid()) {
+        load = st.agvs[fire.agv].carrying;
+        task = st.agvs[fire.agv].task;
+      }
+    }
+    const Incident& fire = st.incidents.front();
+    if (load <= 0 || !fire.agv.valid()) continue;
+    ++loaded;
+    const double unit = model->scenario.type_of(model->scenario.shelves[st.tasks[task].shelf]).good_value;
+    EXPECT_DOUBLE_EQ(st.counters.loss_value, load * unit) << "seed " << seed << ": the load, and nothing else, burnt";
+    EXPECT_EQ(st.agvs[fire.agv].carrying, 0);
+    EXPECT_NE(st.tasks[task].agv, fire.agv) << "seed " << seed << ": its operation went back to dispatch";
+  }
+  EXPECT_GT(loaded, 0) << "some AGV burnt with a load";
+}
+
 }  // namespace
 }  // namespace wire::engine
