@@ -127,6 +127,33 @@ TEST(Env, HandlingAnIncidentEarnsRs) {
   EXPECT_TRUE(info.done());
 }
 
+TEST(Env, AFailedIncidentStaysInViewUntilItsHazardIsGone) {
+  // A device failure nobody repairs: open (present 1) until its 120 s are up,
+  // then failed with the AGV still stopped (present 0.5), paid -r_s once.
+  const Scenario s = test::parse(test::minimal_scenario(
+      "fleet: {count: 2}\noperations: {count: 0}\n"
+      "reward: {alpha: 1, beta: 0, gamma: 0, r_s: 10}\n"
+      "incidents:\n  count: 1\n  types: {device_failure: 1}\n  onset: [5, 5]\n"
+      "  severity:\n    device_failure: {alpha: [-5, 5, 5]}\n"
+      "episode: {duration: 200}\n"));
+  Env env(Model::make(s));
+  EnvStorage b(env.shapes());
+  env.reset(1, b.obs());
+  const size_t first_incident = 9;  // after the agent's own features
+  double total = 0;
+  std::vector<float> seen;
+  while (!env.done()) {
+    env.step(std::vector<int32_t>(env.n_agents(), 0), b.obs(), b.out());
+    total += b.reward[0];
+    seen.push_back(b.vector[first_incident]);
+  }
+  EXPECT_EQ(env.sim().state().incidents.front().state, IncidentState::failed);
+  EXPECT_DOUBLE_EQ(total, -10.0);
+  EXPECT_EQ(seen[10], 1.0f) << "open";
+  EXPECT_EQ(seen[150], 0.5f) << "failed, the AGV still stopped";
+  EXPECT_EQ(seen.back(), 0.5f);
+}
+
 TEST(Env, ALateOperationCostsRw) {
   // Deadlines no AGV can meet; only R_work counts.
   const Scenario s = test::parse(test::minimal_scenario(
