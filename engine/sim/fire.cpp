@@ -47,16 +47,10 @@ double fuel_now(const SimContext& c, const SimState& st, const FuelPackage& p) {
   return goods + p.extra_fuel;
 }
 
-// n goods of a package's shelf are lost: their value is loss at the shelf's
-// node (f(t)) and the fire's.
+// n goods of a package's shelf are lost, at the shelf's access node.
 void lose_goods(const SimContext& c, SimState& st, const FuelPackage& p, int n, int cluster) {
   if (n <= 0) return;
-  const double value = n * c.s.type_of(c.s.shelves[p.shelf]).good_value;
-  st.counters.loss_value += value;
-  st.node_loss[c.L.gp.shelf_node[p.shelf]] += value;
-  if (cluster >= 0) st.fire.clusters[cluster].goods_lost += value;
-  TraceEvent e{st.time, TraceKind::goods_lost, -1, n, value, cluster, p.shelf};
-  record(st, e);
+  count_loss(st, c.L.gp.shelf_node[p.shelf], n, n * c.s.type_of(c.s.shelves[p.shelf]).good_value, cluster, p.shelf, -1);
 }
 
 // Sets package `pk` burning in `cluster`; false when it has nothing to burn.
@@ -181,6 +175,12 @@ void refresh(const SimContext& c, SimState& st, std::vector<double>& weight) {
 }
 
 }  // namespace
+
+void count_loss(SimState& st, NodeId node, int n, double value, int cluster, int shelf, int incident) {
+  st.counters.loss_value += value;
+  st.node_loss[node] += value;
+  record(st, {st.time, TraceKind::goods_lost, incident, n, value, cluster, shelf});
+}
 
 double flame_height(double Q, double D) { return std::max(0.0, 0.235 * std::pow(std::max(Q, 0.0), 0.4) - 1.02 * D); }
 

@@ -39,6 +39,11 @@ void step_fire(const SimContext& c, SimState& st, PhysicsWorld& world, double dt
 // temperature of a surface at target_height under the flames' flux.
 double temperature_at(const SimContext& c, const SimState& st, Vec2 p);
 
+// n goods worth `value` are lost at `node` (f(t) there, and loss), to fire
+// `cluster`; traced with the shelf they stood on (-1: an AGV's load) and the
+// incident (-1: none named).
+void count_loss(SimState& st, NodeId node, int n, double value, int cluster, int shelf, int incident);
+
 // --- the laws, for tests and views ---------------------------------------------
 
 // Heskestad's mean flame height (m) of a fire of Q kW on diameter D m.

@@ -156,11 +156,7 @@ void burn_load(const SimContext& c, SimState& st, const Incident& inc) {
   });
   if (it == st.fire.packages.end() || it->peak_share < 0.5) return;
   const double value = a.carrying * c.s.type_of(c.s.shelves[st.tasks[a.task].shelf]).good_value;
-  st.counters.loss_value += value;
-  st.node_loss[inc.node] += value;
-  if (inc.cluster >= 0) st.fire.clusters[inc.cluster].goods_lost += value;
-  TraceEvent e{st.time, TraceKind::goods_lost, id_of(st, inc), a.carrying, value, inc.cluster, -1};
-  record(st, e);
+  count_loss(st, inc.node, a.carrying, value, inc.cluster, -1, id_of(st, inc));
   a.carrying = 0;
   hand_over(c, st, inc.agv);
 }

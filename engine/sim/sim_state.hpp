@@ -91,7 +91,6 @@ struct FireCluster {
   int packages = 0;         // packages burning
   std::vector<int> shelves; // the shelves it has set burning (ever), in order
   int origin_shelf = -1;    // the shelf it started on (-1: a device)
-  double goods_lost = 0;    // value of goods it burnt or damaged
   bool put_out = false;     // its last package to go out was put out (not burnt out)
 };
 

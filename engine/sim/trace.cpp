@@ -19,15 +19,6 @@ const char* kind_name(TraceKind k) {
   return "?";
 }
 
-const char* type_name(IncidentType t) {
-  switch (t) {
-    case IncidentType::device_failure: return "device_failure";
-    case IncidentType::shelf_anomaly: return "shelf_anomaly";
-    case IncidentType::fire: return "fire";
-  }
-  return "?";
-}
-
 // Appends printf-formatted text to s.
 template <class... A>
 void add(std::string& s, const char* fmt, A... a) {
@@ -43,7 +34,7 @@ std::string trace_event_json(const SimContext& c, const SimState& st, const Trac
   add(s, "{\"episode\":%d,\"t\":%.3f,\"event\":\"%s\"", episode, e.time, kind_name(e.kind));
   if (e.incident >= 0) {
     const Incident& inc = st.incidents[static_cast<size_t>(e.incident)];
-    add(s, ",\"incident\":%d,\"type\":\"%s\"", e.incident, type_name(inc.type));
+    add(s, ",\"incident\":%d,\"type\":\"%s\"", e.incident, to_string(inc.type));
     if (e.kind == TraceKind::onset) {
       add(s, ",\"node\":%d,\"severity\":%.4f,\"p\":[%.4f,%.4f,%.4f],\"chain\":%s", inc.node.value(), e.value, e.p[0], e.p[1],
           e.p[2], inc.chain ? "true" : "false");
