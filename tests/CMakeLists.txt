@@ -54,6 +54,7 @@ wire_test_suite(engine_sim_tests
     engine/sim/metrics_test.cpp
     engine/sim/responders_test.cpp
     engine/sim/simulation_test.cpp
+    engine/sim/traffic_test.cpp
   LIBS wire_policy)
 
 wire_test_suite(engine_policy_tests

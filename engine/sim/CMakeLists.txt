@@ -11,5 +11,6 @@ add_library(wire_sim STATIC
   sim_context.cpp
   simulation.cpp
   trace.cpp
+  traffic.cpp
 )
 target_link_libraries(wire_sim PUBLIC wire_layout wire_physics)

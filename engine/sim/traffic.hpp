@@ -1,0 +1,138 @@
+// AGV traffic: lifelong multi-agent path finding over G' (docs/model.md,
+// "Traffic"). A rolling-horizon planner (RHCR, Li et al. 2021) plans every
+// AGV in priority order with space-time A* over a reservation table
+// (cooperative A*, Silver 2005) in a window of W steps; the plan is executed
+// through its action dependency graph (Hönig et al. 2019): an AGV starts a
+// visit only once every earlier planned visit to that place by another AGV is
+// over, so executed motion keeps the plan's order whatever the delays of
+// acceleration, and no two AGVs wait on each other.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/base/fn_ref.hpp"
+#include "engine/base/ids.hpp"
+#include "engine/layout/op_graph.hpp"
+
+namespace wire::engine {
+
+// Which places two AGVs may not hold at once (one rule, shared with the
+// reservations that keep bodies apart): nodes closer than `clearance`, and
+// nodes within it of an edge's inner part.
+struct ReservationConflicts {
+  IdVec<NodeId, std::vector<NodeId>> node_conflicts;
+  IdVec<EdgeId, std::vector<NodeId>> edge_near_nodes;
+  IdVec<NodeId, std::vector<EdgeId>> node_near_edges;  // the inverse of edge_near_nodes
+};
+ReservationConflicts reservation_conflicts(const OperationGraph& g, double clearance);
+
+// The graph as the planner sees it: time steps per edge at the fleet's speed.
+struct TrafficMap {
+  const OperationGraph* g = nullptr;
+  const ReservationConflicts* conflicts = nullptr;
+  double step = 0.5;        // s per time step
+  int window = 24;          // steps planned ahead (W)
+  IdVec<EdgeId, int> steps; // time steps to drive each edge
+};
+TrafficMap make_traffic_map(const OperationGraph& g, const ReservationConflicts& rc, double speed, double accel,
+                            double step = 0.5, int window = 24);
+
+// One AGV as the planner sees it.
+struct TrafficAgent {
+  NodeId at = kNoNode;      // the node it stands on, or the node its edge leads to
+  NodeId left = kNoNode;    // on an edge: the node it left (still near it)
+  EdgeId edge;              // on an edge: that edge
+  int arrive = 0;           // steps until it is at `at`
+  int busy = 0;             // steps it must stay at `at` once there (handling)
+  NodeId goal = kNoNode;    // where it is bound (none: stay)
+  bool fixed = false;       // stopped for good: an obstacle where it stands
+  double rank = 0;          // lower plans first
+};
+
+// One planned visit: the AGV occupies `node` over steps [start, end]; it
+// drives in from the previous visit's node (over `via`) from `start` and is
+// there from `arrive`. The last visit lasts to the window's end.
+struct Visit {
+  NodeId node = kNoNode;
+  EdgeId via;
+  int start = 0, arrive = 0, end = 0;
+};
+
+struct TrafficStats {
+  int64_t plans = 0;        // planning rounds
+  int64_t searches = 0;     // single-agent searches
+  int64_t expansions = 0;   // A* states expanded
+  int64_t repairs = 0;      // conflicts solved by a group search
+  int64_t fallbacks = 0;    // AGVs left standing with no conflict-free plan
+};
+
+class TrafficPlanner {
+ public:
+  // Plans every agent from where it is. `open_node` / `open_edge` say what
+  // an AGV may use (fallen cargo, fire); stopped agents are obstacles.
+  void plan(const TrafficMap& m, const std::vector<TrafficAgent>& agents, OperationGraph::NodeFilter open_node = nullptr,
+            OperationGraph::EdgeFilter open_edge = nullptr);
+
+  const std::vector<Visit>& visits(size_t agent) const { return plans_[agent]; }
+  // The action dependency graph: may `agent` start its visit k, given how
+  // far every agent has come (progress[j]: the last visit j has reached)?
+  bool may_start(const TrafficMap& m, size_t agent, size_t k, const std::vector<int>& progress) const;
+  // Steps from n to the goal at full speed (the heuristic; large when cut off).
+  int steps_to(const TrafficMap& m, NodeId goal, NodeId n);
+  const TrafficStats& stats() const { return stats_; }
+
+ private:
+  struct Field {
+    NodeId goal;
+    uint64_t version = 0;
+    std::vector<int> steps;
+  };
+  bool search(const TrafficMap& m, size_t me, const TrafficAgent& a);
+  bool free_at(const TrafficMap& m, NodeId n, int t, int me) const;
+  bool edge_free(const TrafficMap& m, NodeId from, NodeId to, EdgeId e, int t0, int t1, int me) const;
+  void reserve(const TrafficMap& m, size_t me);
+  void reserve_all(const TrafficMap& m, const std::vector<uint8_t>& planned);
+  bool first_conflict(const TrafficMap& m, size_t x, size_t y, int& t, int& t_end, NodeId& px, NodeId& py);
+  bool repair(const TrafficMap& m, const std::vector<TrafficAgent>& agents, const std::vector<size_t>& group);
+
+  static constexpr size_t kRepairGroup = 4;   // AGVs in one group search
+  static constexpr size_t kRepairNodes = 128; // its constraint-tree nodes at most
+  struct Forbid {
+    NodeId node;
+    int t0, t1;  // steps it may not occupy `node`
+  };
+  const std::vector<Forbid>* forbid_ = nullptr;  // the searching agent's constraints
+  bool ignore_reservations_ = false;
+  int last_cost_ = 0;               // the last search's steps to its goal (W + heuristic when beyond)
+  struct Span {
+    NodeId node;
+    int t0, t1;
+  };
+  std::vector<Span> spans_a_, spans_b_;
+  const std::vector<int>& field(const TrafficMap& m, NodeId goal);
+
+  std::vector<std::vector<Visit>> plans_;
+  std::vector<int32_t> res_;       // (step, node) -> agent + 1 holding it, 0 free
+  std::vector<uint8_t> closed_node_;  // static: cargo, fire, stopped AGVs (and what touches them)
+  std::vector<uint8_t> closed_edge_;
+  uint64_t version_ = 0;           // of the static closures
+  std::vector<Field> fields_;      // distance fields per goal, reused while closures last
+  // A* memory, reused.
+  std::vector<int32_t> g_, parent_;
+  std::vector<uint32_t> stamp_;
+  uint32_t generation_ = 0;
+  struct Open {
+    int f, t;
+    int32_t state;
+  };
+  std::vector<Open> heap_;
+  std::vector<int32_t> trail_;
+  std::vector<size_t> order_;
+  std::vector<int> rank_pos_;       // place of each agent in the planning order
+  // Per node, the visits planned there: (agent, visit index), by start.
+  std::vector<std::vector<std::pair<int32_t, int32_t>>> at_node_;
+  TrafficStats stats_;
+};
+
+}  // namespace wire::engine

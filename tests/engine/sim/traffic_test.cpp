@@ -1,0 +1,267 @@
+// The traffic planner on tiny graphs, executed the way the simulation runs it:
+// 60 Hz motion, a new plan every second, each AGV starting a visit only when
+// the dependency graph lets it, some AGVs slower than planned. Each case must
+// bring every AGV to its goal with no two ever closer than the clearance.
+#include "engine/sim/traffic.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace wire::engine {
+namespace {
+
+constexpr double kSpacing = 1.5, kClearance = 1.2, kSpeed = 1.5;
+
+struct Tiny {
+  OperationGraph g;
+  NodeId add(double x, double y) {
+    g.nodes.push_back(OpNode{});
+    g.nodes.back().pos = {x, y};
+    return NodeId(g.nodes.size() - 1);
+  }
+  EdgeId link(NodeId a, NodeId b) {
+    OpEdge e;
+    e.a = a;
+    e.b = b;
+    e.path = {g.nodes[a].pos, g.nodes[b].pos};
+    e.length = distance(e.path[0], e.path[1]);
+    g.edges.push_back(e);
+    return EdgeId(g.edges.size() - 1);
+  }
+};
+
+struct Runner {
+  struct Bot {
+    NodeId at;          // node reached last
+    NodeId to;          // node driving to (== at standing)
+    EdgeId edge;
+    double along = 0, slow = 1.0;
+    int progress = 0;   // last visit reached
+    size_t k = 0;       // visit driving to
+    std::vector<NodeId> goals;
+    bool done() const { return goals.empty() && to == at; }
+  };
+  const Tiny& t;
+  ReservationConflicts rc;
+  TrafficMap map;
+  TrafficPlanner planner;
+  std::vector<Bot> bots;
+  std::vector<uint8_t> closed_edges;
+  double min_gap = 1e9;
+  double time = 0;
+  std::vector<int> edges_driven_after_close;
+
+  explicit Runner(Tiny& tiny) : t((tiny.g.build_adjacency(), tiny)), rc(reservation_conflicts(tiny.g, kClearance)) {
+    map = make_traffic_map(tiny.g, rc, kSpeed, 1.0);
+    closed_edges.assign(tiny.g.edges.size(), 0);
+  }
+  void add(NodeId start, std::vector<NodeId> goals, double slow = 1.0) {
+    Bot b;
+    b.at = b.to = start;
+    b.goals = std::move(goals);
+    b.slow = slow;
+    bots.push_back(b);
+  }
+  Vec2 pos(const Bot& b) const {
+    if (b.to == b.at) return t.g.nodes[b.at].pos;
+    const Vec2 p = t.g.nodes[b.at].pos, q = t.g.nodes[b.to].pos;
+    return p + (b.along / t.g.edges[b.edge].length) * (q - p);
+  }
+  void replan() {
+    std::vector<TrafficAgent> agents;
+    for (size_t i = 0; i < bots.size(); ++i) {
+      const Bot& b = bots[i];
+      TrafficAgent a;
+      if (b.to != b.at) {
+        a.at = b.to;
+        a.left = b.at;
+        a.edge = b.edge;
+        a.arrive = static_cast<int>(std::ceil((t.g.edges[b.edge].length - b.along) / (kSpeed * map.step)));
+      } else {
+        a.at = b.at;
+      }
+      a.goal = b.goals.empty() ? a.at : b.goals.front();
+      a.rank = static_cast<double>(i);
+      agents.push_back(a);
+    }
+    planner.plan(map, agents, nullptr, [&](EdgeId e) { return !closed_edges[e.index()]; });
+    for (Bot& b : bots) {
+      b.progress = b.to != b.at ? -1 : 0;
+      b.k = 0;
+    }
+  }
+  std::vector<int> progress() const {
+    std::vector<int> p;
+    for (const Bot& b : bots) p.push_back(b.progress);
+    return p;
+  }
+  // Runs until every bot has reached all its goals; false on a timeout.
+  bool run(double limit, std::function<void(Runner&)> each_second = nullptr) {
+    const double dt = 1.0 / 60;
+    int64_t step = 0;
+    while (time < limit) {
+      if (step % 60 == 0) {
+        if (each_second) each_second(*this);
+        replan();
+      }
+      bool all = true;
+      for (size_t i = 0; i < bots.size(); ++i) {
+        Bot& b = bots[i];
+        if (b.to == b.at) {
+          if (!b.goals.empty() && b.at == b.goals.front()) {
+            b.goals.erase(b.goals.begin());
+            continue;
+          }
+          const auto& v = planner.visits(i);
+          if (b.k + 1 < v.size() && planner.may_start(map, i, b.k + 1, progress())) {
+            ++b.k;
+            b.to = v[b.k].node;
+            b.edge = v[b.k].via;
+            b.along = 0;
+            if (closed_edges[b.edge.index()]) edges_driven_after_close.push_back(b.edge.value());
+          }
+        } else {
+          b.along += kSpeed * b.slow * dt;
+          if (b.along >= t.g.edges[b.edge].length) {
+            b.at = b.to;
+            b.along = 0;
+            b.progress = static_cast<int>(b.k);
+          }
+        }
+        all = all && b.done();
+      }
+      for (size_t i = 0; i < bots.size(); ++i)
+        for (size_t j = i + 1; j < bots.size(); ++j) min_gap = std::min(min_gap, distance(pos(bots[i]), pos(bots[j])));
+      time += dt;
+      ++step;
+      if (all) return true;
+    }
+    return false;
+  }
+};
+
+// A corridor of seven nodes with one passing bay: two AGVs meet head on.
+TEST(Traffic, HeadOnSwapInACorridorUsesTheBay) {
+  Tiny t;
+  std::vector<NodeId> c;
+  for (int i = 0; i < 7; ++i) c.push_back(t.add(i * kSpacing, 0));
+  for (int i = 0; i + 1 < 7; ++i) t.link(c[i], c[i + 1]);
+  const NodeId bay = t.add(3 * kSpacing, kSpacing);
+  t.link(c[3], bay);
+  Runner r(t);
+  r.add(c[0], {c[6]});
+  r.add(c[6], {c[0]}, 0.7);  // slower than its plan
+  ASSERT_TRUE(r.run(60)) << "not there after 60 s";
+  EXPECT_GE(r.min_gap, kClearance - 1e-9);
+  // 9 m each at 1.5 m/s, one of them waiting in the bay for the other.
+  EXPECT_LT(r.time, 20.0);
+}
+
+// Four AGVs on a ring of eight, each bound for the node opposite: they must
+// all turn the same way round.
+TEST(Traffic, FourOnARingReachTheOppositeSide) {
+  Tiny t;
+  std::vector<NodeId> ring;
+  const double radius = kSpacing / (2 * std::sin(M_PI / 8));
+  for (int i = 0; i < 8; ++i) ring.push_back(t.add(radius * std::cos(i * M_PI / 4), radius * std::sin(i * M_PI / 4)));
+  for (int i = 0; i < 8; ++i) t.link(ring[i], ring[(i + 1) % 8]);
+  Runner r(t);
+  for (int i = 0; i < 8; i += 2) r.add(ring[i], {ring[(i + 4) % 8]}, i == 2 ? 0.6 : 1.0);
+  ASSERT_TRUE(r.run(120)) << "a knot on the ring";
+  EXPECT_GE(r.min_gap, kClearance - 1e-9);
+}
+
+// Two rooms of 5 x 3 nodes joined by a one-lane corridor of three nodes:
+// five AGVs on the outer column of each room are bound for the middle
+// column of the other, all through the corridor (the inner column is the
+// rooms' lane to it).
+TEST(Traffic, TenThroughABottleneck) {
+  Tiny t;
+  // Room nodes by row and column: 3 * row + column; column 0 is the outer one.
+  const auto room = [&](double x_outer, double dx) {
+    std::vector<NodeId> n;
+    for (int y = 0; y < 5; ++y)
+      for (int x = 0; x < 3; ++x) {
+        n.push_back(t.add(x_outer + x * dx, y * kSpacing));
+        if (x > 0) t.link(n[3 * y + x - 1], n[3 * y + x]);
+        if (y > 0) t.link(n[3 * (y - 1) + x], n[3 * y + x]);
+      }
+    return n;
+  };
+  const std::vector<NodeId> left = room(0, kSpacing), right = room(8 * kSpacing, -kSpacing);
+  NodeId prev = left[3 * 2 + 2];  // the middle of the left room's inner column
+  for (int i = 0; i < 3; ++i) {
+    const NodeId n = t.add((3 + i) * kSpacing, 2 * kSpacing);
+    t.link(prev, n);
+    prev = n;
+  }
+  t.link(prev, right[3 * 2 + 2]);
+  Runner r(t);
+  for (int y = 0; y < 5; ++y) r.add(left[3 * y], {right[3 * y + 1]}, 0.8 + 0.04 * y);
+  for (int y = 0; y < 5; ++y) r.add(right[3 * y], {left[3 * (4 - y) + 1]});
+  const bool through = r.run(300);
+  int left_behind = 0;
+  for (const auto& b : r.bots) left_behind += !b.done();
+  ASSERT_TRUE(through) << left_behind << " not through the bottleneck in 300 s; repairs " << r.planner.stats().repairs
+                       << " fallbacks " << r.planner.stats().fallbacks;
+  EXPECT_GE(r.min_gap, kClearance - 1e-9);
+  // One lane: about 4 s a crossing (6 m at 1.5 m/s) for each of ten, less what overlaps.
+  EXPECT_LT(r.time, 120.0);
+}
+
+// A 3 x 4 grid: the edge an AGV is about to take closes mid-route; it goes
+// round and never drives the closed edge.
+TEST(Traffic, ABlockedEdgeMidRouteIsDrivenAround) {
+  Tiny t;
+  std::vector<NodeId> n;
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 4; ++x) n.push_back(t.add(x * kSpacing, y * kSpacing));
+  std::vector<EdgeId> bottom;
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 4; ++x) {
+      if (x + 1 < 4) {
+        const EdgeId e = t.link(n[y * 4 + x], n[y * 4 + x + 1]);
+        if (y == 0) bottom.push_back(e);
+      }
+      if (y + 1 < 3) t.link(n[y * 4 + x], n[(y + 1) * 4 + x]);
+    }
+  Runner r(t);
+  r.add(n[0], {n[3]});
+  r.add(n[11], {n[8]});
+  bool closed = false;
+  ASSERT_TRUE(r.run(60, [&](Runner& run) {
+    if (run.time >= 1.0 && !closed) {
+      run.closed_edges[bottom[2].index()] = 1;  // the last edge of the straight way
+      closed = true;
+    }
+  }));
+  EXPECT_TRUE(closed);
+  EXPECT_TRUE(r.edges_driven_after_close.empty());
+  EXPECT_GE(r.min_gap, kClearance - 1e-9);
+}
+
+// The same plan twice: the planner is deterministic.
+TEST(Traffic, PlansAreDeterministic) {
+  Tiny t;
+  std::vector<NodeId> c;
+  for (int i = 0; i < 7; ++i) c.push_back(t.add(i * kSpacing, 0));
+  for (int i = 0; i + 1 < 7; ++i) t.link(c[i], c[i + 1]);
+  t.link(c[3], t.add(3 * kSpacing, kSpacing));
+  Runner a(t), b(t);
+  for (Runner* r : {&a, &b}) {
+    r->add(c[0], {c[6]});
+    r->add(c[6], {c[0]});
+    r->replan();
+  }
+  for (size_t i = 0; i < 2; ++i) {
+    ASSERT_EQ(a.planner.visits(i).size(), b.planner.visits(i).size());
+    for (size_t k = 0; k < a.planner.visits(i).size(); ++k) {
+      EXPECT_EQ(a.planner.visits(i)[k].node, b.planner.visits(i)[k].node);
+      EXPECT_EQ(a.planner.visits(i)[k].start, b.planner.visits(i)[k].start);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace wire::engine
