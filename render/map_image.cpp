@@ -72,6 +72,21 @@ Image draw_layout_map(const engine::Scenario& s, const engine::Layout& L, const 
       }
     }
   }
+  if (opt.draw_graph && opt.draw_lanes) {
+    // One-way lanes: a line and an arrowhead at its middle, pointing the way.
+    const engine::LaneGraph& lanes = L.lanes;
+    for (size_t e = 0; e < lanes.g.edges.size(); ++e) {
+      if (!lanes.one_way[e]) continue;
+      const engine::OpEdge& ed = lanes.g.edges[e];
+      const Vec2 a = ed.path.front(), b = ed.path.back();
+      c.line(a, b, 0.05, map_colours::lane);
+      const double len = distance(a, b);
+      if (len <= 0) continue;
+      const Vec2 d = (1.0 / len) * (b - a), n{-d.y, d.x}, m = 0.5 * (a + b);
+      c.fill_polygon({m + 0.18 * d, m - 0.14 * d + 0.12 * n, m - 0.14 * d - 0.12 * n}, map_colours::lane);
+    }
+    for (size_t i = L.gp.nodes.size(); i < lanes.g.nodes.size(); ++i) c.disc(lanes.g.nodes[i].pos, 0.08, map_colours::lane);
+  }
   return downsample(big, kSuper);
 }
 

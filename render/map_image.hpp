@@ -1,5 +1,5 @@
 // A top-down map of a layout: floor, the floor AGVs can use, solids, stations,
-// and G' drawn over them. For `wire graph` and the docs.
+// and G' drawn over them, with the AGVs' lanes. For `wire graph` and the docs.
 #pragma once
 
 #include "engine/layout/layout.hpp"
@@ -11,6 +11,7 @@ namespace wire::render {
 struct MapOptions {
   bool draw_graph = true;
   int max_side_px = 1600;  // the longer image side
+  bool draw_lanes = true;  // the AGVs' one-way lanes, with arrows
 };
 
 // Colours, so tests can look for them.
@@ -23,6 +24,7 @@ inline constexpr Rgb obstacle{90, 90, 96};
 inline constexpr Rgb edge{40, 96, 200};
 inline constexpr Rgb junction{20, 50, 130};
 inline constexpr Rgb access{20, 150, 150};
+inline constexpr Rgb lane{225, 105, 25};
 Rgb station(engine::StationKind kind);
 }  // namespace map_colours
 

@@ -35,6 +35,7 @@ wire_test_suite(engine_scenario_tests
 wire_test_suite(engine_layout_tests
   SOURCES
     engine/layout/graph_io_test.cpp
+    engine/layout/lanes_test.cpp
     engine/layout/layout_test.cpp
     engine/layout/op_graph_test.cpp
     engine/layout/raster_test.cpp

@@ -29,7 +29,7 @@ void add_graph(CLI::App& app, Action& action) {
   cmd->footer(
       "Writes to DIR: graph.json (G' nodes, edges with their paths, shelf access points, and G; see\n"
       "docs/operation-graph.md), graph.dot (GraphViz: neato -n -Tsvg graph.dot) and map.png (a top-down\n"
-      "map of the layout with G' drawn over it). Files are written whole or not at all.");
+      "map of the layout with G' and the AGVs' one-way lanes drawn over it). Files are written whole or not at all.");
   cmd->add_option("FILE", a->file, "Scenario YAML file")->required();
   cmd->add_option("-o,--out", a->out, "Output folder (created if missing)")->capture_default_str();
   cmd->add_option("--size", a->size, "Longer side of map.png in pixels")->check(CLI::Range(200, 8000))->capture_default_str();
@@ -48,8 +48,10 @@ void add_graph(CLI::App& app, Action& action) {
       opt.draw_graph = !a->no_graph;
       render::write_png((dir / "map.png").string(), render::draw_layout_map(s, L, opt));
       const engine::LayoutSummary m = engine::summarise(s, L);
-      std::printf("%s: G' |V'|=%d |E'|=%d -> %s/{graph.json, graph.dot, map.png}\n", s.name.c_str(), m.gp_nodes,
-                  m.gp_edges, a->out.c_str());
+      std::printf("%s: G' |V'|=%d |E'|=%d; AGV lanes: %d corridors with a lane each way, %d with one -> "
+                  "%s/{graph.json, graph.dot, map.png}\n",
+                  s.name.c_str(), m.gp_nodes, m.gp_edges, L.lanes.two_lane_corridors, L.lanes.one_lane_corridors,
+                  a->out.c_str());
       return int(kOk);
     };
   });

@@ -143,6 +143,7 @@ Layout derive_layout(const Scenario& s) {
   L.raster = rasterise(s.floor.size, s.floor.raster, L.solids);
   L.agv_half_width = s.fleet.half_width();
   L.gp = build_operation_graph(s, L.solids, L.raster, L.agv_free);
+  L.lanes = build_lanes(s, L.gp, L.raster, L.agv_free);
   L.g = build_physical_graph(s, L.gp);
   check_responders(s, L);
   return L;

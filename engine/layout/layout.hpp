@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "engine/scenario/footprint.hpp"
+#include "engine/layout/lanes.hpp"
 #include "engine/layout/op_graph.hpp"
 #include "engine/layout/raster.hpp"
 #include "engine/scenario/scenario.hpp"
@@ -38,6 +39,7 @@ struct Layout {
   std::vector<uint8_t> agv_free;  // cells an AGV centre may occupy, in G's connected floor
   std::vector<uint8_t> responder_free;  // the same for responders, from the depot's floor
   OperationGraph gp;
+  LaneGraph lanes;                // what the AGVs drive (lanes.hpp)
   PhysicalGraph g;
   IdVec<NodeId, uint8_t> responder_reachable;  // per G' node
 };

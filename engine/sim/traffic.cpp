@@ -1,6 +1,7 @@
 #include "engine/sim/traffic.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -14,10 +15,13 @@ constexpr int32_t kNearFlag = 1 << 30;  // an at_node_ entry for passing near a 
 ReservationConflicts reservation_conflicts(const OperationGraph& g, double clearance) {
   ReservationConflicts rc;
   const size_t nn = g.nodes.size(), ne = g.edges.size();
+  // Nodes without edges (G' nodes inside two-lane corridors) are nowhere an
+  // AGV can be: they conflict with nothing.
+  const auto placed = [&](size_t n) { return g.degree(NodeId(n)) > 0; };
   rc.node_conflicts.resize(nn);
   for (size_t a = 0; a < nn; ++a)
     for (size_t b = a + 1; b < nn; ++b)
-      if (distance(g.nodes[a].pos, g.nodes[b].pos) < clearance) {
+      if (placed(a) && placed(b) && distance(g.nodes[a].pos, g.nodes[b].pos) < clearance) {
         rc.node_conflicts[a].push_back(static_cast<NodeId>(b));
         rc.node_conflicts[b].push_back(static_cast<NodeId>(a));
       }
@@ -25,7 +29,7 @@ ReservationConflicts reservation_conflicts(const OperationGraph& g, double clear
   for (size_t e = 0; e < ne; ++e) {
     const OpEdge& ed = g.edges[e];
     for (size_t n = 0; n < nn; ++n) {
-      if (static_cast<NodeId>(n) == ed.a || static_cast<NodeId>(n) == ed.b) continue;
+      if (static_cast<NodeId>(n) == ed.a || static_cast<NodeId>(n) == ed.b || !placed(n)) continue;
       const Vec2 p = g.nodes[n].pos;
       double d = 1e300;
       for (size_t i = 1; i < ed.path.size(); ++i) d = std::min(d, point_segment_distance(p, ed.path[i - 1], ed.path[i]));
@@ -35,22 +39,69 @@ ReservationConflicts reservation_conflicts(const OperationGraph& g, double clear
   rc.node_near_edges.resize(nn);
   for (size_t e = 0; e < ne; ++e)
     for (NodeId n : rc.edge_near_nodes[e]) rc.node_near_edges[n].push_back(static_cast<EdgeId>(e));
+  // Edge pairs: sample both paths every 0.1 m, boxes first.
+  std::vector<std::vector<Vec2>> samples(ne);
+  std::vector<std::array<double, 4>> box(ne);
+  for (size_t e = 0; e < ne; ++e) {
+    const auto& path = g.edges[e].path;
+    box[e] = {1e300, 1e300, -1e300, -1e300};
+    for (size_t i = 0; i + 1 < path.size(); ++i) {
+      const int n = std::max(1, static_cast<int>(std::ceil(distance(path[i], path[i + 1]) / 0.1)));
+      for (int k = 0; k < n; ++k) samples[e].push_back(path[i] + (static_cast<double>(k) / n) * (path[i + 1] - path[i]));
+    }
+    samples[e].push_back(path.back());
+    for (const Vec2& p : samples[e])
+      box[e] = {std::min(box[e][0], p.x), std::min(box[e][1], p.y), std::max(box[e][2], p.x), std::max(box[e][3], p.y)};
+  }
+  rc.edge_conflicts.resize(ne);
+  for (size_t e = 0; e < ne; ++e)
+    for (size_t f = e + 1; f < ne; ++f) {
+      if (box[e][0] > box[f][2] + clearance || box[f][0] > box[e][2] + clearance || box[e][1] > box[f][3] + clearance ||
+          box[f][1] > box[e][3] + clearance)
+        continue;
+      const OpEdge &x = g.edges[e], &y = g.edges[f];
+      NodeId shared;
+      if (x.a == y.a || x.a == y.b) shared = x.a;
+      if (x.b == y.a || x.b == y.b) shared = x.b;
+      const Vec2 j = shared.valid() ? g.nodes[shared].pos : Vec2{1e300, 1e300};
+      bool close = false;
+      for (const Vec2& p : samples[e]) {
+        for (const Vec2& q : samples[f])
+          if (distance(p, q) < clearance && !(distance(p, j) < clearance && distance(q, j) < clearance)) {
+            close = true;
+            break;
+          }
+        if (close) break;
+      }
+      if (!close) continue;
+      rc.edge_conflicts[e].push_back(EdgeId(f));
+      rc.edge_conflicts[f].push_back(EdgeId(e));
+    }
   return rc;
 }
 
-TrafficMap make_traffic_map(const OperationGraph& g, const ReservationConflicts& rc, double speed, double accel,
-                            double step, int window) {
+TrafficMap make_traffic_map(const OperationGraph& g, const ReservationConflicts& rc, const std::vector<uint8_t>* one_way,
+                            const std::vector<uint8_t>* junctions, double speed, double step, int window) {
   TrafficMap m;
   m.g = &g;
   m.conflicts = &rc;
+  m.one_way = one_way;
   m.step = step;
   m.window = window;
   m.steps.resize(g.edges.size());
   // At cruising speed; an AGV that stops and starts again is late by
   // speed/accel on the plan, which the dependency graph absorbs.
-  (void)accel;
   for (size_t e = 0; e < g.edges.size(); ++e)
     m.steps[e] = std::max(1, static_cast<int>(std::ceil(g.edges[e].length / (speed * step) - 1e-9)));
+  m.clear.assign(g.nodes.size(), 0);
+  for (size_t n = 0; n < g.nodes.size(); ++n)
+    if (junctions && (*junctions)[n]) {
+      m.clear[n] = 1;
+      for (NodeId x : rc.node_conflicts[NodeId(n)]) m.clear[x.index()] = 1;
+      // and what stands close to the ways through it
+      for (auto l = g.links_begin(NodeId(n)); l != g.links_end(NodeId(n)); ++l)
+        for (NodeId x : rc.edge_near_nodes[l->edge]) m.clear[x.index()] = 1;
+    }
   return m;
 }
 
@@ -78,7 +129,7 @@ const std::vector<int>& TrafficPlanner::field(const TrafficMap& m, NodeId goal) 
     heap.pop_back();
     if (dn > d[static_cast<size_t>(n)]) continue;
     for (auto l = g.links_begin(NodeId(n)); l != g.links_end(NodeId(n)); ++l) {
-      if (closed_node_[l->node.index()] || closed_edge_[l->edge.index()]) continue;
+      if (closed_node_[l->node.index()] || closed_edge_[l->edge.index()] || !m.drivable(l->edge, l->node)) continue;
       const int nd = dn + m.steps[l->edge];
       if (nd < d[l->node.index()]) {
         d[l->node.index()] = nd;
@@ -108,9 +159,19 @@ bool TrafficPlanner::free_at(const TrafficMap& m, NodeId n, int t, int me) const
 }
 
 bool TrafficPlanner::edge_free(const TrafficMap& m, NodeId from, NodeId to, EdgeId e, int t0, int t1, int me) const {
-  if (closed_edge_[e.index()] || closed_node_[to.index()]) return false;
+  if (closed_edge_[e.index()] || closed_node_[to.index()] || !m.drivable(e, from)) return false;
+  const size_t ne = m.g->edges.size();
   for (int t = t0; t <= t1; ++t) {
     if (!free_at(m, from, t, me) || !free_at(m, to, t, me)) return false;
+    if (forbid_)
+      for (const Forbid& f : *forbid_)
+        if (f.edge == e && t >= f.t0 && t <= f.t1) return false;
+    if (!ignore_reservations_) {
+      const int32_t* row = res_edge_.data() + static_cast<size_t>(t) * ne;
+      if (row[e.index()] != 0 && row[e.index()] != me + 1) return false;
+      for (EdgeId x : m.conflicts->edge_conflicts[e])
+        if (row[x.index()] != 0 && row[x.index()] != me + 1) return false;
+    }
     for (NodeId x : m.conflicts->edge_near_nodes[e])
       if (!free_at(m, x, t, me)) return false;
   }
@@ -141,6 +202,7 @@ bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& 
   if (stamp_.size() < states) {
     stamp_.assign(states, 0);
     parent_.assign(states, -1);
+    g_.assign(states, 0);
   }
   if (++generation_ == 0) {
     std::fill(stamp_.begin(), stamp_.end(), 0);
@@ -152,21 +214,28 @@ bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& 
     return x.state > y.state;
   };
   heap_.clear();
-  const auto push = [&](NodeId n, int t, int32_t from) {
-    const int32_t s = static_cast<int32_t>(static_cast<size_t>(t) * nn + n.index());
-    if (stamp_[static_cast<size_t>(s)] == generation_) return;
-    stamp_[static_cast<size_t>(s)] = generation_;
-    parent_[static_cast<size_t>(s)] = from;
-    const int f = t + (n == goal ? 0 : hv(n));
-    heap_.push_back({f, t, s});
+  // Cost, in quarter steps: time, a quarter more per move (an AGV with
+  // nowhere to go stands, rather than pacing), double for waiting where
+  // others cross.
+  const auto push = [&](NodeId n, int t, int g, int32_t from) {
+    const size_t s = static_cast<size_t>(t) * nn + n.index();
+    if (stamp_[s] == generation_ && g >= g_[s]) return;
+    stamp_[s] = generation_;
+    g_[s] = g;
+    parent_[s] = from;
+    // A plan may not end standing where others cross (a junction, and
+    // what touches it): it would keep them waiting past the window.
+    const int f = g + 4 * (n == goal ? 0 : hv(n) + (t >= W && m.keep_clear(n) ? kKeepClear : 0));
+    heap_.push_back({f, t, g, static_cast<int32_t>(s)});
     std::push_heap(heap_.begin(), heap_.end(), later);
   };
-  push(a.at, t0, -1);
+  push(a.at, t0, 4 * t0, -1);
   int32_t found = -1;
   while (!heap_.empty()) {
     std::pop_heap(heap_.begin(), heap_.end(), later);
     const Open o = heap_.back();
     heap_.pop_back();
+    if (o.g != g_[static_cast<size_t>(o.state)]) continue;  // a better way here came since
     ++stats_.expansions;
     const NodeId n(static_cast<int32_t>(static_cast<size_t>(o.state) % nn));
     const int t = o.t;
@@ -182,18 +251,23 @@ bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& 
         break;
       }
     }
-    if (free_at(m, n, t + 1, id)) push(n, t + 1, o.state);
+    // Waiting where others cross costs double.
+    if (free_at(m, n, t + 1, id)) push(n, t + 1, o.g + (m.keep_clear(n) && n != goal ? 8 : 4), o.state);
     for (auto l = m.g->links_begin(n); l != m.g->links_end(n); ++l) {
       if (h && (*h)[l->node.index()] >= kFar) continue;
-      const int t1 = std::min(t + m.steps[l->edge], W);
-      if (edge_free(m, n, l->node, l->edge, t, t1, id)) push(l->node, t1, o.state);
+      const int d = m.steps[l->edge];
+      const int t1 = std::min(t + d, W);
+      if (!m.drivable(l->edge, n)) continue;
+      const int cost = 4 * d + 1;
+      if (edge_free(m, n, l->node, l->edge, t, t1, id)) push(l->node, t1, o.g + cost, o.state);
     }
   }
   if (found < 0) return false;
   {
     const NodeId fn(static_cast<int32_t>(static_cast<size_t>(found) % nn));
     const int ft = static_cast<int>(static_cast<size_t>(found) / nn);
-    last_cost_ = fn == goal ? ft : W + hv(fn);
+    last_cost_ = g_[static_cast<size_t>(found)] + 4 * (fn == goal ? 0 : hv(fn) + (m.keep_clear(fn) ? kKeepClear : 0));
+    (void)ft;
   }
   // The states back to the start, then visits: a new one at each move.
   trail_.clear();
@@ -221,15 +295,31 @@ void TrafficPlanner::reserve(const TrafficMap& m, size_t me) {
   const auto put = [&](NodeId n, int t0, int t1) {
     for (int t = std::max(t0, 0); t <= std::min(t1, m.window); ++t) res_[static_cast<size_t>(t) * nn + n.index()] = v;
   };
+  const size_t ne = m.g->edges.size();
   for (const Visit& x : plans_[me]) {
     put(x.node, x.start, x.end);
-    if (x.via.valid())
-      for (NodeId near : m.conflicts->edge_near_nodes[x.via]) put(near, x.start, x.arrive);
+    if (!x.via.valid()) continue;
+    for (NodeId near : m.conflicts->edge_near_nodes[x.via]) put(near, x.start, x.arrive);
+    for (int t = std::max(x.start, 0); t <= std::min(x.arrive, m.window); ++t) res_edge_[static_cast<size_t>(t) * ne + x.via.index()] = v;
+  }
+}
+
+void TrafficPlanner::reserve_committed(const TrafficMap& m) {
+  const size_t nn = m.g->nodes.size();
+  for (size_t i = 0; i < agents_->size(); ++i) {
+    const TrafficAgent& a = (*agents_)[i];
+    if (a.fixed) continue;
+    const int32_t v = static_cast<int32_t>(i) + 1;
+    for (int t = 0; t <= std::min(a.arrive + a.busy, m.window); ++t) res_[static_cast<size_t>(t) * nn + a.at.index()] = v;
+    if (a.left.valid())
+      for (int t = 0; t <= std::min(a.arrive, m.window); ++t) res_[static_cast<size_t>(t) * nn + a.left.index()] = v;
   }
 }
 
 void TrafficPlanner::reserve_all(const TrafficMap& m, const std::vector<uint8_t>& planned) {
   std::fill(res_.begin(), res_.end(), 0);
+  std::fill(res_edge_.begin(), res_edge_.end(), 0);
+  reserve_committed(m);
   for (size_t i = 0; i < planned.size(); ++i)
     if (planned[i]) reserve(m, i);
 }
@@ -241,9 +331,10 @@ template <class Span>
 void spans_of(const TrafficMap& m, const std::vector<Visit>& plan, std::vector<Span>& out) {
   out.clear();
   for (const Visit& v : plan) {
-    out.push_back({v.node, v.start, v.end});
-    if (v.via.valid())
-      for (NodeId x : m.conflicts->edge_near_nodes[v.via]) out.push_back({x, v.start, v.arrive});
+    out.push_back({v.node, kNoEdge, v.start, v.end});
+    if (!v.via.valid()) continue;
+    for (NodeId x : m.conflicts->edge_near_nodes[v.via]) out.push_back({x, kNoEdge, v.start, v.arrive});
+    out.push_back({kNoNode, v.via, v.start, v.arrive});
   }
 }
 
@@ -253,22 +344,29 @@ bool touching(const TrafficMap& m, NodeId a, NodeId b) {
   return std::find(c.begin(), c.end(), b) != c.end();
 }
 
+bool touching(const TrafficMap& m, EdgeId a, EdgeId b) {
+  if (a == b) return true;
+  const auto& c = m.conflicts->edge_conflicts[a];
+  return std::find(c.begin(), c.end(), b) != c.end();
+}
+
 }  // namespace
 
 // The earliest step at which the plans of x and y occupy touching places,
 // and those places; false when they never do.
-bool TrafficPlanner::first_conflict(const TrafficMap& m, size_t x, size_t y, int& t, int& t_end, NodeId& px, NodeId& py) {
+bool TrafficPlanner::first_conflict(const TrafficMap& m, size_t x, size_t y, int& t, int& t_end, Span& px, Span& py) {
   spans_of(m, plans_[x], spans_a_);
   spans_of(m, plans_[y], spans_b_);
   t = kFar;
   for (const Span& a : spans_a_)
     for (const Span& b : spans_b_) {
       const int lo = std::max(a.t0, b.t0), hi = std::min(a.t1, b.t1);
-      if (lo > hi || lo >= t || !touching(m, a.node, b.node)) continue;
+      if (lo > hi || lo >= t || a.node.valid() != b.node.valid()) continue;
+      if (a.node.valid() ? !touching(m, a.node, b.node) : !touching(m, a.edge, b.edge)) continue;
       t = lo;
       t_end = hi;
-      px = a.node;
-      py = b.node;
+      px = a;
+      py = b;
     }
   return t < kFar;
 }
@@ -292,7 +390,9 @@ bool TrafficPlanner::repair(const TrafficMap& m, const std::vector<TrafficAgent>
   root.plans.resize(g);
   root.costs.resize(g);
   for (size_t k = 0; k < g; ++k) {
-    if (!search(m, group[k], agents[group[k]])) return false;
+    if (!search(m, group[k], agents[group[k]])) {
+      return false;
+    }
     root.plans[k] = plans_[group[k]];
     root.costs[k] = last_cost_;
     root.cost += last_cost_;
@@ -309,10 +409,10 @@ bool TrafficPlanner::repair(const TrafficMap& m, const std::vector<TrafficAgent>
     for (size_t k = 0; k < g; ++k) plans_[group[k]] = nodes[cur].plans[k];
     int t = kFar, ct = 0, t_end = 0, ct_end = 0;
     size_t ca = 0, cb = 0;
-    NodeId pa, pb;
+    Span pa{}, pb{};
     for (size_t a = 0; a < g; ++a)
       for (size_t b = a + 1; b < g; ++b) {
-        NodeId xa, xb;
+        Span xa{}, xb{};
         if (first_conflict(m, group[a], group[b], ct, ct_end, xa, xb) && ct < t) {
           t = ct;
           t_end = ct_end;
@@ -331,7 +431,8 @@ bool TrafficPlanner::repair(const TrafficMap& m, const std::vector<TrafficAgent>
       Ct child = nodes[cur];
       // Not there while they overlap (a range, not one step: a corridor
       // meeting would take one branch per step otherwise).
-      child.forbid[k].push_back({side == 0 ? pa : pb, t, t_end});
+      const Span& where = side == 0 ? pa : pb;
+      child.forbid[k].push_back({where.node, where.edge, t, t_end});
       forbid_ = &child.forbid[k];
       const bool ok = search(m, group[k], agents[group[k]]);
       forbid_ = nullptr;
@@ -344,6 +445,99 @@ bool TrafficPlanner::repair(const TrafficMap& m, const std::vector<TrafficAgent>
     }
   }
   return false;
+}
+
+// Plans agent i around everyone planned so far; when it finds no way, a
+// group search with those in its way; failing that, it stands where it is.
+void TrafficPlanner::plan_alone(const TrafficMap& m, const std::vector<TrafficAgent>& agents, size_t i,
+                                std::vector<uint8_t>& planned, const std::vector<Forbid>* keep_off) {
+  const auto stand = [&](size_t who) {
+    ++stats_.fallbacks;
+    const TrafficAgent& a = agents[who];
+    plans_[who].assign(1, {a.at, a.edge, 0, std::min(a.arrive, m.window), m.window});
+    stood_[who] = 1;
+  };
+  // Planned ahead of one whose way it stands in: off that one's place, and
+  // off its own by when the other needs it, or as soon after as it can.
+  if (keep_off) {
+    std::vector<Forbid> f = *keep_off;
+    const bool vacate = !f.empty() && f.back().node == agents[i].at && f.back().t0 > 0;
+    const int first = vacate ? f.back().t0 : 0;
+    for (int t0 : {first, first + 4, first + 8, m.window / 2}) {
+      if (vacate) f.back().t0 = std::min(t0, m.window);
+      forbid_ = &f;
+      const bool ok = search(m, i, agents[i]);
+      forbid_ = nullptr;
+      if (ok) {
+        reserve(m, i);
+        return;
+      }
+      if (!vacate) break;
+    }
+  }
+  if (search(m, i, agents[i])) {
+    reserve(m, i);
+    return;
+  }
+  // Who is in its way: those planned before whose places its own best
+  // plan, made as if it were alone, runs into.
+  std::vector<size_t> group{i};
+  {
+    ignore_reservations_ = true;
+    const bool alone = search(m, i, agents[i]);
+    ignore_reservations_ = false;
+    if (alone) {
+      int t, t_end;
+      Span pa{}, pb{};
+      for (size_t j : order_) {
+        if (group.size() >= kRepairGroup) break;
+        if (j == i || !planned[j]) continue;
+        if (first_conflict(m, i, j, t, t_end, pa, pb)) group.push_back(j);
+      }
+    }
+  }
+  if (group.size() > 1) {
+    std::vector<std::vector<Visit>> before;
+    for (size_t j : group) before.push_back(plans_[j]);
+    for (size_t j : group) planned[j] = 0;
+    reserve_all(m, planned);
+    const bool ok = repair(m, agents, group);
+    if (!ok)
+      for (size_t k = 0; k < group.size(); ++k) plans_[group[k]] = before[k];
+    for (size_t j : group) planned[j] = 1;
+    reserve_all(m, planned);
+    if (ok) return;
+  }
+  // It stands where it is, this round, and plans ahead of the others in
+  // the next. What runs into it waits for it: the dependency graph puts
+  // where an AGV is now before anything planned there.
+  stand(i);
+  reserve(m, i);
+}
+
+// Its shortest way ahead within the window, as if it were alone.
+void TrafficPlanner::way_of(const TrafficMap& m, const TrafficAgent& a, std::vector<WayStep>& way) {
+  way.clear();
+  if (!a.goal.valid()) return;
+  const std::vector<int>& h = field(m, a.goal);
+  NodeId cur = a.at;
+  int steps = a.arrive + a.busy;
+  while (cur != a.goal && steps < m.window && h[cur.index()] < kFar) {
+    NodeId best;
+    EdgeId via;
+    int cost = 0;
+    for (auto l = m.g->links_begin(cur); l != m.g->links_end(cur); ++l)
+      if (m.drivable(l->edge, cur) && h[l->node.index()] + m.steps[l->edge] == h[cur.index()] &&
+          (!best.valid() || l->node < best)) {
+        best = l->node;
+        via = l->edge;
+        cost = m.steps[l->edge];
+      }
+    if (!best.valid()) break;
+    cur = best;
+    steps += cost;
+    way.push_back({via, cur, steps});
+  }
 }
 
 void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& agents, OperationGraph::NodeFilter open_node,
@@ -383,62 +577,75 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
   for (size_t i = 0; i < na; ++i)
     if (!agents[i].fixed) order_.push_back(i);
   const auto committed = [&](size_t i) { return agents[i].arrive > 0 || agents[i].busy > 0; };
+  // Who stood last round, for want of a way, goes before the rest now.
+  std::vector<uint8_t> promoted(na, 0);
+  if (stood_.size() == na) promoted = stood_;
+  stood_.assign(na, 0);
+  // Where every AGV is bound to be first (the rest of its edge, its
+  // handling) is reserved before anyone plans; then all plan in priority order.
   std::stable_sort(order_.begin(), order_.end(), [&](size_t x, size_t y) {
-    if (committed(x) != committed(y)) return committed(x);
+    if (promoted[x] != promoted[y]) return promoted[x] > promoted[y];
     return agents[x].rank < agents[y].rank;
   });
+  agents_ = &agents;
   res_.assign(nn * static_cast<size_t>(W + 1), 0);
+  res_edge_.assign(ne * static_cast<size_t>(W + 1), 0);
+  reserve_committed(m);
   std::vector<uint8_t> planned(na, 0);
-  const auto stand = [&](size_t i) {
-    ++stats_.fallbacks;
-    const TrafficAgent& a = agents[i];
-    plans_[i].assign(1, {a.at, a.edge, 0, std::min(a.arrive, W), W});
-  };
-  for (size_t i : order_) {
-    if (search(m, i, agents[i])) {
-      reserve(m, i);
-      planned[i] = 1;
-      continue;
+  // Who stands where now (not yet planned): planning for an AGV whose way
+  // runs over one of them plans that one first, so it gets out of the way
+  // (priority inheritance, as PIBT does).
+  stander_.assign(nn, -1);
+  for (size_t i : order_)
+    if (agents[i].arrive == 0) stander_[agents[i].at.index()] = static_cast<int32_t>(i);
+  std::vector<uint8_t> on_stack(na, 0);
+  sequence_.clear();
+  // Planned for `pusher`, whose way reaches where it stands at step `needed`.
+  const auto plan_one = [&](auto&& self, size_t i, size_t pusher, int needed) -> void {
+    if (planned[i] || on_stack[i]) return;
+    on_stack[i] = 1;
+    std::vector<WayStep> way;
+    way_of(m, agents[i], way);
+    for (const auto& [e, n, when] : way) {
+      const auto inherit = [&](NodeId x) {
+        const int32_t j = stander_[x.index()];
+        if (j >= 0 && static_cast<size_t>(j) != i) self(self, static_cast<size_t>(j), i, when);
+      };
+      inherit(n);
+      for (NodeId x : m.conflicts->node_conflicts[n]) inherit(x);
+      for (NodeId x : m.conflicts->edge_near_nodes[e]) inherit(x);
     }
-    // Who is in its way: those planned before whose places its own best
-    // plan, made as if it were alone, runs into.
-    std::vector<size_t> group{i};
-    {
-      ignore_reservations_ = true;
-      const bool alone = search(m, i, agents[i]);
-      ignore_reservations_ = false;
-      if (alone) {
-        int t, t_end;
-        NodeId pa, pb;
-        for (size_t j : order_) {
-          if (group.size() >= kRepairGroup) break;
-          if (j == i || !planned[j]) continue;
-          if (first_conflict(m, i, j, t, t_end, pa, pb)) group.push_back(j);
-        }
-      }
+    // Off the pusher's place, and out of its way by when it needs it (PIBT's
+    // rule), as far as it can.
+    std::vector<Forbid> keep_off;
+    if (pusher < na) {
+      keep_off.push_back({agents[pusher].at, kNoEdge, 0, W});
+      if (agents[pusher].left.valid()) keep_off.push_back({agents[pusher].left, kNoEdge, 0, W});
+      if (!committed(i)) keep_off.push_back({agents[i].at, kNoEdge, std::max(1, needed - 2), W});
     }
-    if (group.size() > 1) {
-      std::vector<std::vector<Visit>> before;
-      for (size_t j : group) before.push_back(plans_[j]);
-      for (size_t j : group) planned[j] = 0;
-      reserve_all(m, planned);
-      const bool ok = repair(m, agents, group);
-      if (!ok)
-        for (size_t k = 0; k < group.size(); ++k) plans_[group[k]] = before[k];
-      for (size_t j : group) planned[j] = 1;
-      if (!ok) stand(i);
-      reserve_all(m, planned);
-      continue;
-    }
-    stand(i);
-    reserve(m, i);
+    plan_alone(m, agents, i, planned, keep_off.empty() ? nullptr : &keep_off);
     planned[i] = 1;
+    sequence_.push_back(i);
+    on_stack[i] = 0;
+  };
+  if (ghosts) {
+    ignore_reservations_ = true;
+    for (size_t i : order_) {
+      if (!search(m, i, agents[i])) plans_[i].assign(1, {agents[i].at, agents[i].edge, 0, std::min(agents[i].arrive, W), W});
+      sequence_.push_back(i);
+    }
+    ignore_reservations_ = false;
+  } else {
+    for (size_t i : order_) plan_one(plan_one, i, na, 0);
   }
   for (size_t i = 0; i < na; ++i)
     if (agents[i].fixed) plans_[i].assign(1, {agents[i].at, agents[i].edge, 0, 0, W});
   // The dependency graph: per node, who visits or passes it, in plan order.
   at_node_.assign(nn, {});
+  at_edge_.assign(ne, {});
   for (size_t i = 0; i < na; ++i) {
+    for (size_t k = 0; k < plans_[i].size(); ++k)
+      if (plans_[i][k].via.valid()) at_edge_[plans_[i][k].via.index()].push_back({static_cast<int32_t>(i), static_cast<int32_t>(k)});
     if (agents[i].left.valid()) at_node_[agents[i].left.index()].push_back({static_cast<int32_t>(i), kNearFlag | 0});
     for (size_t k = 0; k < plans_[i].size(); ++k) {
       const Visit& x = plans_[i][k];
@@ -449,7 +656,7 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
     }
   }
   rank_pos_.assign(na, static_cast<int>(na));
-  for (size_t k = 0; k < order_.size(); ++k) rank_pos_[order_[k]] = static_cast<int>(k);
+  for (size_t k = 0; k < sequence_.size(); ++k) rank_pos_[sequence_[k]] = static_cast<int>(k);
 }
 
 bool TrafficPlanner::may_start(const TrafficMap& m, size_t agent, size_t k, const std::vector<int>& progress) const {
@@ -478,6 +685,19 @@ bool TrafficPlanner::may_start(const TrafficMap& m, size_t agent, size_t k, cons
   if (!clear(v.node)) return false;
   for (NodeId x : m.conflicts->node_conflicts[v.node])
     if (!clear(x)) return false;
+  // Edges that come close to the one it drives in over: those driven first must be driven.
+  const auto edge_clear = [&](EdgeId e) {
+    for (const auto& [j32, l] : at_edge_[e.index()]) {
+      const size_t j = static_cast<size_t>(j32);
+      if (j != agent && before(j, l, plans_[j][static_cast<size_t>(l)]) && progress[j] < l) return false;
+    }
+    return true;
+  };
+  if (v.via.valid()) {
+    if (!edge_clear(v.via)) return false;
+    for (EdgeId x : m.conflicts->edge_conflicts[v.via])
+      if (!edge_clear(x)) return false;
+  }
   if (v.via.valid())
     for (NodeId x : m.conflicts->edge_near_nodes[v.via])
       if (!clear(x)) return false;

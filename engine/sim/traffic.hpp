@@ -24,6 +24,10 @@ struct ReservationConflicts {
   IdVec<NodeId, std::vector<NodeId>> node_conflicts;
   IdVec<EdgeId, std::vector<NodeId>> edge_near_nodes;
   IdVec<NodeId, std::vector<EdgeId>> node_near_edges;  // the inverse of edge_near_nodes
+  // Edges two AGVs may not drive at once: somewhere closer than the
+  // clearance, other than where both are that close to an end they share
+  // (that end's node keeps them apart there).
+  IdVec<EdgeId, std::vector<EdgeId>> edge_conflicts;
 };
 ReservationConflicts reservation_conflicts(const OperationGraph& g, double clearance);
 
@@ -31,12 +35,17 @@ ReservationConflicts reservation_conflicts(const OperationGraph& g, double clear
 struct TrafficMap {
   const OperationGraph* g = nullptr;
   const ReservationConflicts* conflicts = nullptr;
+  const std::vector<uint8_t>* one_way = nullptr;  // per edge: driven from a to b only (none: all both ways)
+  bool drivable(EdgeId e, NodeId from) const { return !one_way || !(*one_way)[e.index()] || g->edges[e].a == from; }
   double step = 0.5;        // s per time step
   int window = 24;          // steps planned ahead (W)
   IdVec<EdgeId, int> steps; // time steps to drive each edge
+  std::vector<uint8_t> clear;  // per node: a junction or touching one (keep clear)
+  bool keep_clear(NodeId n) const { return clear[n.index()] != 0; }
 };
-TrafficMap make_traffic_map(const OperationGraph& g, const ReservationConflicts& rc, double speed, double accel,
-                            double step = 0.5, int window = 24);
+// `junctions` marks where ways meet, to be kept clear (none: nowhere).
+TrafficMap make_traffic_map(const OperationGraph& g, const ReservationConflicts& rc, const std::vector<uint8_t>* one_way,
+                            const std::vector<uint8_t>* junctions, double speed, double step = 0.5, int window = 24);
 
 // One AGV as the planner sees it.
 struct TrafficAgent {
@@ -47,6 +56,7 @@ struct TrafficAgent {
   int busy = 0;             // steps it must stay at `at` once there (handling)
   NodeId goal = kNoNode;    // where it is bound (none: stay)
   bool fixed = false;       // stopped for good: an obstacle where it stands
+  bool idle = false;        // no work: it gives way (never planned ahead of those it is in the way of)
   double rank = 0;          // lower plans first
 };
 
@@ -81,6 +91,8 @@ class TrafficPlanner {
   // Steps from n to the goal at full speed (the heuristic; large when cut off).
   int steps_to(const TrafficMap& m, NodeId goal, NodeId n);
   const TrafficStats& stats() const { return stats_; }
+  // Ghosts: every AGV plans as if it were alone (the bound traffic is measured against).
+  bool ghosts = false;
 
  private:
   struct Field {
@@ -92,21 +104,36 @@ class TrafficPlanner {
   bool free_at(const TrafficMap& m, NodeId n, int t, int me) const;
   bool edge_free(const TrafficMap& m, NodeId from, NodeId to, EdgeId e, int t0, int t1, int me) const;
   void reserve(const TrafficMap& m, size_t me);
+  struct Forbid;
+  void plan_alone(const TrafficMap& m, const std::vector<TrafficAgent>& agents, size_t i, std::vector<uint8_t>& planned,
+                  const std::vector<Forbid>* keep_off);
+  struct WayStep {
+    EdgeId edge;
+    NodeId node;
+    int step;  // when it would get there
+  };
+  void way_of(const TrafficMap& m, const TrafficAgent& a, std::vector<WayStep>& way);
   void reserve_all(const TrafficMap& m, const std::vector<uint8_t>& planned);
-  bool first_conflict(const TrafficMap& m, size_t x, size_t y, int& t, int& t_end, NodeId& px, NodeId& py);
+  void reserve_committed(const TrafficMap& m);
+  const std::vector<TrafficAgent>* agents_ = nullptr;  // the round's agents
+  struct Span;
+  bool first_conflict(const TrafficMap& m, size_t x, size_t y, int& t, int& t_end, Span& px, Span& py);
   bool repair(const TrafficMap& m, const std::vector<TrafficAgent>& agents, const std::vector<size_t>& group);
 
   static constexpr size_t kRepairGroup = 4;   // AGVs in one group search
+  static constexpr int kKeepClear = 20;       // steps: the cost of a plan ending on a junction
   static constexpr size_t kRepairNodes = 128; // its constraint-tree nodes at most
   struct Forbid {
-    NodeId node;
-    int t0, t1;  // steps it may not occupy `node`
+    NodeId node;  // may not hold this node, or
+    EdgeId edge;  // drive this edge
+    int t0, t1;   // over these steps
   };
   const std::vector<Forbid>* forbid_ = nullptr;  // the searching agent's constraints
   bool ignore_reservations_ = false;
   int last_cost_ = 0;               // the last search's steps to its goal (W + heuristic when beyond)
   struct Span {
-    NodeId node;
+    NodeId node;  // a node held, or
+    EdgeId edge;  // an edge driven
     int t0, t1;
   };
   std::vector<Span> spans_a_, spans_b_;
@@ -114,6 +141,7 @@ class TrafficPlanner {
 
   std::vector<std::vector<Visit>> plans_;
   std::vector<int32_t> res_;       // (step, node) -> agent + 1 holding it, 0 free
+  std::vector<int32_t> res_edge_;  // (step, edge) -> agent + 1 driving it, 0 free
   std::vector<uint8_t> closed_node_;  // static: cargo, fire, stopped AGVs (and what touches them)
   std::vector<uint8_t> closed_edge_;
   uint64_t version_ = 0;           // of the static closures
@@ -123,15 +151,19 @@ class TrafficPlanner {
   std::vector<uint32_t> stamp_;
   uint32_t generation_ = 0;
   struct Open {
-    int f, t;
+    int f, t, g;
     int32_t state;
   };
   std::vector<Open> heap_;
   std::vector<int32_t> trail_;
   std::vector<size_t> order_;
-  std::vector<int> rank_pos_;       // place of each agent in the planning order
-  // Per node, the visits planned there: (agent, visit index), by start.
-  std::vector<std::vector<std::pair<int32_t, int32_t>>> at_node_;
+  std::vector<int> rank_pos_;
+  std::vector<uint8_t> stood_;       // per agent: found no way last round (plans first in the next)
+  std::vector<size_t> sequence_;     // the order agents were planned in
+  std::vector<int32_t> stander_;     // per node: the unplanned agent standing there       // place of each agent in the planning order
+  // Per node, the visits planned there: (agent, visit index); per edge, the
+  // visits driving in over it.
+  std::vector<std::vector<std::pair<int32_t, int32_t>>> at_node_, at_edge_;
   TrafficStats stats_;
 };
 

@@ -41,3 +41,36 @@ TEST(MapImage, ShelvesStationsAndGraphLandOnTheirPixels) {
 
 }  // namespace
 }  // namespace wire::render
+
+namespace wire::render {
+namespace {
+
+// The AGVs' one-way lanes are drawn in their colour, and only with the graph.
+TEST(MapImage, LanesAreDrawnWithTheGraph) {
+  const engine::Scenario s = engine::load_scenario(test::repo_path("scenarios/layout-a-3x6.yaml"));
+  const engine::Layout L = engine::derive_layout(s);
+  MapOptions opt;
+  opt.max_side_px = 1624;  // 40 px per metre on the 40 m floor
+  const double ppm = map_scale(s, opt);
+  const auto px = [&](const Image& img, engine::Vec2 p) {
+    return img.at(static_cast<int>(kMapMargin + p.x * ppm), static_cast<int>(kMapMargin + (s.floor.size.y - p.y) * ppm));
+  };
+  const Image with = draw_layout_map(s, L, opt);
+  opt.draw_graph = false;
+  const Image without = draw_layout_map(s, L, opt);
+  int drawn = 0, lanes = 0;
+  for (size_t e = 0; e < L.lanes.g.edges.size(); ++e) {
+    if (!L.lanes.one_way[e]) continue;
+    const engine::OpEdge& ed = L.lanes.g.edges[e];
+    // A quarter of the way along: on the line, clear of the arrowhead and nodes.
+    const engine::Vec2 q = ed.path.front() + 0.25 * (ed.path.back() - ed.path.front());
+    ++lanes;
+    drawn += colour_distance(px(with, q), map_colours::lane) < 120;
+    EXPECT_GT(colour_distance(px(without, q), map_colours::lane), 120);
+  }
+  ASSERT_GT(lanes, 100);
+  EXPECT_GT(drawn, lanes * 9 / 10);
+}
+
+}  // namespace
+}  // namespace wire::render

@@ -53,7 +53,7 @@ struct Runner {
   std::vector<int> edges_driven_after_close;
 
   explicit Runner(Tiny& tiny) : t((tiny.g.build_adjacency(), tiny)), rc(reservation_conflicts(tiny.g, kClearance)) {
-    map = make_traffic_map(tiny.g, rc, kSpeed, 1.0);
+    map = make_traffic_map(tiny.g, rc, nullptr, nullptr, kSpeed);
     closed_edges.assign(tiny.g.edges.size(), 0);
   }
   void add(NodeId start, std::vector<NodeId> goals, double slow = 1.0) {

@@ -1,0 +1,247 @@
+#include "engine/layout/lanes.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+
+namespace wire::engine {
+
+double agv_clearance(const Scenario& s) { return std::hypot(s.fleet.size.x, s.fleet.size.y) + 0.1; }
+
+namespace {
+
+// A corridor of G': a chain of nodes of degree 2 between two ends (junctions,
+// dead ends), ends included.
+struct Corridor {
+  std::vector<NodeId> nodes;
+  std::vector<EdgeId> edges;
+};
+
+std::vector<Corridor> corridors(const OperationGraph& g) {
+  std::vector<Corridor> out;
+  std::vector<uint8_t> used(g.edges.size(), 0);
+  for (size_t n = 0; n < g.nodes.size(); ++n) {
+    const NodeId start(n);
+    if (g.degree(start) == 2) continue;
+    for (auto l = g.links_begin(start); l != g.links_end(start); ++l) {
+      if (used[l->edge.index()]) continue;
+      Corridor c;
+      c.nodes.push_back(start);
+      EdgeId via = l->edge;
+      NodeId next = l->node;
+      while (true) {
+        used[via.index()] = 1;
+        c.edges.push_back(via);
+        c.nodes.push_back(next);
+        if (g.degree(next) != 2 || next == start) break;
+        const auto* o = g.links_begin(next);
+        const auto* on = o->edge == via ? o + 1 : o;
+        via = on->edge;
+        next = on->node;
+      }
+      out.push_back(std::move(c));
+    }
+  }
+  return out;
+}
+
+bool free_at(const OccupancyRaster& r, const std::vector<uint8_t>& agv_free, Vec2 p) {
+  int x, y;
+  return r.grid.cell_of(p, x, y) && agv_free[r.grid.index(x, y)];
+}
+
+bool free_segment(const OccupancyRaster& r, const std::vector<uint8_t>& agv_free, Vec2 a, Vec2 b) {
+  const double len = distance(a, b);
+  const int n = std::max(1, static_cast<int>(std::ceil(len / 0.1)));
+  for (int i = 0; i <= n; ++i)
+    if (!free_at(r, agv_free, a + (static_cast<double>(i) / n) * (b - a))) return false;
+  return true;
+}
+
+EdgeId add_edge(LaneGraph& L, NodeId a, NodeId b, bool one_way) {
+  OpEdge e;
+  e.a = a;
+  e.b = b;
+  e.path = {L.g.nodes[a].pos, L.g.nodes[b].pos};
+  e.length = distance(e.path[0], e.path[1]);
+  L.g.edges.push_back(std::move(e));
+  L.one_way.push_back(one_way ? 1 : 0);
+  return EdgeId(L.g.edges.size() - 1);
+}
+
+}  // namespace
+
+LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const OccupancyRaster& r,
+                      const std::vector<uint8_t>& agv_free) {
+  LaneGraph L;
+  L.g.nodes = gp.nodes;
+  L.gp_node.resize(gp.nodes.size());
+  for (size_t n = 0; n < gp.nodes.size(); ++n) L.gp_node[n] = NodeId(n);
+  L.gp_lane_.resize(gp.nodes.size());
+  for (size_t n = 0; n < gp.nodes.size(); ++n) L.gp_lane_[n] = NodeId(n);
+  // Lanes this far either side of the corridor's line: two AGVs on them
+  // never come within their clearance.
+  const double offset = 0.5 * agv_clearance(s) + 0.01;
+  std::vector<uint8_t> kept(gp.edges.size(), 1);
+  // Per G' node inside a two-lane corridor: its lane nodes (toward the
+  // corridor's higher end, and back).
+  std::vector<std::pair<NodeId, NodeId>> lane_of(gp.nodes.size());
+  for (const Corridor& c : corridors(gp)) {
+    const size_t k = c.nodes.size();
+    if (k < 3 || c.nodes.front() == c.nodes.back()) {
+      ++L.one_lane_corridors;
+      continue;
+    }
+    // Right-hand offsets at each inner node, for travel from front to back.
+    std::vector<Vec2> right(k);
+    for (size_t i = 1; i + 1 < k; ++i) {
+      Vec2 d = gp.nodes[c.nodes[i + 1]].pos - gp.nodes[c.nodes[i - 1]].pos;
+      const double len = std::hypot(d.x, d.y);
+      if (len <= 0) continue;
+      d = (1.0 / len) * d;
+      right[i] = {d.y, -d.x};
+    }
+    // The lanes sit either side of the middle of the free floor across the
+    // corridor (G' follows the skeleton of the raster, up to a cell off it).
+    std::vector<double> middle(k, 0.0);
+    for (size_t i = 1; i + 1 < k; ++i) {
+      const Vec2 p = gp.nodes[c.nodes[i]].pos;
+      const auto reach = [&](double dir) {
+        double t = 0;
+        while (t < offset + 0.5 && free_at(r, agv_free, p + (dir * (t + 0.02)) * right[i])) t += 0.02;
+        return t;
+      };
+      middle[i] = std::clamp(0.5 * (reach(1.0) - reach(-1.0)), -0.25, 0.25);
+    }
+    const auto lane_point = [&](size_t i, double side) {
+      const Vec2 p = gp.nodes[c.nodes[i]].pos;
+      if (i == 0 || i + 1 == k) return p;
+      return p + (middle[i] + side * offset) * right[i];
+    };
+    // Straight runs between inner nodes only (the lanes are chords; at the
+    // ends both lanes run straight to the same end node).
+    bool wide = true;
+    for (size_t i = 1; i + 2 < k; ++i) {
+      const OpEdge& ed = gp.edges[c.edges[i]];
+      for (const Vec2& q : ed.path) wide = wide && point_segment_distance(q, ed.path.front(), ed.path.back()) < 0.15;
+    }
+    for (size_t i = 1; i + 1 < k && wide; ++i) {
+      const Vec2 a = gp.nodes[c.nodes[i - 1]].pos, b = gp.nodes[c.nodes[i]].pos, d = gp.nodes[c.nodes[i + 1]].pos;
+      const double turn = std::abs(std::atan2((b - a).x * (d - b).y - (b - a).y * (d - b).x, (b - a).x * (d - b).x + (b - a).y * (d - b).y));
+      wide = turn < 1.05;  // 60 degrees: lanes offset at a sharper bend would cross
+    }
+    for (double side : {1.0, -1.0})
+      for (size_t i = 0; i + 1 < k && wide; ++i) wide = free_segment(r, agv_free, lane_point(i, side), lane_point(i + 1, side));
+    if (!wide) {
+      ++L.one_lane_corridors;
+      continue;
+    }
+    ++L.two_lane_corridors;
+    for (EdgeId e : c.edges) kept[e.index()] = 0;
+    // The lane nodes: copies of the inner nodes, moved to their lane.
+    std::vector<NodeId> ahead(k), back(k);
+    ahead[0] = back[0] = c.nodes[0];
+    ahead[k - 1] = back[k - 1] = c.nodes[k - 1];
+    for (size_t i = 1; i + 1 < k; ++i)
+      for (int side = 0; side < 2; ++side) {
+        OpNode n = gp.nodes[c.nodes[i]];
+        n.pos = lane_point(i, side == 0 ? 1.0 : -1.0);
+        L.g.nodes.push_back(n);
+        L.gp_node.push_back(c.nodes[i]);
+        (side == 0 ? ahead : back)[i] = NodeId(L.g.nodes.size() - 1);
+      }
+    for (size_t i = 1; i + 1 < k; ++i) {
+      lane_of[c.nodes[i].index()] = {ahead[i], back[i]};
+      L.g.nodes[c.nodes[i]].roles = 0;  // the corridor's own node: no longer driven
+      L.gp_lane_[c.nodes[i].index()] = c.nodes[0] < c.nodes[k - 1] ? ahead[i] : back[i];
+    }
+    for (size_t i = 0; i + 1 < k; ++i) {
+      add_edge(L, ahead[i], ahead[i + 1], true);
+      add_edge(L, back[i + 1], back[i], true);
+    }
+    // Crossings from lane to lane at every node (an AGV turns in place), so
+    // a shelf on the far side is a crossing away, not a lap round the block.
+    for (size_t i = 1; i + 1 < k; ++i) add_edge(L, ahead[i], back[i], false);
+  }
+  // What stays of G': its edges outside two-lane corridors, two-way.
+  for (size_t e = 0; e < gp.edges.size(); ++e)
+    if (kept[e]) {
+      L.g.edges.push_back(gp.edges[e]);
+      L.one_way.push_back(0);
+    }
+  L.g.build_adjacency();
+  L.junction.assign(L.g.nodes.size(), 0);
+  for (size_t n = 0; n < gp.nodes.size(); ++n) L.junction[n] = gp.degree(NodeId(n)) >= 3;
+  // Where AGVs serve shelves and stations: a shelf inside a two-lane
+  // corridor from the lane on its side.
+  const auto nearer = [&](NodeId n, Vec2 p) {
+    const auto [a, b] = lane_of[n.index()];
+    if (!a.valid()) return n;
+    return distance(L.g.nodes[a].pos, p) <= distance(L.g.nodes[b].pos, p) ? a : b;
+  };
+  L.shelf_node.resize(gp.shelf_node.size());
+  for (size_t i = 0; i < gp.shelf_node.size(); ++i) L.shelf_node[i] = nearer(gp.shelf_node[i], s.shelves[i].pos);
+  L.station_node.resize(gp.station_node.size());
+  for (size_t i = 0; i < gp.station_node.size(); ++i) L.station_node[i] = nearer(gp.station_node[i], s.stations[i].pos);
+  return L;
+}
+
+NodeDistances distances_to(const LaneGraph& lanes, NodeId to) {
+  const OperationGraph& g = lanes.g;
+  NodeDistances d(g.nodes.size(), std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, int32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
+  d[to] = 0;
+  q.push({0, to.value()});
+  while (!q.empty()) {
+    const auto [dn, n] = q.top();
+    q.pop();
+    if (dn > d[NodeId(n)]) continue;
+    for (auto l = g.links_begin(NodeId(n)); l != g.links_end(NodeId(n)); ++l) {
+      if (!lanes.drivable(l->edge, l->node)) continue;  // from the neighbour toward n
+      const double nd = dn + g.edges[l->edge].length;
+      if (nd < d[l->node]) {
+        d[l->node] = nd;
+        q.push({nd, l->node.value()});
+      }
+    }
+  }
+  return d;
+}
+
+void drive_path(const LaneGraph& lanes, NodeId from, NodeId to, std::vector<NodeId>& out, OperationGraph::NodeFilter node_ok,
+                OperationGraph::EdgeFilter edge_ok) {
+  const OperationGraph& g = lanes.g;
+  out.clear();
+  NodeDistances d(g.nodes.size(), std::numeric_limits<double>::infinity());
+  IdVec<NodeId, NodeId> prev(g.nodes.size(), kNoNode);
+  using Item = std::pair<double, int32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
+  d[from] = 0;
+  q.push({0, from.value()});
+  while (!q.empty()) {
+    const auto [dn, n] = q.top();
+    q.pop();
+    if (dn > d[NodeId(n)]) continue;
+    if (NodeId(n) == to) break;
+    for (auto l = g.links_begin(NodeId(n)); l != g.links_end(NodeId(n)); ++l) {
+      if (!lanes.drivable(l->edge, NodeId(n))) continue;
+      if ((node_ok && l->node != to && !node_ok(l->node)) || (edge_ok && !edge_ok(l->edge))) continue;
+      const double nd = dn + g.edges[l->edge].length;
+      if (nd < d[l->node] || (nd == d[l->node] && NodeId(n) < prev[l->node])) {
+        d[l->node] = nd;
+        prev[l->node] = NodeId(n);
+        q.push({nd, l->node.value()});
+      }
+    }
+  }
+  if (!std::isfinite(d[to])) return;
+  for (NodeId n = to; n.valid(); n = prev[n]) {
+    out.push_back(n);
+    if (n == from) break;
+  }
+  std::reverse(out.begin(), out.end());
+}
+
+}  // namespace wire::engine

@@ -1,0 +1,52 @@
+// The AGVs' lane graph (docs/operation-graph.md, "Lanes"): G' where a
+// corridor fits one AGV, and two one-way lanes, one each way and each kept to
+// the right, where it fits two side by side with their clearance. AGVs drive
+// it; responders keep to G', the paper's graph.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/base/ids.hpp"
+#include "engine/layout/op_graph.hpp"
+#include "engine/layout/raster.hpp"
+#include "engine/scenario/scenario.hpp"
+
+namespace wire::engine {
+
+// Centres of two AGVs closer than this may touch: their footprints' diagonal
+// and a margin.
+double agv_clearance(const Scenario& s);
+
+struct LaneGraph {
+  // Every G' node under its own id (those inside two-lane corridors are left
+  // without edges), then the lanes' nodes.
+  OperationGraph g;
+  std::vector<uint8_t> one_way;      // per edge: driven from a to b only
+  std::vector<uint8_t> junction;     // per node: where three or more ways of G' meet
+  IdVec<NodeId, NodeId> gp_node;     // per node: the G' node it stands for
+  std::vector<NodeId> shelf_node;    // per shelf: where AGVs load and unload there
+  std::vector<NodeId> station_node;  // per station
+  int two_lane_corridors = 0, one_lane_corridors = 0;
+
+  bool drivable(EdgeId e, NodeId from) const { return !one_way[e.index()] || g.edges[e].a == from; }
+  // A node of the lane graph standing for G' node n (n itself, or its lane
+  // going toward higher ids when n is inside a two-lane corridor).
+  NodeId of_gp(NodeId n) const { return gp_lane_[n.index()]; }
+
+  std::vector<NodeId> gp_lane_;      // per G' node
+};
+
+LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const OccupancyRaster& r,
+                      const std::vector<uint8_t>& agv_free);
+
+// Shortest driving distances to `to` from every node (one-way lanes
+// respected; infinity where it cannot be reached).
+NodeDistances distances_to(const LaneGraph& lanes, NodeId to);
+
+// A shortest drive from `from` to `to` (both included) over what the filters
+// accept; empty when there is none. Deterministic.
+void drive_path(const LaneGraph& lanes, NodeId from, NodeId to, std::vector<NodeId>& out,
+                OperationGraph::NodeFilter node_ok = nullptr, OperationGraph::EdgeFilter edge_ok = nullptr);
+
+}  // namespace wire::engine

@@ -1,0 +1,138 @@
+// The AGVs' lane graph: two one-way lanes where a corridor fits two AGVs,
+// one where it fits one, every place an AGV works reachable both ways.
+#include "engine/layout/lanes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "engine/layout/layout.hpp"
+#include "support/test_files.hpp"
+
+namespace wire::engine {
+namespace {
+
+// Every node an AGV can stand on reaches `to` and is reached from it.
+void expect_both_ways(const LaneGraph& lanes, NodeId to, const std::string& what) {
+  const NodeDistances back = distances_to(lanes, to);
+  std::vector<NodeId> path;
+  for (size_t n = 0; n < lanes.g.nodes.size(); ++n) {
+    if (lanes.g.degree(NodeId(n)) == 0) continue;
+    EXPECT_TRUE(std::isfinite(back[NodeId(n)])) << what << ": node " << n << " cannot drive to " << to;
+    drive_path(lanes, to, NodeId(n), path);
+    EXPECT_FALSE(path.empty()) << what << ": " << to << " cannot drive to node " << n;
+  }
+}
+
+bool on_agv_floor(const Layout& L, Vec2 p) {
+  int x, y;
+  return L.raster.grid.cell_of(p, x, y) && L.agv_free[L.raster.grid.index(x, y)];
+}
+
+class ShippedLanes : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ShippedLanes, DrivableEverywhereApartAndOnTheFloor) {
+  const Scenario s = load_scenario(test::repo_path("scenarios/" + GetParam()));
+  const Layout L = derive_layout(s);
+  const LaneGraph& lanes = L.lanes;
+  EXPECT_GT(lanes.two_lane_corridors, 0) << GetParam();
+  for (NodeId st : lanes.station_node) expect_both_ways(lanes, st, GetParam());
+  const double clearance = agv_clearance(s);
+  const size_t first_lane = L.gp.nodes.size();
+  for (size_t n = first_lane; n < lanes.g.nodes.size(); ++n) {
+    const Vec2 p = lanes.g.nodes[n].pos;
+    EXPECT_TRUE(on_agv_floor(L, p)) << GetParam() << ": lane node " << n;
+    // The two lanes beside one G' node never come within the clearance.
+    for (size_t m = n + 1; m < lanes.g.nodes.size(); ++m)
+      if (lanes.gp_node[NodeId(m)] == lanes.gp_node[NodeId(n)])
+        EXPECT_GE(distance(p, lanes.g.nodes[m].pos), clearance) << GetParam() << ": lanes " << n << ", " << m;
+  }
+  // A lane's edges are one-way; what is left of G' is not.
+  for (size_t e = 0; e < lanes.g.edges.size(); ++e) {
+    const OpEdge& ed = lanes.g.edges[e];
+    const bool lane = ed.a.index() >= first_lane && ed.b.index() >= first_lane;
+    if (!lane) continue;
+    const bool crossing = lanes.gp_node[ed.a] == lanes.gp_node[ed.b];
+    EXPECT_EQ(lanes.one_way[e] != 0, !crossing) << GetParam() << ": edge " << e;
+  }
+  // A shelf inside a two-lane corridor is served from the lane on its side.
+  for (size_t i = 0; i < s.shelves.size(); ++i) {
+    const NodeId n = lanes.shelf_node[i], g = lanes.gp_node[n];
+    EXPECT_GT(lanes.g.degree(n), 0) << GetParam() << ": shelf " << s.shelves[i].id;
+    if (n.index() < first_lane) continue;
+    EXPECT_LT(distance(lanes.g.nodes[n].pos, s.shelves[i].pos), distance(L.gp.nodes[g].pos, s.shelves[i].pos))
+        << GetParam() << ": shelf " << s.shelves[i].id;
+  }
+}
+
+std::vector<std::string> shipped() {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(test::repo_path("scenarios")))
+    if (e.path().extension() == ".yaml") out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllNine, ShippedLanes, ::testing::ValuesIn(shipped()), [](const auto& info) {
+  std::string name = info.param.substr(0, info.param.size() - 5);
+  for (char& c : name)
+    if (c == '-') c = '_';
+  return name;
+});
+
+// Layout A's 2.4 m aisles take two 0.7 m AGVs: each aisle between two rack
+// rows becomes two lanes, one each way, kept to the right.
+TEST(Lanes, LayoutAAislesHaveALaneEachWay) {
+  const Scenario s = load_scenario(test::repo_path("scenarios/layout-a-3x6.yaml"));
+  const Layout L = derive_layout(s);
+  const LaneGraph& lanes = L.lanes;
+  // The aisle between the first two double rows runs along y = 6.7 m.
+  int east = 0, west = 0;
+  for (size_t e = 0; e < lanes.g.edges.size(); ++e) {
+    if (!lanes.one_way[e]) continue;
+    const Vec2 a = lanes.g.nodes[lanes.g.edges[e].a].pos, b = lanes.g.nodes[lanes.g.edges[e].b].pos;
+    if (std::abs(a.y - b.y) > 1e-6 || std::abs(0.5 * (a.y + b.y) - 6.7) > 1.0 || a.x < 6 || a.x > 34) continue;
+    if (b.x > a.x) {
+      ++east;
+      EXPECT_LT(a.y, 6.7) << "eastbound keeps right (south)";
+    } else {
+      ++west;
+      EXPECT_GT(a.y, 6.7) << "westbound keeps right (north)";
+    }
+  }
+  EXPECT_GE(east, 15);
+  EXPECT_GE(west, 15);
+}
+
+// An aisle that fits one AGV stays one two-way lane.
+TEST(Lanes, ANarrowAisleStaysOneLane) {
+  const Scenario s = test::parse(test::scenario_with(R"(floor:
+  size: [20, 10]
+racks:
+  - id: R
+    origin: [5, 3.5]
+    rows: 2
+    cols: 6
+    spacing: [1.3, 2.2]
+    shelf: {size: [1.2, 1.0, 2.4]}
+stations:
+  - {id: in-1, kind: inbound, pos: [1.5, 8.5]}
+  - {id: out-1, kind: outbound, pos: [18.5, 1.5]}
+  - {id: depot, kind: depot, pos: [1.5, 1.5]}
+)"));
+  const Layout L = derive_layout(s);
+  // The 1.2 m aisle between the rows (y 4.0 .. 5.2) keeps its G' nodes.
+  int in_aisle = 0;
+  for (size_t n = 0; n < L.gp.nodes.size(); ++n) {
+    const Vec2 p = L.gp.nodes[n].pos;
+    if (p.y < 4.0 || p.y > 5.2 || p.x < 6 || p.x > 11) continue;
+    ++in_aisle;
+    EXPECT_GT(L.lanes.g.degree(NodeId(n)), 0) << "node " << n << " still driven";
+  }
+  EXPECT_GT(in_aisle, 0);
+  for (NodeId st : L.lanes.station_node) expect_both_ways(L.lanes, st, "narrow");
+}
+
+}  // namespace
+}  // namespace wire::engine
