@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numeric>
 
+#include "engine/sim/traffic.hpp"
+
 namespace wire::engine {
 SimContext::SimContext(const Scenario& sc, const Layout& lay) : s(sc), L(lay) {
   const OperationGraph& gp = L.gp;
@@ -15,30 +17,13 @@ SimContext::SimContext(const Scenario& sc, const Layout& lay) : s(sc), L(lay) {
     for (size_t i = 1; i < path.size(); ++i) arc[i] = arc[i - 1] + distance(path[i - 1], path[i]);
   }
 
-  // Two AGVs whose centres are closer than their footprints' diagonal may touch.
-  const Vec3 f = s.fleet.size;
-  agv_clearance = std::hypot(f.x, f.y) + 0.1;
-  node_conflicts.resize(gp.nodes.size());
-  for (size_t a = 0; a < gp.nodes.size(); ++a)
-    for (size_t b = a + 1; b < gp.nodes.size(); ++b)
-      if (distance(gp.nodes[a].pos, gp.nodes[b].pos) < agv_clearance) {
-        node_conflicts[a].push_back(static_cast<NodeId>(b));
-        node_conflicts[b].push_back(static_cast<NodeId>(a));
-      }
-  edge_near_nodes.resize(gp.edges.size());
-  for (size_t e = 0; e < gp.edges.size(); ++e) {
-    const OpEdge& ed = gp.edges[e];
-    for (size_t n = 0; n < gp.nodes.size(); ++n) {
-      if (static_cast<NodeId>(n) == ed.a || static_cast<NodeId>(n) == ed.b) continue;
-      const Vec2 p = gp.nodes[n].pos;
-      double d = 1e300;
-      for (size_t i = 1; i < ed.path.size(); ++i) d = std::min(d, point_segment_distance(p, ed.path[i - 1], ed.path[i]));
-      if (d < agv_clearance) edge_near_nodes[e].push_back(static_cast<NodeId>(n));
-    }
-  }
-  node_near_edges.resize(gp.nodes.size());
-  for (size_t e = 0; e < gp.edges.size(); ++e)
-    for (NodeId n : edge_near_nodes[e]) node_near_edges[n].push_back(static_cast<EdgeId>(e));
+  // Two AGVs whose centres are closer than their footprints' diagonal may
+  // touch (the rule the traffic planner shares, traffic.hpp).
+  agv_clearance = engine::agv_clearance(s);
+  ReservationConflicts rc = reservation_conflicts(gp, agv_clearance);
+  node_conflicts = std::move(rc.node_conflicts);
+  edge_near_nodes = std::move(rc.edge_near_nodes);
+  node_near_edges = std::move(rc.node_near_edges);
 
   // Parking: chargers first, then places few routes pass through (a sampled
   // count of shortest paths between shelves and stations), spread apart so

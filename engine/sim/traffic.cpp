@@ -457,22 +457,15 @@ void TrafficPlanner::plan_alone(const TrafficMap& m, const std::vector<TrafficAg
     plans_[who].assign(1, {a.at, a.edge, 0, std::min(a.arrive, m.window), m.window});
     stood_[who] = 1;
   };
-  // Planned ahead of one whose way it stands in: off that one's place, and
-  // off its own by when the other needs it, or as soon after as it can.
+  // Planned ahead of one whose way it stands in: off that one's place (and
+  // off its own by when that one needs it) if it can.
   if (keep_off) {
-    std::vector<Forbid> f = *keep_off;
-    const bool vacate = !f.empty() && f.back().node == agents[i].at && f.back().t0 > 0;
-    const int first = vacate ? f.back().t0 : 0;
-    for (int t0 : {first, first + 4, first + 8, m.window / 2}) {
-      if (vacate) f.back().t0 = std::min(t0, m.window);
-      forbid_ = &f;
-      const bool ok = search(m, i, agents[i]);
-      forbid_ = nullptr;
-      if (ok) {
-        reserve(m, i);
-        return;
-      }
-      if (!vacate) break;
+    forbid_ = keep_off;
+    const bool ok = search(m, i, agents[i]);
+    forbid_ = nullptr;
+    if (ok) {
+      reserve(m, i);
+      return;
     }
   }
   if (search(m, i, agents[i])) {
@@ -609,7 +602,7 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
     for (const auto& [e, n, when] : way) {
       const auto inherit = [&](NodeId x) {
         const int32_t j = stander_[x.index()];
-        if (j >= 0 && static_cast<size_t>(j) != i) self(self, static_cast<size_t>(j), i, when);
+        if (j >= 0 && static_cast<size_t>(j) != i && !agents[static_cast<size_t>(j)].idle) self(self, static_cast<size_t>(j), i, when);
       };
       inherit(n);
       for (NodeId x : m.conflicts->node_conflicts[n]) inherit(x);
