@@ -141,8 +141,6 @@ const std::vector<int>& TrafficPlanner::field(const TrafficMap& m, NodeId goal) 
   return d;
 }
 
-int TrafficPlanner::steps_to(const TrafficMap& m, NodeId goal, NodeId n) { return field(m, goal)[n.index()]; }
-
 bool TrafficPlanner::free_at(const TrafficMap& m, NodeId n, int t, int me) const {
   const size_t nn = m.g->nodes.size();
   if (closed_node_[n.index()]) return false;
@@ -257,18 +255,12 @@ bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& 
       if (h && (*h)[l->node.index()] >= kFar) continue;
       const int d = m.steps[l->edge];
       const int t1 = std::min(t + d, W);
-      if (!m.drivable(l->edge, n)) continue;
-      const int cost = 4 * d + 1;
-      if (edge_free(m, n, l->node, l->edge, t, t1, id)) push(l->node, t1, o.g + cost, o.state);
+      if (edge_free(m, n, l->node, l->edge, t, t1, id)) push(l->node, t1, o.g + 4 * d + 1, o.state);
     }
   }
   if (found < 0) return false;
-  {
-    const NodeId fn(static_cast<int32_t>(static_cast<size_t>(found) % nn));
-    const int ft = static_cast<int>(static_cast<size_t>(found) / nn);
-    last_cost_ = g_[static_cast<size_t>(found)] + 4 * (fn == goal ? 0 : hv(fn) + (m.keep_clear(fn) ? kKeepClear : 0));
-    (void)ft;
-  }
+  const NodeId last(static_cast<int32_t>(static_cast<size_t>(found) % nn));
+  last_cost_ = g_[static_cast<size_t>(found)] + 4 * (last == goal ? 0 : hv(last) + (m.keep_clear(last) ? kKeepClear : 0));
   // The states back to the start, then visits: a new one at each move.
   trail_.clear();
   for (int32_t s = found; s >= 0; s = parent_[static_cast<size_t>(s)]) trail_.push_back(s);

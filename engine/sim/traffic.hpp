@@ -1,5 +1,5 @@
-// AGV traffic: lifelong multi-agent path finding over G' (docs/model.md,
-// "Traffic"). A rolling-horizon planner (RHCR, Li et al. 2021) plans every
+// AGV traffic: lifelong multi-agent path finding over a graph of lanes
+// (docs/model.md, "Traffic"). A rolling-horizon planner (RHCR, Li et al. 2021) plans every
 // AGV in priority order with space-time A* over a reservation table
 // (cooperative A*, Silver 2005) in a window of W steps; the plan is executed
 // through its action dependency graph (Hönig et al. 2019): an AGV starts a
@@ -88,8 +88,6 @@ class TrafficPlanner {
   // The action dependency graph: may `agent` start its visit k, given how
   // far every agent has come (progress[j]: the last visit j has reached)?
   bool may_start(const TrafficMap& m, size_t agent, size_t k, const std::vector<int>& progress) const;
-  // Steps from n to the goal at full speed (the heuristic; large when cut off).
-  int steps_to(const TrafficMap& m, NodeId goal, NodeId n);
   const TrafficStats& stats() const { return stats_; }
   // Ghosts: every AGV plans as if it were alone (the bound traffic is measured against).
   bool ghosts = false;
@@ -100,44 +98,47 @@ class TrafficPlanner {
     uint64_t version = 0;
     std::vector<int> steps;
   };
-  bool search(const TrafficMap& m, size_t me, const TrafficAgent& a);
-  bool free_at(const TrafficMap& m, NodeId n, int t, int me) const;
-  bool edge_free(const TrafficMap& m, NodeId from, NodeId to, EdgeId e, int t0, int t1, int me) const;
-  void reserve(const TrafficMap& m, size_t me);
-  struct Forbid;
-  void plan_alone(const TrafficMap& m, const std::vector<TrafficAgent>& agents, size_t i, std::vector<uint8_t>& planned,
-                  const std::vector<Forbid>* keep_off);
+  static constexpr size_t kRepairGroup = 4;   // AGVs in one group search
+  static constexpr size_t kRepairNodes = 128; // its constraint-tree nodes at most
+  static constexpr int kKeepClear = 20;       // steps: the cost of a plan ending where ways meet
+
+  // A constraint on one search: it may not hold `node` (or drive `edge`) over steps [t0, t1].
+  struct Forbid {
+    NodeId node;
+    EdgeId edge;
+    int t0, t1;
+  };
+  // Where and when a plan holds a node or drives an edge.
+  struct Span {
+    NodeId node;
+    EdgeId edge;
+    int t0, t1;
+  };
+  // A step of an AGV's shortest way, as if it were alone.
   struct WayStep {
     EdgeId edge;
     NodeId node;
     int step;  // when it would get there
   };
+
+  bool search(const TrafficMap& m, size_t me, const TrafficAgent& a);
+  bool free_at(const TrafficMap& m, NodeId n, int t, int me) const;
+  bool edge_free(const TrafficMap& m, NodeId from, NodeId to, EdgeId e, int t0, int t1, int me) const;
+  const std::vector<int>& field(const TrafficMap& m, NodeId goal);
   void way_of(const TrafficMap& m, const TrafficAgent& a, std::vector<WayStep>& way);
-  void reserve_all(const TrafficMap& m, const std::vector<uint8_t>& planned);
-  void reserve_committed(const TrafficMap& m);
-  const std::vector<TrafficAgent>* agents_ = nullptr;  // the round's agents
-  struct Span;
+  void plan_alone(const TrafficMap& m, const std::vector<TrafficAgent>& agents, size_t i, std::vector<uint8_t>& planned,
+                  const std::vector<Forbid>* keep_off);
   bool first_conflict(const TrafficMap& m, size_t x, size_t y, int& t, int& t_end, Span& px, Span& py);
   bool repair(const TrafficMap& m, const std::vector<TrafficAgent>& agents, const std::vector<size_t>& group);
+  void reserve(const TrafficMap& m, size_t me);
+  void reserve_all(const TrafficMap& m, const std::vector<uint8_t>& planned);
+  void reserve_committed(const TrafficMap& m);
 
-  static constexpr size_t kRepairGroup = 4;   // AGVs in one group search
-  static constexpr int kKeepClear = 20;       // steps: the cost of a plan ending on a junction
-  static constexpr size_t kRepairNodes = 128; // its constraint-tree nodes at most
-  struct Forbid {
-    NodeId node;  // may not hold this node, or
-    EdgeId edge;  // drive this edge
-    int t0, t1;   // over these steps
-  };
-  const std::vector<Forbid>* forbid_ = nullptr;  // the searching agent's constraints
+  const std::vector<TrafficAgent>* agents_ = nullptr;  // the round's agents
+  const std::vector<Forbid>* forbid_ = nullptr;        // the searching agent's constraints
   bool ignore_reservations_ = false;
-  int last_cost_ = 0;               // the last search's steps to its goal (W + heuristic when beyond)
-  struct Span {
-    NodeId node;  // a node held, or
-    EdgeId edge;  // an edge driven
-    int t0, t1;
-  };
+  int last_cost_ = 0;  // the last search's cost, in quarter steps (with the heuristic past the window)
   std::vector<Span> spans_a_, spans_b_;
-  const std::vector<int>& field(const TrafficMap& m, NodeId goal);
 
   std::vector<std::vector<Visit>> plans_;
   std::vector<int32_t> res_;       // (step, node) -> agent + 1 holding it, 0 free
