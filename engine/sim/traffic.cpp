@@ -591,14 +591,14 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
     on_stack[i] = 1;
     std::vector<WayStep> way;
     way_of(m, agents[i], way);
-    for (const auto& [e, n, when] : way) {
+    for (const WayStep& w : way) {
       const auto inherit = [&](NodeId x) {
         const int32_t j = stander_[x.index()];
-        if (j >= 0 && static_cast<size_t>(j) != i && !agents[static_cast<size_t>(j)].idle) self(self, static_cast<size_t>(j), i, when);
+        if (j >= 0 && static_cast<size_t>(j) != i && !agents[static_cast<size_t>(j)].idle) self(self, static_cast<size_t>(j), i, w.step);
       };
-      inherit(n);
-      for (NodeId x : m.conflicts->node_conflicts[n]) inherit(x);
-      for (NodeId x : m.conflicts->edge_near_nodes[e]) inherit(x);
+      inherit(w.node);
+      for (NodeId x : m.conflicts->node_conflicts[w.node]) inherit(x);
+      for (NodeId x : m.conflicts->edge_near_nodes[w.edge]) inherit(x);
     }
     // Off the pusher's place, and out of its way by when it needs it (PIBT's
     // rule), as far as it can.
