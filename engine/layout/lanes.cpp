@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
 
 namespace wire::engine {
 
@@ -187,52 +186,67 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
   return L;
 }
 
-NodeDistances distances_to(const LaneGraph& lanes, NodeId to) {
+namespace {
+using Item = std::pair<double, NodeId>;
+const auto kLater = [](const Item& a, const Item& b) { return a > b; };
+}  // namespace
+
+void distances_to(const LaneGraph& lanes, NodeId to, NodeDistances& d, SearchScratch& scratch) {
   const OperationGraph& g = lanes.g;
-  NodeDistances d(g.nodes.size(), std::numeric_limits<double>::infinity());
-  using Item = std::pair<double, int32_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
+  d.assign(g.nodes.size(), std::numeric_limits<double>::infinity());
+  auto& heap = scratch.heap;
+  heap.assign(1, {0.0, to});
   d[to] = 0;
-  q.push({0, to.value()});
-  while (!q.empty()) {
-    const auto [dn, n] = q.top();
-    q.pop();
-    if (dn > d[NodeId(n)]) continue;
-    for (auto l = g.links_begin(NodeId(n)); l != g.links_end(NodeId(n)); ++l) {
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), kLater);
+    const auto [dn, n] = heap.back();
+    heap.pop_back();
+    if (dn > d[n]) continue;
+    for (auto l = g.links_begin(n); l != g.links_end(n); ++l) {
       if (!lanes.drivable(l->edge, l->node)) continue;  // from the neighbour toward n
       const double nd = dn + g.edges[l->edge].length;
       if (nd < d[l->node]) {
         d[l->node] = nd;
-        q.push({nd, l->node.value()});
+        heap.push_back({nd, l->node});
+        std::push_heap(heap.begin(), heap.end(), kLater);
       }
     }
   }
+}
+
+NodeDistances distances_to(const LaneGraph& lanes, NodeId to) {
+  NodeDistances d;
+  SearchScratch scratch;
+  distances_to(lanes, to, d, scratch);
   return d;
 }
 
-void drive_path(const LaneGraph& lanes, NodeId from, NodeId to, std::vector<NodeId>& out, OperationGraph::NodeFilter node_ok,
-                OperationGraph::EdgeFilter edge_ok) {
+void drive_path(const LaneGraph& lanes, NodeId from, NodeId to, std::vector<NodeId>& out, SearchScratch& scratch,
+                OperationGraph::NodeFilter node_ok, OperationGraph::EdgeFilter edge_ok) {
   const OperationGraph& g = lanes.g;
   out.clear();
-  NodeDistances d(g.nodes.size(), std::numeric_limits<double>::infinity());
-  IdVec<NodeId, NodeId> prev(g.nodes.size(), kNoNode);
-  using Item = std::pair<double, int32_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> q;
+  NodeDistances& d = scratch.dist;
+  IdVec<NodeId, NodeId>& prev = scratch.prev;
+  d.assign(g.nodes.size(), std::numeric_limits<double>::infinity());
+  prev.assign(g.nodes.size(), kNoNode);
+  auto& heap = scratch.heap;
+  heap.assign(1, {0.0, from});
   d[from] = 0;
-  q.push({0, from.value()});
-  while (!q.empty()) {
-    const auto [dn, n] = q.top();
-    q.pop();
-    if (dn > d[NodeId(n)]) continue;
-    if (NodeId(n) == to) break;
-    for (auto l = g.links_begin(NodeId(n)); l != g.links_end(NodeId(n)); ++l) {
-      if (!lanes.drivable(l->edge, NodeId(n))) continue;
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), kLater);
+    const auto [dn, n] = heap.back();
+    heap.pop_back();
+    if (dn > d[n]) continue;
+    if (n == to) break;
+    for (auto l = g.links_begin(n); l != g.links_end(n); ++l) {
+      if (!lanes.drivable(l->edge, n)) continue;
       if ((node_ok && l->node != to && !node_ok(l->node)) || (edge_ok && !edge_ok(l->edge))) continue;
       const double nd = dn + g.edges[l->edge].length;
-      if (nd < d[l->node] || (nd == d[l->node] && NodeId(n) < prev[l->node])) {
+      if (nd < d[l->node] || (nd == d[l->node] && n < prev[l->node])) {
         d[l->node] = nd;
-        prev[l->node] = NodeId(n);
-        q.push({nd, l->node.value()});
+        prev[l->node] = n;
+        heap.push_back({nd, l->node});
+        std::push_heap(heap.begin(), heap.end(), kLater);
       }
     }
   }
@@ -242,6 +256,12 @@ void drive_path(const LaneGraph& lanes, NodeId from, NodeId to, std::vector<Node
     if (n == from) break;
   }
   std::reverse(out.begin(), out.end());
+}
+
+void drive_path(const LaneGraph& lanes, NodeId from, NodeId to, std::vector<NodeId>& out, OperationGraph::NodeFilter node_ok,
+                OperationGraph::EdgeFilter edge_ok) {
+  SearchScratch scratch;
+  drive_path(lanes, from, to, out, scratch, node_ok, edge_ok);
 }
 
 }  // namespace wire::engine

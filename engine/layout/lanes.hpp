@@ -43,10 +43,13 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
 // Shortest driving distances to `to` from every node (one-way lanes
 // respected; infinity where it cannot be reached).
 NodeDistances distances_to(const LaneGraph& lanes, NodeId to);
+void distances_to(const LaneGraph& lanes, NodeId to, NodeDistances& out, SearchScratch& scratch);
 
 // A shortest drive from `from` to `to` (both included) over what the filters
 // accept; empty when there is none. Deterministic.
 void drive_path(const LaneGraph& lanes, NodeId from, NodeId to, std::vector<NodeId>& out,
+                OperationGraph::NodeFilter node_ok = nullptr, OperationGraph::EdgeFilter edge_ok = nullptr);
+void drive_path(const LaneGraph& lanes, NodeId from, NodeId to, std::vector<NodeId>& out, SearchScratch& scratch,
                 OperationGraph::NodeFilter node_ok = nullptr, OperationGraph::EdgeFilter edge_ok = nullptr);
 
 }  // namespace wire::engine

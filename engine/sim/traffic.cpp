@@ -109,11 +109,17 @@ const std::vector<int>& TrafficPlanner::field(const TrafficMap& m, NodeId goal) 
   for (Field& f : fields_)
     if (f.goal == goal && f.version == version_) return f.steps;
 
-  // Fields last while the closures do (a few dozen goals at most).
-  if (fields_.size() >= 256 || (!fields_.empty() && fields_.front().version != version_)) fields_.clear();
-  if (fields_.capacity() < 256) fields_.reserve(256);  // references stay valid until the next clear
-  fields_.emplace_back();
-  Field* slot = &fields_.back();
+  // Fields last while the closures do (a few dozen goals at most); a stale
+  // one's memory is reused. Slots never move: references stay valid.
+  if (fields_.capacity() < kFields) fields_.reserve(kFields);
+  Field* slot = nullptr;
+  for (Field& f : fields_)
+    if (f.version != version_) {
+      slot = &f;
+      break;
+    }
+  if (!slot && fields_.size() < kFields) slot = &fields_.emplace_back();
+  if (!slot) slot = &fields_[next_field_++ % kFields];
   slot->goal = goal;
   slot->version = version_;
   const OperationGraph& g = *m.g;
@@ -121,7 +127,8 @@ const std::vector<int>& TrafficPlanner::field(const TrafficMap& m, NodeId goal) 
   d.assign(g.nodes.size(), kFar);
   if (closed_node_[goal.index()]) return d;
   d[goal.index()] = 0;
-  std::vector<std::pair<int, int32_t>> heap{{0, goal.value()}};
+  std::vector<std::pair<int, int32_t>>& heap = field_heap_;
+  heap.assign(1, {0, goal.value()});
   const auto later = [](const std::pair<int, int32_t>& a, const std::pair<int, int32_t>& b) { return a > b; };
   while (!heap.empty()) {
     std::pop_heap(heap.begin(), heap.end(), later);
@@ -532,7 +539,10 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
   const size_t nn = g.nodes.size(), ne = g.edges.size(), na = agents.size();
   const int W = m.window;
   // Static closures: fallen cargo, fire, stopped AGVs and what they touch.
-  std::vector<uint8_t> cn(nn, 0), ce(ne, 0);
+  std::vector<uint8_t>& cn = next_closed_node_;
+  std::vector<uint8_t>& ce = next_closed_edge_;
+  cn.assign(nn, 0);
+  ce.assign(ne, 0);
   for (size_t n = 0; n < nn; ++n)
     if (open_node && !open_node(NodeId(n))) cn[n] = 1;
   for (size_t e = 0; e < ne; ++e)
@@ -552,19 +562,21 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
     }
   }
   if (cn != closed_node_ || ce != closed_edge_) {
-    closed_node_ = std::move(cn);
-    closed_edge_ = std::move(ce);
+    closed_node_.swap(cn);
+    closed_edge_.swap(ce);
     ++version_;
   }
-  plans_.assign(na, {});
+  plans_.resize(na);
+  for (auto& p : plans_) p.clear();
   // Committed AGVs (on an edge, handling) first, then by rank.
   order_.clear();
   for (size_t i = 0; i < na; ++i)
     if (!agents[i].fixed) order_.push_back(i);
   const auto committed = [&](size_t i) { return agents[i].arrive > 0 || agents[i].busy > 0; };
   // Who stood last round, for want of a way, goes before the rest now.
-  std::vector<uint8_t> promoted(na, 0);
-  if (stood_.size() == na) promoted = stood_;
+  std::vector<uint8_t>& promoted = promoted_;
+  promoted.assign(na, 0);
+  if (stood_.size() == na) promoted.swap(stood_);
   stood_.assign(na, 0);
   // Where every AGV is bound to be first (the rest of its edge, its
   // handling) is reserved before anyone plans; then all plan in priority order.
@@ -576,21 +588,27 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
   res_.assign(nn * static_cast<size_t>(W + 1), 0);
   res_edge_.assign(ne * static_cast<size_t>(W + 1), 0);
   reserve_committed(m);
-  std::vector<uint8_t> planned(na, 0);
+  std::vector<uint8_t>& planned = planned_;
+  planned.assign(na, 0);
   // Who stands where now (not yet planned): planning for an AGV whose way
   // runs over one of them plans that one first, so it gets out of the way
   // (priority inheritance, as PIBT does).
   stander_.assign(nn, -1);
   for (size_t i : order_)
     if (agents[i].arrive == 0) stander_[agents[i].at.index()] = static_cast<int32_t>(i);
-  std::vector<uint8_t> on_stack(na, 0);
+  std::vector<uint8_t>& on_stack = on_stack_;
+  on_stack.assign(na, 0);
+  if (ways_.size() < na + 1) ways_.resize(na + 1);
+  if (keep_offs_.size() < na + 1) keep_offs_.resize(na + 1);
+  size_t depth = 0;  // of the inheritance: each level has its own way and constraints
   sequence_.clear();
   // Planned for `pusher`, whose way reaches where it stands at step `needed`.
   const auto plan_one = [&](auto&& self, size_t i, size_t pusher, int needed) -> void {
     if (planned[i] || on_stack[i]) return;
     on_stack[i] = 1;
-    std::vector<WayStep> way;
+    std::vector<WayStep>& way = ways_[depth];
     way_of(m, agents[i], way);
+    ++depth;
     for (const WayStep& w : way) {
       const auto inherit = [&](NodeId x) {
         const int32_t j = stander_[x.index()];
@@ -602,7 +620,9 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
     }
     // Off the pusher's place, and out of its way by when it needs it (PIBT's
     // rule), as far as it can.
-    std::vector<Forbid> keep_off;
+    --depth;
+    std::vector<Forbid>& keep_off = keep_offs_[depth];
+    keep_off.clear();
     if (pusher < na) {
       keep_off.push_back({agents[pusher].at, kNoEdge, 0, W});
       if (agents[pusher].left.valid()) keep_off.push_back({agents[pusher].left, kNoEdge, 0, W});
@@ -626,8 +646,10 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
   for (size_t i = 0; i < na; ++i)
     if (agents[i].fixed) plans_[i].assign(1, {agents[i].at, agents[i].edge, 0, 0, W});
   // The dependency graph: per node, who visits or passes it, in plan order.
-  at_node_.assign(nn, {});
-  at_edge_.assign(ne, {});
+  at_node_.resize(nn);
+  for (auto& v : at_node_) v.clear();
+  at_edge_.resize(ne);
+  for (auto& v : at_edge_) v.clear();
   for (size_t i = 0; i < na; ++i) {
     for (size_t k = 0; k < plans_[i].size(); ++k)
       if (plans_[i][k].via.valid()) at_edge_[plans_[i][k].via.index()].push_back({static_cast<int32_t>(i), static_cast<int32_t>(k)});

@@ -146,7 +146,15 @@ class TrafficPlanner {
   std::vector<uint8_t> closed_node_;  // static: cargo, fire, stopped AGVs (and what touches them)
   std::vector<uint8_t> closed_edge_;
   uint64_t version_ = 0;           // of the static closures
+  static constexpr size_t kFields = 256;
   std::vector<Field> fields_;      // distance fields per goal, reused while closures last
+  size_t next_field_ = 0;
+  std::vector<std::pair<int, int32_t>> field_heap_;
+  // Per round, reused: the next closures, who plans first, who is planned,
+  // the inheritance's stack, and each of its levels' way and constraints.
+  std::vector<uint8_t> next_closed_node_, next_closed_edge_, promoted_, planned_, on_stack_;
+  std::vector<std::vector<WayStep>> ways_;
+  std::vector<std::vector<Forbid>> keep_offs_;
   // A* memory, reused.
   std::vector<int32_t> g_, parent_;
   std::vector<uint32_t> stamp_;

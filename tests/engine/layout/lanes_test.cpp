@@ -44,9 +44,10 @@ TEST_P(ShippedLanes, DrivableEverywhereApartAndOnTheFloor) {
     const Vec2 p = lanes.g.nodes[n].pos;
     EXPECT_TRUE(on_agv_floor(L, p)) << GetParam() << ": lane node " << n;
     // The two lanes beside one G' node never come within the clearance.
-    for (size_t m = n + 1; m < lanes.g.nodes.size(); ++m)
-      if (lanes.gp_node[NodeId(m)] == lanes.gp_node[NodeId(n)])
-        EXPECT_GE(distance(p, lanes.g.nodes[m].pos), clearance) << GetParam() << ": lanes " << n << ", " << m;
+    for (size_t m = n + 1; m < lanes.g.nodes.size(); ++m) {
+      if (lanes.gp_node[NodeId(m)] != lanes.gp_node[NodeId(n)]) continue;
+      EXPECT_GE(distance(p, lanes.g.nodes[m].pos), clearance) << GetParam() << ": lanes " << n << ", " << m;
+    }
   }
   // A lane's edges are one-way; what is left of G' is not.
   for (size_t e = 0; e < lanes.g.edges.size(); ++e) {
