@@ -33,6 +33,7 @@ struct SimulateArgs {
   bool seed_given = false;
   std::string out;
   std::string trace;
+  bool ghosts = false;
   int threads = 1;
 };
 
@@ -89,6 +90,7 @@ int run_simulate(const SimulateArgs& a) {
     engine::Simulation sim(model);
     engine::HeuristicPolicy policy(kind);
     sim.set_trace(!a.trace.empty());
+    sim.set_ghost_agvs(a.ghosts);
     std::vector<engine::TraceEvent> events;
     for (int e; (e = next.fetch_add(1)) < a.episodes && !interrupted();) {
       sim.reset(engine::episode_seed(base, 0, e));
@@ -196,6 +198,7 @@ void add_simulate(CLI::App& app, Action& action) {
   cmd->add_option("-s,--seed", a->seed, "Base seed (default: the scenario's)")->each([a](const std::string&) { a->seed_given = true; });
   cmd->add_option("-o,--out", a->out, "Output folder for metrics.json and episodes.csv");
   cmd->add_option("--trace", a->trace, "Write the episodes' timelines here (JSON lines)");
+  cmd->add_flag("--ghost-agvs", a->ghosts, "AGVs pass through each other (the bound traffic is measured against)");
   cmd->add_option("-j,--threads", a->threads, "Episodes run in parallel")->check(CLI::Range(1, 256))->capture_default_str();
   cmd->callback([&action, a] { action = [a] { return run_simulate(*a); }; });
 }

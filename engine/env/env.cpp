@@ -457,7 +457,7 @@ void Env::graph_snapshot(std::span<float> out) const {
     f[inc.node.index() * kNodeFeatures + 4] = 1;
     f[inc.node.index() * kNodeFeatures + 5] = static_cast<float>(1 + static_cast<int>(inc.type)) / 3.0f;
   }
-  for (const Agv& a : st.agvs) f[nearest_node(c, a.place).index() * kNodeFeatures + 6] += 1;
+  for (const Agv& a : st.agvs) f[agv_gp_node(c, a).index() * kNodeFeatures + 6] += 1;
 }
 
 void Env::constraint_entities(int i, EnvWorkspace& ws) const {

@@ -199,7 +199,9 @@ ResponderAction HeuristicPolicy::pursue(const Simulation& sim, ResponderId rid, 
     // At the nearest node but out of reach: go along the device's edge.
     const Agv& agv = st.agvs[inc.agv];
     if (!agv.place.at_node()) {
-      const NodeId other = agv.place.from == r.place.from ? agv.place.to : agv.place.from;
+      // The G' nodes its lane-graph edge runs between.
+      const NodeId from = c.L.lanes.gp_node[agv.place.from], to = c.L.lanes.gp_node[agv.place.to];
+      const NodeId other = from == r.place.from ? to : from;
       if (c.edge_between(r.place.from, other).valid()) a = {ActionKind::move, other};
     }
   }

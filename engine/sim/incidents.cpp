@@ -134,11 +134,11 @@ bool cost_a_deadline(const SimContext& c, const SimState& st, const PhysicsWorld
   for (const Agv& a : st.agvs) {
     if (!missed(a)) continue;
     for (NodeId n : a.route) {
-      if (!st.node_blocked[n]) continue;
+      if (!st.lane_node_blocked[n]) continue;
       for (BodyId b : inc.cargo) {
         if (!cargo_in_the_way(c, world, b)) continue;
         const BodyState s = world.state(b);
-        if (distance(c.L.gp.nodes[n].pos, {s.pos.x, s.pos.y}) < reach) return true;
+        if (distance(c.L.lanes.g.nodes[n].pos, {s.pos.x, s.pos.y}) < reach) return true;
       }
     }
   }
@@ -268,7 +268,7 @@ void start_due_incidents(const SimContext& c, SimState& st, PhysicsWorld& world,
       inc.agv = moving.empty() ? pick(working) : pick(moving);
       const Agv& a = st.agvs[inc.agv];
       inc.onset_speed = a.speed;
-      inc.node = nearest_node(c, a.place);
+      inc.node = agv_gp_node(c, a);
     }
     const Grid& g = c.L.raster.grid;
     if (inc.type == IncidentType::fire) {
@@ -303,6 +303,7 @@ void start_due_incidents(const SimContext& c, SimState& st, PhysicsWorld& world,
         Agv& a = st.agvs[inc.agv];
         a.failed = true;  // stops where it is; its reservations make it an obstacle
         a.speed = 0;
+        st.replan = true;
         break;
       }
       case IncidentType::shelf_anomaly: {
@@ -332,6 +333,7 @@ void start_due_incidents(const SimContext& c, SimState& st, PhysicsWorld& world,
           Agv& a = st.agvs[inc.agv];
           a.failed = true;  // a burning AGV halts, for good: others take over its work
           a.speed = 0;
+          st.replan = true;
           hand_over(c, st, inc.agv);
           inc.cluster = ignite(c, st, static_cast<size_t>(inc.cell), c.k.agv_fuel);
         } else {
@@ -426,7 +428,10 @@ void update_incidents(const SimContext& c, SimState& st, const PhysicsWorld& wor
         inc.cleared = true;
         record(st, {st.time, TraceKind::cleared, static_cast<int>(id)});
       }
-      if (inc.agv.valid() && inc.type == IncidentType::device_failure) st.agvs[inc.agv].failed = false;
+      if (inc.agv.valid() && inc.type == IncidentType::device_failure) {
+        st.agvs[inc.agv].failed = false;
+        st.replan = true;
+      }
       fire_over(inc);
     }
   }
@@ -435,7 +440,7 @@ void update_incidents(const SimContext& c, SimState& st, const PhysicsWorld& wor
     inc.type = IncidentType::device_failure;
     inc.onset = st.time;
     inc.agv = a;
-    inc.node = nearest_node(c, st.agvs[a].place);
+    inc.node = agv_gp_node(c, st.agvs[a]);
     inc.chain = true;  // follows from the fire; it has impact: the AGV cannot move
     inc.x = explanatory(c, st, world, inc);
     inc.p = severity(c.s.incidents.severity[static_cast<int>(IncidentType::device_failure)], inc.x);

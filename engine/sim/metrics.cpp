@@ -46,6 +46,8 @@ EpisodeMetrics compute_metrics(const SimContext& c, const SimState& st) {
   m.deadline_violations = k.deadline_violations;
   m.resource_exhaustions = k.resource_exhaustions;
   m.agv_contacts = k.agv_contacts;
+  m.agv_wait_share = k.agv_task_seconds > 0 ? k.agv_wait_seconds / k.agv_task_seconds : 0;
+  m.agv_metres_per_op = k.ops_done > 0 ? k.agv_metres / k.ops_done : 0;
   m.sim_time = st.time;
   m.blew_up = st.blew_up ? 1 : 0;
   return m;
@@ -72,6 +74,8 @@ std::vector<std::pair<std::string, double>> metric_list(const EpisodeMetrics& m)
           {"deadline_violations", m.deadline_violations},
           {"resource_exhaustions", m.resource_exhaustions},
           {"agv_contacts", m.agv_contacts},
+          {"agv_wait_share", m.agv_wait_share},
+          {"agv_metres_per_op", m.agv_metres_per_op},
           {"sim_time", m.sim_time},
           {"blew_up", m.blew_up}};
 }

@@ -15,6 +15,11 @@ Vec2 place_position(const SimContext& c, const GraphPlace& p, double* heading = 
 // The node a place counts as being at: its node, or the nearer end of its edge.
 NodeId nearest_node(const SimContext& c, const GraphPlace& p);
 
+// The same for an AGV on the lane graph.
+Vec2 lane_position(const SimContext& c, const GraphPlace& p, double* heading = nullptr);
+// The G' node an AGV counts as being at.
+NodeId agv_gp_node(const SimContext& c, const Agv& a);
+
 // Shortest node sequence from `from` to `to` (both included) over nodes and
 // edges the filters accept; empty when there is none. Deterministic.
 std::vector<NodeId> plan_route(const SimContext& c, NodeId from, NodeId to,

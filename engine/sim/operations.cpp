@@ -46,77 +46,36 @@ std::vector<int> stations_of(const Scenario& s, StationKind kind) {
   return out;
 }
 
-NodeId pickup_node(const Task& t) { return t.inbound ? t.station_node : t.node; }
-NodeId dropoff_node(const Task& t) { return t.inbound ? t.node : t.station_node; }
+// Where on the lane graph an AGV picks up and drops off a task's goods.
+NodeId pickup_node(const Task& t) { return t.inbound ? t.lane_station : t.lane_node; }
+NodeId dropoff_node(const Task& t) { return t.inbound ? t.lane_node : t.lane_station; }
 NodeId agv_node(const Agv& a) { return a.place.at_node() ? a.place.from : a.place.to; }
 
-// --- reservations -------------------------------------------------------------
+// --- reservations ---------------------------------------------------------------
 //
-// An AGV holds the node it stands on and, to move, the edge and node ahead,
-// and every node and edge close enough that another AGV there could touch it;
-// it lets each go once past. It looks ahead through junctions to the next
-// corridor node, so it never waits on a junction. Where AGVs end up waiting on
-// each other in a cycle (two meeting in a corridor), the least urgent one
-// retreats to the nearest node off the other's way (resolve_deadlocks).
+// The fleet's plans (traffic.hpp) order who goes where first; reservations
+// keep the bodies apart whatever the timing: an AGV holds the node it stands
+// on and, to move, the edge and node ahead, and every node and edge close
+// enough that another AGV there could touch it, and lets each go once past.
 
 template <class I>
 bool free_for(const IdVec<I, AgvId>& holders, I r, AgvId me) { return !holders[r].valid() || holders[r] == me; }
 
 bool node_available(const SimContext& c, const SimState& st, NodeId n, AgvId me) {
-  if (st.node_blocked[n] || !free_for(st.node_holder, n, me)) return false;
-  for (NodeId m : c.node_conflicts[n])
+  if (st.lane_node_blocked[n] || !free_for(st.node_holder, n, me)) return false;
+  for (NodeId m : c.conflicts.node_conflicts[n])
     if (!free_for(st.node_holder, m, me)) return false;
-  for (EdgeId e : c.node_near_edges[n])
+  for (EdgeId e : c.conflicts.node_near_edges[n])
     if (!free_for(st.edge_holder, e, me)) return false;
   return true;
 }
 
 bool edge_available(const SimContext& c, const SimState& st, EdgeId e, AgvId me) {
-  if (st.edge_blocked[e] || !free_for(st.edge_holder, e, me)) return false;
-  for (NodeId n : c.edge_near_nodes[e])
+  if (st.lane_edge_blocked[e] || !free_for(st.edge_holder, e, me)) return false;
+  for (NodeId n : c.conflicts.edge_near_nodes[e])
     if (!free_for(st.node_holder, n, me)) return false;
-  return true;
-}
-
-struct Step {
-  EdgeId edge;
-  NodeId node;
-};
-
-// A way ahead is a few steps (through a junction cluster): no heap needed.
-struct Way {
-  std::array<Step, 12> steps;
-  int n = 0;
-  const Step* begin() const { return steps.data(); }
-  const Step* end() const { return steps.data() + n; }
-  bool empty() const { return n == 0; }
-};
-
-// The way ahead from `from` along the route from index k: the next step, and
-// on through junctions (degree != 2) to the next corridor node or the goal.
-Way way_ahead(const SimContext& c, const Agv& a, NodeId from, size_t k) {
-  Way out;
-  NodeId at = from;
-  for (size_t i = k; i < a.route.size() && out.n < static_cast<int>(out.steps.size()); ++i) {
-    const NodeId next = a.route[i];
-    const EdgeId e = c.edge_between(at, next);
-    if (!e.valid()) break;
-    out.steps[out.n++] = {e, next};
-    if (next == a.goal || c.L.gp.degree(next) == 2) break;
-    at = next;
-  }
-  return out;
-}
-
-bool acquire_ahead(const SimContext& c, SimState& st, AgvId me, NodeId from, size_t k) {
-  const Way way = way_ahead(c, st.agvs[me], from, k);
-  if (way.empty()) return false;
-  for (const Step& s : way)
-    if (!edge_available(c, st, s.edge, me) || !node_available(c, st, s.node, me)) return false;
-  for (const Step& s : way) {
-    st.edge_holder[s.edge] = me;
-    st.node_holder[s.node] = me;
-  }
+  for (EdgeId x : c.conflicts.edge_conflicts[e])
+    if (!free_for(st.edge_holder, x, me)) return false;
   return true;
 }
 
@@ -128,41 +87,191 @@ void release_edge(SimState& st, EdgeId e, AgvId me) {
   if (e.valid() && st.edge_holder[e] == me) st.edge_holder[e] = kNone;
 }
 
-// Where other AGVs stand still (waiting, handling, parked, stopped): routes go
-// round them when they can.
-bool stands_at(const SimState& st, NodeId n, AgvId me) {
-  for (size_t i = 0; i < st.agvs.size(); ++i) {
-    const Agv& o = st.agvs[i];
-    if (static_cast<AgvId>(i) != me && o.place.at_node() && o.place.from == n) return true;
-  }
-  return false;
+// Lets go of every reservation an AGV no longer needs: it keeps the node it
+// stands on (or the edge it drives and its end, and the node it left while
+// still close to it) and, driving through, its next visit.
+void tidy_holds(SimState& st, AgvId id) {
+  const Agv& a = st.agvs[id];
+  if (a.failed) return;
+  const std::vector<Visit>& plan = st.traffic.visits(id.index());
+  const Visit* next = a.next_ready && static_cast<size_t>(a.visit) + 1 < plan.size() ? &plan[static_cast<size_t>(a.visit) + 1] : nullptr;
+  const auto keep_node = [&](NodeId n) {
+    return n == a.place.to || (n == a.place.from && (a.place.at_node() || a.held_from)) || (next && n == next->node);
+  };
+  const auto keep_edge = [&](EdgeId e) { return e == a.place.edge || (next && e == next->via); };
+  for (size_t n = 0; n < st.node_holder.size(); ++n)
+    if (st.node_holder[n] == id && !keep_node(NodeId(n))) st.node_holder[n] = kNone;
+  for (size_t e = 0; e < st.edge_holder.size(); ++e)
+    if (st.edge_holder[e] == id && !keep_edge(EdgeId(e))) st.edge_holder[e] = kNone;
 }
 
-// Plans the route to `goal` round fallen cargo and stopped AGVs, and round
-// AGVs standing still when that is possible.
+// How far each AGV has come along its plan, for the dependency graph.
+void fill_progress(const SimState& st, std::vector<int>& progress) {
+  progress.resize(st.agvs.size());
+  for (size_t i = 0; i < st.agvs.size(); ++i) progress[i] = st.agvs[i].visit - (st.agvs[i].reached ? 0 : 1);
+}
+
+// Takes the next visit of its plan when the plan's order and the
+// reservations let it: holds that edge and node.
+bool take_next(const SimContext& c, SimState& st, SimScratch& sc, AgvId id) {
+  const Agv& a = st.agvs[id];
+  const std::vector<Visit>& plan = st.traffic.visits(id.index());
+  const size_t k = static_cast<size_t>(a.visit) + 1;
+  if (k >= plan.size()) return false;
+  const Visit& v = plan[k];
+  if (!v.via.valid()) return false;
+  if (st.traffic.ghosts) return true;  // AGVs pass through each other
+  fill_progress(st, sc.progress);
+  if (!st.traffic.may_start(c.traffic, id.index(), k, sc.progress)) return false;
+  if (!edge_available(c, st, v.via, id) || !node_available(c, st, v.node, id)) return false;
+  st.edge_holder[v.via] = id;
+  st.node_holder[v.node] = id;
+  return true;
+}
+
+// A shortest way to `goal` round fallen cargo and stopped AGVs, through
+// them when there is no other (it waits for the way to clear).
 void set_route(const SimContext& c, SimState& st, SimScratch& sc, AgvId id, NodeId goal) {
   Agv& a = st.agvs[id];
-  if (a.goal != goal) a.goal_since = st.time;
+  if (a.goal != goal) {
+    a.goal_since = st.time;
+    st.replan = true;
+  }
   a.goal = goal;
   const NodeId from = agv_node(a);
   auto hard = [&](NodeId n) {
-    if (st.node_blocked[n]) return false;
+    if (st.lane_node_blocked[n]) return false;
     const AgvId h = st.node_holder[n];
     return !h.valid() || h == id || !st.agvs[h].failed;
   };
   auto hard_edge = [&](EdgeId e) {
-    if (st.edge_blocked[e]) return false;
+    if (st.lane_edge_blocked[e]) return false;
     const AgvId h = st.edge_holder[e];
     return !h.valid() || h == id || !st.agvs[h].failed;
   };
-  auto soft = [&](NodeId n) { return hard(n) && (n == goal || !stands_at(st, n, id)); };
   std::vector<NodeId>& path = sc.path;
-  c.L.gp.shortest_path(from, goal, path, sc.search, soft, hard_edge);
-  if (path.empty()) c.L.gp.shortest_path(from, goal, path, sc.search, hard, hard_edge);
-  if (path.empty()) c.L.gp.shortest_path(from, goal, path, sc.search);  // wait for the way to clear
-  // The route lists the nodes still to reach; on an edge it starts with its end.
-  a.route.assign(path.begin() + (path.empty() || !a.place.at_node() ? 0 : 1), path.end());
-  if (!a.place.at_node() && a.route.empty()) a.route.push_back(a.place.to);
+  drive_path(c.L.lanes, from, goal, path, sc.search, hard, hard_edge);
+  if (path.empty()) drive_path(c.L.lanes, from, goal, path, sc.search);
+  a.route.assign(path.begin() + (path.empty() ? 0 : 1), path.end());
+}
+
+// Where an AGV goes once its handling is over.
+NodeId next_goal(const SimState& st, const Agv& a) {
+  if (a.mode == AgvMode::loading) return dropoff_node(st.tasks[a.task]);
+  if (a.mode == AgvMode::unloading) return a.home;
+  return a.goal.valid() ? a.goal : a.home;
+}
+
+// An idle AGV parked on the way of one with work moves its parking place off
+// every such way (the nearest free node that no way runs through or near),
+// so when it has to give way it goes somewhere and stays there.
+void clear_the_ways(const SimContext& c, SimState& st, SimScratch& sc) {
+  const OperationGraph& g = c.L.lanes.g;
+  IdVec<NodeId, uint8_t>& on_way = sc.on_way;
+  on_way.assign(g.nodes.size(), 0);
+  const auto mark = [&](NodeId n) {
+    on_way[n] = 1;
+    for (NodeId m : c.conflicts.node_conflicts[n]) on_way[m] = 1;
+  };
+  for (const Agv& a : st.agvs) {
+    if (!a.task.valid() || a.failed) continue;
+    NodeId at = a.place.at_node() ? a.place.from : a.place.to;
+    mark(at);
+    for (NodeId n : a.route) {
+      mark(n);
+      const EdgeId e = c.lane_between(at, n);
+      if (e.valid())
+        for (NodeId m : c.conflicts.edge_near_nodes[e]) on_way[m] = 1;
+      at = n;
+    }
+  }
+  for (size_t i = 0; i < st.agvs.size(); ++i) {
+    Agv& a = st.agvs[i];
+    if (a.failed || a.task.valid() || !a.place.at_node() || a.place.from != a.home || !on_way[a.home]) continue;
+    // Breadth first over the lanes: the nearest node off every way, clear of
+    // junctions and stations and of every other AGV's home.
+    IdVec<NodeId, uint8_t>& seen = sc.seen;
+    seen.assign(g.nodes.size(), 0);
+    std::vector<NodeId>& queue = sc.queue;
+    queue.assign(1, a.home);
+    seen[a.home] = 1;
+    NodeId found;
+    for (size_t q = 0; q < queue.size() && !found.valid(); ++q) {
+      for (auto l = g.links_begin(queue[q]); l != g.links_end(queue[q]); ++l) {
+        const NodeId n = l->node;
+        if (seen[n] || !c.L.lanes.drivable(l->edge, queue[q])) continue;
+        seen[n] = 1;
+        queue.push_back(n);
+        if (on_way[n] || c.traffic.keep_clear(n) || (g.nodes[n].roles & kStation)) continue;
+        bool taken = false;
+        for (const Agv& o : st.agvs) taken |= o.home == n || o.place.from == n || o.place.to == n;
+        for (NodeId m : c.conflicts.node_conflicts[n])
+          for (const Agv& o : st.agvs) taken |= o.home == m;
+        if (!taken) {
+          found = n;
+          break;
+        }
+      }
+    }
+    if (!found.valid()) continue;
+    a.home = found;
+    a.mode = AgvMode::parking;
+    set_route(c, st, sc, static_cast<AgvId>(i), found);
+  }
+}
+
+// One planning round for the whole fleet, from where each AGV is now.
+void plan_traffic(const SimContext& c, SimState& st, SimScratch& sc) {
+  clear_the_ways(c, st, sc);
+  const double step = c.traffic.step, v = c.s.fleet.max_speed;
+  std::vector<TrafficAgent>& agents = sc.traffic_agents;
+  agents.assign(st.agvs.size(), TrafficAgent{});
+  for (size_t i = 0; i < st.agvs.size(); ++i) {
+    Agv& a = st.agvs[i];
+    TrafficAgent& t = agents[i];
+    t.fixed = a.failed;
+    if (a.place.at_node()) {
+      t.at = a.place.from;
+    } else {
+      t.at = a.place.to;
+      t.left = a.place.from;
+      t.edge = a.place.edge;
+      t.arrive = std::max(1, static_cast<int>(std::ceil((c.lane_length(a.place.edge) - a.place.along) / (v * step))));
+    }
+    t.busy = static_cast<int>(std::ceil(a.dwell / step));
+    t.goal = a.dwell > 0 ? next_goal(st, a) : (a.goal.valid() ? a.goal : t.at);
+    // Operations by when they set out (the longest under way first), idle AGVs last.
+    t.rank = a.task.valid() ? a.goal_since : 1e12 + static_cast<double>(i);
+    t.idle = !a.task.valid();
+  }
+  // What each AGV driving through already holds of its old plan's next visit.
+  std::vector<Visit>& held = sc.held_next;
+  held.assign(st.agvs.size(), Visit{});
+  for (size_t i = 0; i < st.agvs.size(); ++i) {
+    const Agv& a = st.agvs[i];
+    const std::vector<Visit>& old = st.traffic.visits(i);
+    if (a.next_ready && static_cast<size_t>(a.visit) + 1 < old.size()) held[i] = old[static_cast<size_t>(a.visit) + 1];
+  }
+  st.traffic.plan(c.traffic, agents, [&](NodeId n) { return !st.lane_node_blocked[n]; },
+                  [&](EdgeId e) { return !st.lane_edge_blocked[e]; });
+  for (size_t i = 0; i < st.agvs.size(); ++i) {
+    Agv& a = st.agvs[i];
+    const AgvId id = static_cast<AgvId>(i);
+    const std::vector<Visit>& plan = st.traffic.visits(i);
+    a.visit = 0;
+    a.reached = a.place.at_node();
+    // Driving through: it keeps that way when the new plan takes it too,
+    // else lets it go (and stops at the end of its edge).
+    if (a.next_ready && !(plan.size() > 1 && plan[1].via == held[i].via && plan[1].node == held[i].node)) {
+      if (held[i].via != a.place.edge) release_edge(st, held[i].via, id);
+      if (held[i].node != a.place.to && held[i].node != a.place.from) release_node(st, held[i].node, id);
+      a.next_ready = false;
+    }
+    tidy_holds(st, id);
+    if (!a.failed && a.goal.valid() && a.dwell <= 0) set_route(c, st, sc, id, a.goal);
+  }
+  st.replan = false;
+  st.next_replan = st.time + c.k.replan_period;
 }
 
 void finish_task(const SimContext& c, SimState& st, SimScratch& sc, PhysicsWorld& world, AgvId id) {
@@ -215,235 +324,6 @@ void after_dwell(const SimContext& c, SimState& st, SimScratch& sc, PhysicsWorld
   }
 }
 
-// Lower is more urgent: the task's deadline; AGVs without a task come last.
-double urgency(const SimState& st, AgvId id) {
-  const Agv& a = st.agvs[id];
-  return a.task == kNone ? 1e18 : st.tasks[a.task].deadline;
-}
-
-// The AGV whose reservation keeps `me` from its way ahead.
-AgvId blocker_ahead(const SimContext& c, const SimState& st, AgvId me) {
-  const Agv& a = st.agvs[me];
-  const auto other = [&](AgvId h) { return h.valid() && h != me; };
-  for (const Step& s : way_ahead(c, a, a.place.from, 0)) {
-    if (other(st.edge_holder[s.edge])) return st.edge_holder[s.edge];
-    if (other(st.node_holder[s.node])) return st.node_holder[s.node];
-    for (NodeId n : c.edge_near_nodes[s.edge])
-      if (other(st.node_holder[n])) return st.node_holder[n];
-    for (NodeId n : c.node_conflicts[s.node])
-      if (other(st.node_holder[n])) return st.node_holder[n];
-    for (EdgeId x : c.node_near_edges[s.node])
-      if (other(st.edge_holder[x])) return st.edge_holder[x];
-  }
-  return kNone;
-}
-
-// Sends `id` to the nearest node off `other`'s way (its node, its route and
-// anything close to them), over nodes no one else holds. False when there is
-// no such place.
-bool retreat(const SimContext& c, SimState& st, SimScratch& sc, AgvId id, AgvId other) {
-  Agv& a = st.agvs[id];
-  const Agv& o = st.agvs[other];
-  const OperationGraph& g = c.L.gp;
-  IdVec<NodeId, uint8_t>& in_way = sc.in_way;
-  in_way.assign(g.nodes.size(), 0);
-  const auto mark = [&](NodeId n) {
-    in_way[n] = 1;
-    for (NodeId m : c.node_conflicts[n]) in_way[m] = 1;
-  };
-  mark(agv_node(o));
-  for (NodeId n : o.route) mark(n);
-  // Not onto a station or another AGV's goal: it would stand in the way there.
-  for (size_t i = 0; i < g.nodes.size(); ++i)
-    if (g.nodes[i].roles & kStation) in_way[i] = 1;
-  for (const Agv& x : st.agvs)
-    if (x.goal != kNoNode && x.task != kNone) in_way[x.goal] = 1;
-  const auto held_by_other = [&](NodeId n) { return st.node_holder[n].valid() && st.node_holder[n] != id; };
-  IdVec<NodeId, NodeId>& prev = sc.prev;
-  IdVec<NodeId, uint8_t>& seen = sc.seen;
-  std::vector<NodeId>& queue = sc.queue;
-  prev.assign(g.nodes.size(), kNoNode);
-  seen.assign(g.nodes.size(), 0);
-  queue.assign(1, a.place.from);
-  seen[a.place.from] = 1;
-  for (size_t qi = 0; qi < queue.size(); ++qi) {
-    const NodeId n = queue[qi];
-    if (!in_way[n] && n != a.place.from) {
-      a.route.clear();
-      for (NodeId m = n; m != a.place.from; m = prev[m]) a.route.push_back(m);
-      std::reverse(a.route.begin(), a.route.end());
-      a.sidestep = true;
-      return true;
-    }
-    for (auto l = g.links_begin(n); l != g.links_end(n); ++l) {
-      if (seen[l->node] || held_by_other(l->node) || st.node_blocked[l->node] || st.edge_blocked[l->edge]) continue;
-      // The first step must be free to take now, or the retreat goes nowhere.
-      if (n == a.place.from && (!edge_available(c, st, l->edge, id) || !node_available(c, st, l->node, id))) continue;
-      seen[l->node] = 1;
-      prev[l->node] = n;
-      queue.push_back(l->node);
-    }
-  }
-  return false;
-}
-
-// Another AGV stands on `id`'s goal, or set out earlier for the same dead
-// end (a station spur takes one AGV at a time, and the way in is the way out).
-bool goal_claimed(const SimContext& c, const SimState& st, AgvId id) {
-  const Agv& a = st.agvs[id];
-  if (a.goal == kNoNode) return false;
-  if (st.node_holder[a.goal].valid() && st.node_holder[a.goal] != id) return true;
-  if (c.L.gp.degree(a.goal) > 1) return false;
-  // Far off, drive on; the queue forms only near the spur.
-  double left = 0;
-  NodeId at = a.place.from;
-  for (NodeId n : a.route) {
-    left += c.edge_length(c.edge_between(at, n));
-    at = n;
-  }
-  if (left > c.k.spur_queue_distance) return false;
-  for (size_t i = 0; i < st.agvs.size(); ++i) {
-    const Agv& o = st.agvs[i];
-    if (static_cast<AgvId>(i) == id || o.failed || o.goal != a.goal || o.task == kNone || o.dwell > 0) continue;
-    if (o.mode != AgvMode::to_pickup && o.mode != AgvMode::to_dropoff) continue;
-    if (o.goal_since < a.goal_since || (o.goal_since == a.goal_since && static_cast<AgvId>(i) < id)) return true;
-  }
-  return false;
-}
-
-bool parked(const Agv& o) {
-  return !o.failed && o.task == kNone && o.place.at_node() && o.route.empty() && o.dwell <= 0;
-}
-
-// Moves an idle AGV out of `requester`'s way; when idle AGVs box it in, those
-// move first (it follows on a later round).
-bool nudge(const SimContext& c, SimState& st, SimScratch& sc, AgvId o, AgvId requester, int depth) {
-  // Home first (a place few routes pass), when the way there opens now and
-  // does not run along the requester's way.
-  Agv& a = st.agvs[o];
-  if (a.place.from != a.home) {
-    set_route(c, st, sc, o, a.home);
-    const Agv& r = st.agvs[requester];
-    const bool along = !a.route.empty() && std::find(r.route.begin(), r.route.end(), a.route.front()) != r.route.end();
-    const EdgeId e = a.route.empty() ? kNoEdge : c.edge_between(a.place.from, a.route.front());
-    if (!along && e.valid() && edge_available(c, st, e, o) && node_available(c, st, a.route.front(), o)) {
-      a.mode = AgvMode::parking;
-      return true;
-    }
-    a.route.clear();
-    a.goal = a.place.from;
-  }
-  if (retreat(c, st, sc, o, requester)) return true;
-  if (depth >= 6) return false;
-  const NodeId at = st.agvs[o].place.from;
-  for (auto l = c.L.gp.links_begin(at); l != c.L.gp.links_end(at); ++l) {
-    const AgvId q = st.node_holder[l->node];
-    if (q.valid() && q != requester && q != o && parked(st.agvs[q]) && nudge(c, st, sc, q, o, depth + 1)) return true;
-  }
-  return false;
-}
-
-bool waiting(const Agv& a) { return !a.failed && a.place.at_node() && !a.moving && a.dwell <= 0 && !a.route.empty(); }
-
-// AGVs waiting on each other in a cycle: the least urgent that can, retreats.
-// An idle AGV parked in someone's way moves off it.
-void resolve_deadlocks(const SimContext& c, SimState& st, SimScratch& sc) {
-  const size_t n = st.agvs.size();
-  IdVec<AgvId, AgvId>& waits_for = sc.waits_for;
-  waits_for.assign(n, kNone);
-  for (size_t i = 0; i < n; ++i)
-    if (waiting(st.agvs[i]) && st.agvs[i].waited >= 1.0) waits_for[i] = blocker_ahead(c, st, static_cast<AgvId>(i));
-  for (size_t i = 0; i < n; ++i) {
-    const AgvId b = waits_for[i];
-    if (b.valid() && parked(st.agvs[b])) nudge(c, st, sc, b, static_cast<AgvId>(i), 0);
-  }
-  // An AGV waiting for its goal to be free, standing in another's way, steps off it.
-  for (size_t i = 0; i < n; ++i) {
-    const AgvId b = waits_for[i];
-    if (b.valid() && st.agvs[b].waiting_claim && waiting(st.agvs[b])) retreat(c, st, sc, b, static_cast<AgvId>(i));
-  }
-  // An idle AGV standing on another's goal goes home (or anywhere else).
-  for (size_t i = 0; i < n; ++i) {
-    const Agv& a = st.agvs[i];
-    if (!waiting(a) || a.goal == kNoNode) continue;
-    const AgvId h = st.node_holder[a.goal];
-    if (!h.valid() || h == static_cast<AgvId>(i)) continue;
-    Agv& o = st.agvs[h];
-    if (o.failed || o.task != kNone || !o.place.at_node() || !o.route.empty() || o.dwell > 0) continue;
-    if (o.home != a.goal) {
-      o.mode = AgvMode::parking;
-      set_route(c, st, sc, h, o.home);
-    } else {
-      retreat(c, st, sc, h, static_cast<AgvId>(i));
-    }
-  }
-  // Waiting long on anything at all: step back out of the blocker's way.
-  for (size_t i = 0; i < n; ++i)
-    if (waits_for[i].valid() && st.agvs[i].waited >= c.k.give_way_wait) {
-      if (retreat(c, st, sc, static_cast<AgvId>(i), waits_for[i])) st.agvs[i].waited = 0;
-    }
-  // Jammed for long all the same: a step to a neighbour picked at random (but
-  // reproducibly) breaks the symmetry that keeps a knot tied.
-  for (size_t i = 0; i < n; ++i) {
-    Agv& a = st.agvs[i];
-    if (!waiting(a) || a.waited < c.k.jam_wait) continue;
-    std::vector<std::pair<EdgeId, NodeId>> free;
-    for (auto l = c.L.gp.links_begin(a.place.from); l != c.L.gp.links_end(a.place.from); ++l)
-      if (edge_available(c, st, l->edge, static_cast<AgvId>(i)) && node_available(c, st, l->node, static_cast<AgvId>(i)) &&
-          !(c.L.gp.nodes[l->node].roles & kStation))
-        free.push_back({l->edge, l->node});
-    if (free.empty()) continue;
-    Rng pick(static_cast<uint64_t>(st.step) * 7919 + i);
-    a.route.assign(1, free[static_cast<size_t>(pick.uniform_int(0, static_cast<int64_t>(free.size()) - 1))].second);
-    a.sidestep = true;
-    a.waited = 0;
-  }
-  IdVec<AgvId, uint8_t>& done = sc.done;
-  std::vector<AgvId>& chain = sc.chain;
-  IdVec<AgvId, int>& pos = sc.pos;
-  done.assign(n, 0);
-  for (size_t start = 0; start < n; ++start) {
-    // Follow the waits-for chain; a repeat closes a cycle.
-    chain.clear();
-    pos.assign(n, -1);
-    AgvId cur = static_cast<AgvId>(start);
-    while (cur.valid() && !done[cur] && pos[cur] < 0) {
-      pos[cur] = static_cast<int>(chain.size());
-      chain.push_back(cur);
-      cur = waits_for[cur];
-    }
-    for (AgvId x : chain) done[x] = 1;
-    if (!cur.valid() || pos[cur] < 0) continue;
-    std::vector<AgvId> cycle(chain.begin() + pos[cur], chain.end());
-    std::stable_sort(cycle.begin(), cycle.end(), [&](AgvId x, AgvId y) { return urgency(st, x) > urgency(st, y); });
-    bool freed = false;
-    for (AgvId x : cycle)
-      if ((freed = retreat(c, st, sc, x, waits_for[x]))) break;
-    // Everyone in the cycle boxed in: move a neighbour that boxes one of them in.
-    for (size_t k = 0; !freed && k < cycle.size(); ++k) {
-      const AgvId x = cycle[k];
-      const NodeId at = st.agvs[x].place.from;
-      for (auto l = c.L.gp.links_begin(at); !freed && l != c.L.gp.links_end(at); ++l) {
-        const AgvId y = st.node_holder[l->node];
-        if (!y.valid() || y == x || y == waits_for[x] || st.agvs[y].failed || !st.agvs[y].place.at_node() ||
-            st.agvs[y].dwell > 0 || st.agvs[y].moving)
-          continue;
-        freed = retreat(c, st, sc, y, x);
-      }
-    }
-  }
-}
-
-void wait_at_node(const SimContext& c, SimState& st, SimScratch& sc, AgvId id, double dt) {
-  Agv& a = st.agvs[id];
-  a.speed = 0;
-  const double before = a.waited;
-  a.waited += dt;
-  // Every few seconds, plan again round whoever stands still now.
-  if (std::floor(a.waited / c.k.replan_wait) > std::floor(before / c.k.replan_wait) && !a.sidestep)
-    set_route(c, st, sc, id, a.goal);
-}
-
 }  // namespace
 
 void release_all(SimState& st, AgvId id) {
@@ -457,7 +337,7 @@ void hand_over(const SimContext& c, SimState& st, AgvId id) {
   Agv& a = st.agvs[id];
   // It keeps what lies within touching distance of where it stands (as every
   // AGV's reservations do) and lets the rest of its way go.
-  const OperationGraph& g = c.L.gp;
+  const OperationGraph& g = c.L.lanes.g;
   for (size_t n = 0; n < g.nodes.size(); ++n)
     if (st.node_holder[n] == id && distance(g.nodes[n].pos, a.pos) >= c.agv_clearance) st.node_holder[n] = kNone;
   for (size_t e = 0; e < g.edges.size(); ++e) {
@@ -504,6 +384,8 @@ void generate_tasks(const SimContext& c, SimState& st, Rng& rng) {
     const std::vector<int>& pool = t.inbound ? in : out;
     t.station = pool[static_cast<size_t>(rng.uniform_int(0, static_cast<int64_t>(pool.size()) - 1))];
     t.station_node = c.L.gp.station_node[t.station];
+    t.lane_node = c.L.lanes.shelf_node[t.shelf];
+    t.lane_station = c.L.lanes.station_node[t.station];
     t.goods = static_cast<int>(rng.uniform_int(op.goods[0], op.goods[1]));
     t.release = rng.uniform(op.release[0], op.release[1]);
     // t_e: the transfer leg and an approach of the same length at full speed,
@@ -521,7 +403,7 @@ void place_agvs(const SimContext& c, SimState& st, PhysicsWorld& world) {
     Agv& a = st.agvs[static_cast<size_t>(i)];
     a.home = c.parking[static_cast<size_t>(i) % c.parking.size()];
     a.place = {a.home, a.home, kNoEdge, 0};
-    a.pos = c.L.gp.nodes[a.home].pos;
+    a.pos = c.L.lanes.g.nodes[a.home].pos;
     a.body = world.add_kinematic_box(c.s.fleet.size, {a.pos.x, a.pos.y, 0.5 * c.s.fleet.size.z + 0.01}, 0);
     if (!st.node_holder[a.home].valid()) st.node_holder[a.home] = AgvId(i);
   }
@@ -544,7 +426,7 @@ void dispatch_tasks(const SimContext& c, SimState& st, SimScratch& sc) {
     }
     if (idle.empty()) return;
     NodeDistances& d = sc.dist;
-    c.L.gp.distances_from(pickup_node(st.tasks[t]), d, sc.search);
+    distances_to(c.L.lanes, pickup_node(st.tasks[t]), d, sc.search);
     AgvId best = idle[0];
     for (AgvId a : idle)
       if (d[agv_node(st.agvs[a])] < d[agv_node(st.agvs[best])]) best = a;
@@ -566,15 +448,11 @@ void dispatch_tasks(const SimContext& c, SimState& st, SimScratch& sc) {
     }
     set_route(c, st, sc, best, pickup_node(task));
     a.next_ready = false;
-    a.sidestep = false;
   }
 }
 
 void drive_agvs(const SimContext& c, SimState& st, SimScratch& sc, PhysicsWorld& world, double dt) {
-  if (st.time >= st.next_deadlock_check) {
-    resolve_deadlocks(c, st, sc);
-    st.next_deadlock_check = st.time + 0.5;
-  }
+  if (st.replan || st.time >= st.next_replan) plan_traffic(c, st, sc);
   const double vmax = c.s.fleet.max_speed, acc = c.k.agv_accel;
   for (size_t i = 0; i < st.agvs.size(); ++i) {
     const AgvId id = static_cast<AgvId>(i);
@@ -583,6 +461,7 @@ void drive_agvs(const SimContext& c, SimState& st, SimScratch& sc, PhysicsWorld&
       a.speed = 0;
       continue;
     }
+    if (a.task.valid()) st.counters.agv_task_seconds += dt;
     if (a.dwell > 0) {
       a.dwell -= dt;
       if (a.dwell <= 0) {
@@ -592,70 +471,71 @@ void drive_agvs(const SimContext& c, SimState& st, SimScratch& sc, PhysicsWorld&
       continue;
     }
     if (a.place.at_node()) {
-      if (a.route.empty()) {
-        a.speed = 0;
+      a.speed = 0;
+      if (a.place.from == a.goal && (a.mode == AgvMode::to_pickup || a.mode == AgvMode::to_dropoff || a.mode == AgvMode::parking)) {
+        arrive(c, st, world, id);
         a.waited = 0;
-        if (a.sidestep) {
-          a.sidestep = false;
-          if (a.mode == AgvMode::idle && a.place.from != a.home) a.mode = AgvMode::parking;  // back home later
-          if (a.mode != AgvMode::idle) set_route(c, st, sc, id, a.mode == AgvMode::parking ? a.home : a.goal);
-        } else if (a.mode == AgvMode::to_pickup || a.mode == AgvMode::to_dropoff || a.mode == AgvMode::parking) {
-          if (agv_node(a) == a.goal) arrive(c, st, world, id);
-          else set_route(c, st, sc, id, a.goal);
-        }
         continue;
       }
-      // Never queue up to a goal another AGV stands on or is bound for first
-      // (a station at the end of a spur, above all): wait here, off its way.
-      a.waiting_claim = !a.sidestep && goal_claimed(c, st, id);
-      if (a.waiting_claim || !acquire_ahead(c, st, id, a.place.from, 0)) {
-        wait_at_node(c, st, sc, id, dt);
+      if (!take_next(c, st, sc, id)) {
+        if (a.mode != AgvMode::idle) a.waited += dt;
+        if (a.task.valid()) st.counters.agv_wait_seconds += dt;
         continue;
       }
-      a.waited = 0;
+      const Visit& v = st.traffic.visits(i)[static_cast<size_t>(a.visit) + 1];
+      ++a.visit;
+      a.reached = false;
       a.moving = true;
-      a.place = {a.place.from, a.route.front(), c.edge_between(a.place.from, a.route.front()), 0};
+      a.place = {a.place.from, v.node, v.via, 0};
       a.held_from = true;
     }
-    // On an edge: take the way on before the end, else brake to stop there.
-    const double len = c.edge_length(a.place.edge);
-    if (!a.next_ready && a.moving && a.route.size() >= 2 &&
-        len - a.place.along < 0.5 * a.speed * a.speed / acc + 0.5)
-      a.next_ready = acquire_ahead(c, st, id, a.place.to, 1);
+    // On an edge: take the next visit before the end, else brake to stop there.
+    const double len = c.lane_length(a.place.edge);
+    if (!a.next_ready && len - a.place.along < 0.5 * a.speed * a.speed / acc + 0.5) {
+      a.next_ready = take_next(c, st, sc, id);
+    }
     const double rem = len - a.place.along;
     const double target = a.next_ready ? vmax : std::min(vmax, std::sqrt(2 * acc * std::max(rem, 0.0)));
     a.speed = std::max(approach(a.speed, target, acc, dt), std::min(0.1, vmax));  // never stall short of the node
     a.place.along += a.speed * dt;
+    st.counters.agv_metres += a.speed * dt;
+    const std::vector<Visit>& plan = st.traffic.visits(i);
+    const Visit* next = a.next_ready ? &plan[static_cast<size_t>(a.visit) + 1] : nullptr;
     // The node left behind is let go once clear of it, unless the way on
     // comes back through it (a U-turn).
-    const auto needed_ahead = [&](NodeId n, EdgeId e) {
-      if (!a.next_ready) return false;
-      for (const Step& w : way_ahead(c, a, a.place.to, 1))
-        if (w.node == n || w.edge == e) return true;
-      return false;
-    };
-    if (a.held_from && a.place.along > c.agv_clearance && !needed_ahead(a.place.from, kNoEdge)) {
+    if (a.held_from && a.place.along > c.agv_clearance && !(next && next->node == a.place.from)) {
       release_node(st, a.place.from, id);
       a.held_from = false;
     }
     if (a.place.along >= len) {
       const NodeId to = a.place.to;
       const double over = a.place.along - len;
-      if (!needed_ahead(kNoNode, a.place.edge)) release_edge(st, a.place.edge, id);
-      if (a.held_from && !needed_ahead(a.place.from, kNoEdge)) release_node(st, a.place.from, id);
+      if (!(next && next->via == a.place.edge)) release_edge(st, a.place.edge, id);
+      if (a.held_from && !(next && next->node == a.place.from)) release_node(st, a.place.from, id);
       a.held_from = false;
-      a.route.erase(a.route.begin());
-      if (a.next_ready && !a.route.empty()) {
-        a.place = {to, a.route.front(), c.edge_between(to, a.route.front()), over};
+      a.reached = true;
+      if (!a.route.empty() && a.route.front() == to) a.route.erase(a.route.begin());
+      if (next && !(to == a.goal && a.mode != AgvMode::idle)) {
+        a.place = {to, next->node, next->via, over};
+        ++a.visit;
+        a.reached = false;
         a.held_from = true;
       } else {
+        if (next) {  // at its goal after all: what it took on past it goes back
+          release_edge(st, next->via, id);
+          if (next->node != to) release_node(st, next->node, id);
+        }
         a.place = {to, to, kNoEdge, 0};
         a.speed = 0;
         a.moving = false;
       }
       a.next_ready = false;
+      tidy_holds(st, id);
     }
-    pose_on_graph(c, a, 0.5 * c.s.fleet.size.z + 0.01, world);
+    double heading = a.yaw;
+    a.pos = lane_position(c, a.place, &heading);
+    if (!a.place.at_node()) a.yaw = heading;
+    world.set_kinematic_pose(a.body, {a.pos.x, a.pos.y, 0.5 * c.s.fleet.size.z + 0.01}, a.yaw);
   }
 }
 

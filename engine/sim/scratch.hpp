@@ -16,17 +16,15 @@ namespace wire::engine {
 
 struct SimScratch {
   SearchScratch search;
-  // Operations: routes, dispatch, deadlock cycles.
+  // Operations: routes, dispatch, the fleet's planning rounds.
   std::vector<NodeId> path;
   std::vector<TaskId> ready;
   std::vector<AgvId> idle;
   NodeDistances dist;
-  IdVec<AgvId, AgvId> waits_for;
-  std::vector<AgvId> chain;
-  IdVec<AgvId, uint8_t> done;
-  IdVec<AgvId, int> pos;
-  IdVec<NodeId, uint8_t> in_way, seen;  // retreat's search
-  IdVec<NodeId, NodeId> prev;
+  std::vector<TrafficAgent> traffic_agents;
+  std::vector<Visit> held_next;
+  std::vector<int> progress;
+  IdVec<NodeId, uint8_t> on_way, seen;  // clearing the ways of parked AGVs
   std::vector<NodeId> queue;
   // Fire: packages burning, clusters' HRR weights, cells ignited by the last update.
   std::vector<uint32_t> flames;

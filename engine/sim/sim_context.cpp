@@ -4,26 +4,25 @@
 #include <cmath>
 #include <numeric>
 
-#include "engine/sim/traffic.hpp"
-
 namespace wire::engine {
 SimContext::SimContext(const Scenario& sc, const Layout& lay) : s(sc), L(lay) {
   const OperationGraph& gp = L.gp;
-  edge_arc.resize(gp.edges.size());
-  for (size_t e = 0; e < gp.edges.size(); ++e) {
-    const auto& path = gp.edges[e].path;
-    auto& arc = edge_arc[e];
-    arc.assign(path.size(), 0.0);
-    for (size_t i = 1; i < path.size(); ++i) arc[i] = arc[i - 1] + distance(path[i - 1], path[i]);
-  }
+  const auto arcs = [](const OperationGraph& g, IdVec<EdgeId, std::vector<double>>& out) {
+    out.resize(g.edges.size());
+    for (size_t e = 0; e < g.edges.size(); ++e) {
+      const auto& path = g.edges[e].path;
+      auto& arc = out[e];
+      arc.assign(path.size(), 0.0);
+      for (size_t i = 1; i < path.size(); ++i) arc[i] = arc[i - 1] + distance(path[i - 1], path[i]);
+    }
+  };
+  arcs(gp, edge_arc);
+  arcs(L.lanes.g, lane_arc);
 
-  // Two AGVs whose centres are closer than their footprints' diagonal may
-  // touch (the rule the traffic planner shares, traffic.hpp).
   agv_clearance = engine::agv_clearance(s);
-  ReservationConflicts rc = reservation_conflicts(gp, agv_clearance);
-  node_conflicts = std::move(rc.node_conflicts);
-  edge_near_nodes = std::move(rc.edge_near_nodes);
-  node_near_edges = std::move(rc.node_near_edges);
+  conflicts = reservation_conflicts(L.lanes.g, agv_clearance);
+  traffic = make_traffic_map(L.lanes.g, conflicts, &L.lanes.one_way, &L.lanes.junction, s.fleet.max_speed, k.plan_step,
+                             k.plan_window);
 
   // Parking: chargers first, then places few routes pass through (a sampled
   // count of shortest paths between shelves and stations), spread apart so
@@ -67,13 +66,15 @@ SimContext::SimContext(const Scenario& sc, const Layout& lay) : s(sc), L(lay) {
   };
   std::stable_sort(rest.begin(), rest.end(), [&](NodeId a, NodeId b) { return penalty(a) < penalty(b); });
   order.insert(order.end(), rest.begin(), rest.end());
-  IdVec<NodeId, uint8_t> taken(gp.nodes.size(), 0);
+  // On the lane graph: a node inside a two-lane corridor parks on a lane.
+  for (NodeId& n : order) n = L.lanes.of_gp(n);
+  IdVec<NodeId, uint8_t> taken(L.lanes.g.nodes.size(), 0);
   for (NodeId n : order) {
     if (static_cast<int>(parking.size()) >= s.fleet.count) break;
     if (taken[n]) continue;
     parking.push_back(n);
     taken[n] = 1;
-    for (NodeId m : node_conflicts[n]) taken[m] = 1;
+    for (NodeId m : conflicts.node_conflicts[n]) taken[m] = 1;
   }
   for (NodeId n : order) {  // more AGVs than spread-out places: share what is left
     if (static_cast<int>(parking.size()) >= s.fleet.count) break;
@@ -111,9 +112,8 @@ SimContext::SimContext(const Scenario& sc, const Layout& lay) : s(sc), L(lay) {
   for (const Shelf& sh : s.shelves) total_goods_value += s.type_of(sh).goods() * s.type_of(sh).good_value;
 }
 
-Vec2 SimContext::edge_point(EdgeId e, NodeId from, double along, double* heading) const {
-  const OpEdge& ed = L.gp.edges[e];
-  const auto& arc = edge_arc[e];
+namespace {
+Vec2 point_on(const OpEdge& ed, const std::vector<double>& arc, NodeId from, double along, double* heading) {
   const double len = arc.back();
   double t = std::clamp(from == ed.a ? along : len - along, 0.0, len);
   size_t i = static_cast<size_t>(std::upper_bound(arc.begin(), arc.end(), t) - arc.begin());
@@ -128,10 +128,22 @@ Vec2 SimContext::edge_point(EdgeId e, NodeId from, double along, double* heading
   return a + u * (b - a);
 }
 
-EdgeId SimContext::edge_between(NodeId a, NodeId b) const {
-  for (auto l = L.gp.links_begin(a); l != L.gp.links_end(a); ++l)
+EdgeId between(const OperationGraph& g, NodeId a, NodeId b) {
+  for (auto l = g.links_begin(a); l != g.links_end(a); ++l)
     if (l->node == b) return l->edge;
   return kNoEdge;
 }
+}  // namespace
+
+Vec2 SimContext::edge_point(EdgeId e, NodeId from, double along, double* heading) const {
+  return point_on(L.gp.edges[e], edge_arc[e], from, along, heading);
+}
+
+Vec2 SimContext::lane_point(EdgeId e, NodeId from, double along, double* heading) const {
+  return point_on(L.lanes.g.edges[e], lane_arc[e], from, along, heading);
+}
+
+EdgeId SimContext::edge_between(NodeId a, NodeId b) const { return between(L.gp, a, b); }
+EdgeId SimContext::lane_between(NodeId a, NodeId b) const { return between(L.lanes.g, a, b); }
 
 }  // namespace wire::engine

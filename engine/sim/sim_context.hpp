@@ -9,6 +9,7 @@
 
 #include "engine/layout/layout.hpp"
 #include "engine/scenario/scenario.hpp"
+#include "engine/sim/traffic.hpp"
 
 namespace wire::engine {
 
@@ -41,10 +42,9 @@ struct ModelConstants {
   double depot_range = 2.0;            // m
   double blocking_period = 0.5;        // s between fallen-cargo blocking updates
   double dispatch_period = 0.5;        // s between dispatch rounds
-  double replan_wait = 3.0;            // s an AGV waits before re-routing
-  double spur_queue_distance = 10.0;   // m: within this of a busy dead-end goal, wait
-  double give_way_wait = 20.0;         // s an AGV waits before stepping out of its blocker's way
-  double jam_wait = 40.0;              // s: still stuck, a random step aside
+  double replan_period = 1.0;          // s between the fleet's planning rounds (RHCR's h)
+  double plan_step = 0.5;              // s per step of the traffic plans
+  int plan_window = 24;                // steps planned ahead (RHCR's w: 12 s)
 };
 
 struct CargoSlot {
@@ -56,14 +56,14 @@ struct SimContext {
   const Layout& L;
   ModelConstants k;
 
-  // Edge geometry: cumulative arclength at each path point.
-  IdVec<EdgeId, std::vector<double>> edge_arc;
+  // Edge geometry: cumulative arclength at each path point, of G' (for
+  // responders) and of the lane graph (for AGVs).
+  IdVec<EdgeId, std::vector<double>> edge_arc, lane_arc;
+  double agv_clearance = 0;  // m: centres closer than this may touch
   // Reservation conflicts (docs/model.md): nodes within the AGV clearance of a
   // node, and nodes within it of an edge's inner part.
-  IdVec<NodeId, std::vector<NodeId>> node_conflicts;
-  IdVec<EdgeId, std::vector<NodeId>> edge_near_nodes;
-  IdVec<NodeId, std::vector<EdgeId>> node_near_edges;  // the inverse of edge_near_nodes
-  double agv_clearance = 0;  // m: centres closer than this may touch
+  ReservationConflicts conflicts;
+  TrafficMap traffic;        // G' as the fleet's planner sees it (refers to the above)
   std::vector<NodeId> parking;  // one per AGV
 
   // Cargo: size and slots per shelf type (levels x goods_per_level).
@@ -77,10 +77,15 @@ struct SimContext {
   double total_goods_value = 0;
 
   SimContext(const Scenario& s, const Layout& L);
+  SimContext(const SimContext&) = delete;  // `traffic` refers into it
 
   // Position and heading at `along` metres on edge e driven from node `from`.
   Vec2 edge_point(EdgeId e, NodeId from, double along, double* heading = nullptr) const;
   double edge_length(EdgeId e) const { return L.gp.edges[e].length; }
+  // The same on the lane graph (AGVs).
+  Vec2 lane_point(EdgeId e, NodeId from, double along, double* heading = nullptr) const;
+  double lane_length(EdgeId e) const { return L.lanes.g.edges[e].length; }
+  EdgeId lane_between(NodeId a, NodeId b) const;
   // How far a fallen box of shelf type `type` blocks G' nodes and edges: an
   // AGV's half-width plus the box's half-diagonal.
   double cargo_reach(int type) const {

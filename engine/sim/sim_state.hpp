@@ -13,6 +13,7 @@
 #include "engine/layout/op_graph.hpp"
 #include "engine/physics/physics_world.hpp"
 #include "engine/scenario/scenario.hpp"
+#include "engine/sim/traffic.hpp"
 
 namespace wire::engine {
 
@@ -38,6 +39,8 @@ struct Task {
   NodeId node = kNoNode;       // v'_i
   int station = 0;             // inbound: source station; outbound: ga_i
   NodeId station_node = kNoNode;
+  NodeId lane_node = kNoNode;  // where AGVs load or unload at the shelf (lane graph)
+  NodeId lane_station = kNoNode;  // and at the station
   int goods = 1;               // num_i
   double release = 0;          // s
   double expected = 0;         // t_e: s, from path lengths, speed and handling
@@ -58,21 +61,21 @@ struct Agv {
   Vec2 pos;
   double yaw = 0;
   double speed = 0;          // m/s along its path
-  GraphPlace place;
-  std::vector<NodeId> route;  // nodes still to visit (front = next)
+  GraphPlace place;           // on the lane graph (Layout::lanes)
+  std::vector<NodeId> route;  // a shortest way to its goal, nodes still to reach (front = next)
   NodeId goal = kNoNode;
   AgvMode mode = AgvMode::idle;
   TaskId task;
   int carrying = 0;           // goods on board
   double dwell = 0;           // s left loading/unloading
-  double waited = 0;          // s blocked waiting for a reservation
+  double waited = 0;          // s waiting (for its plan's next visit or a reservation)
+  int visit = 0;              // its traffic plan's visit it is at or driving to
+  bool reached = true;        // it is at that visit's node
   bool failed = false;        // a device failure or fire stopped it (incident type a/c)
   bool held_from = false;     // still holds the node it left
-  bool sidestep = false;      // stepping out of another AGV's way, then plan again
   bool moving = false;        // on its way (holds the edge it drives)
-  bool waiting_claim = false; // waiting for its goal, held or claimed by another
-  double goal_since = 0;      // s: when it set out for its goal
-  bool next_ready = false;    // holds the way on past this edge: drive through
+  double goal_since = 0;      // s: when it set out for its goal (its traffic priority)
+  bool next_ready = false;    // holds its next visit past this edge: drive through
   bool route_blocked = false; // fallen cargo lies on its way on (traced)
   TaskId blocked_task;        // the operation it was on when that began (traced)
   NodeId home = kNoNode;      // where it parks when idle
@@ -222,6 +225,9 @@ struct EpisodeCounters {
   int resource_exhaustions = 0;      // extinguishant ran out, or a pickup found the responder full
   int agv_contacts = 0;              // AGV pairs closer than their footprints (should stay 0)
   double min_agv_gap = 1e9;          // m between AGV footprints, smallest seen
+  double agv_task_seconds = 0;       // AGV-seconds on an operation
+  double agv_wait_seconds = 0;       // of those, standing and waiting for the way
+  double agv_metres = 0;             // driven by the fleet
 };
 
 // Reward terms earned since the last decision (eq. 3.12 before weighting).
@@ -259,11 +265,15 @@ struct SimState {
   IdVec<IncidentId, Incident> incidents;
   std::vector<int> shelf_goods;        // w_i now
   IdVec<NodeId, double> node_loss;     // f(t) per G' node, value destroyed in its area
-  IdVec<NodeId, uint8_t> node_blocked; // fallen cargo covers the node
+  IdVec<NodeId, uint8_t> node_blocked; // fallen cargo covers the G' node
   IdVec<EdgeId, uint8_t> edge_blocked;
-  IdVec<NodeId, AgvId> node_holder;    // AGV reservation per node (none: free)
-  IdVec<EdgeId, AgvId> edge_holder;
-  double next_deadlock_check = 0;
+  IdVec<NodeId, uint8_t> lane_node_blocked;  // the same on the lane graph
+  IdVec<EdgeId, uint8_t> lane_edge_blocked;
+  IdVec<NodeId, AgvId> node_holder;    // AGV reservation per lane-graph node (none: free)
+  IdVec<EdgeId, AgvId> edge_holder;    // and per lane-graph edge
+  TrafficPlanner traffic;              // the fleet's plans (engine/sim/traffic.hpp)
+  double next_replan = 0;              // s
+  bool replan = false;                 // plan again at the next step (a new goal, a new obstacle)
   struct SlotBody {
     int slot;
     BodyId body;

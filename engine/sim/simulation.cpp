@@ -27,14 +27,18 @@ void Simulation::reset(uint64_t seed) {
   world_ = std::make_unique<PhysicsWorld>(PhysicsSettings{s.episode.physics_rate, 10, 9.81});
   st_ = SimState{};
   st_.trace.on = trace_;
+  st_.traffic.ghosts = ghosts_;
   rng_.reseed(seed);
   Rng task_rng = rng_.fork(1), incident_rng = rng_.fork(2);
   const size_t nn = L.gp.nodes.size(), ne = L.gp.edges.size();
   st_.node_loss.assign(nn, 0);
   st_.node_blocked.assign(nn, 0);
   st_.edge_blocked.assign(ne, 0);
-  st_.node_holder.assign(nn, kNone);
-  st_.edge_holder.assign(ne, kNone);
+  const size_t lanes_n = L.lanes.g.nodes.size(), lanes_e = L.lanes.g.edges.size();
+  st_.lane_node_blocked.assign(lanes_n, 0);
+  st_.lane_edge_blocked.assign(lanes_e, 0);
+  st_.node_holder.assign(lanes_n, kNone);
+  st_.edge_holder.assign(lanes_e, kNone);
   st_.vf_ever.assign(nn, 0);
 
   world_->add_floor(s.floor.size);
@@ -114,11 +118,33 @@ void Simulation::physics_step() {
   count_distances(dt);
 }
 
+namespace {
+// Marks the nodes and edges of g a box at p blocks: within `reach` of it.
+void mark_blocked(const OperationGraph& g, Vec2 p, double reach, IdVec<NodeId, uint8_t>& nodes, IdVec<EdgeId, uint8_t>& edges) {
+  for (size_t n = 0; n < g.nodes.size(); ++n)
+    if (distance(g.nodes[n].pos, p) < reach) nodes[n] = 1;
+  for (size_t e = 0; e < g.edges.size(); ++e) {
+    const auto& path = g.edges[e].path;
+    for (size_t k = 1; k < path.size(); ++k)
+      if (point_segment_distance(p, path[k - 1], path[k]) < reach) {
+        edges[e] = 1;
+        break;
+      }
+  }
+}
+}  // namespace
+
 void Simulation::update_blocking() {
   const Grid& g = ctx_.L.raster.grid;
-  std::fill(st_.node_blocked.begin(), st_.node_blocked.end(), 0);
-  std::fill(st_.edge_blocked.begin(), st_.edge_blocked.end(), 0);
-  const OperationGraph& gp = ctx_.L.gp;
+  const auto signature = [&] {  // of what blocks AGVs: the fleet plans again when it changes
+    uint64_t h = 0;
+    for (uint8_t b : st_.lane_node_blocked) h = h * 31 + b;
+    for (uint8_t b : st_.lane_edge_blocked) h = h * 31 + b;
+    return h;
+  };
+  const uint64_t before = signature();
+  for (auto* v : {&st_.node_blocked, &st_.lane_node_blocked}) std::fill(v->begin(), v->end(), 0);
+  for (auto* v : {&st_.edge_blocked, &st_.lane_edge_blocked}) std::fill(v->begin(), v->end(), 0);
   for (const auto& fc : st_.floor_cargo) {
     if (!world_->exists(fc.body)) continue;
     const BodyState b = world_->state(fc.body);
@@ -127,24 +153,17 @@ void Simulation::update_blocking() {
     int x, y;
     if (b.pos.z > 1.0 || !g.cell_of(p, x, y) || ctx_.L.raster.solid(g.index(x, y))) continue;  // still on a shelf
     const double reach = ctx_.cargo_reach(fc.type);
-    for (size_t n = 0; n < gp.nodes.size(); ++n)
-      if (distance(gp.nodes[n].pos, p) < reach) st_.node_blocked[n] = 1;
-    for (size_t e = 0; e < gp.edges.size(); ++e) {
-      const auto& path = gp.edges[e].path;
-      for (size_t k = 1; k < path.size(); ++k)
-        if (point_segment_distance(p, path[k - 1], path[k]) < reach) {
-          st_.edge_blocked[e] = 1;
-          break;
-        }
-    }
+    mark_blocked(ctx_.L.gp, p, reach, st_.node_blocked, st_.edge_blocked);
+    mark_blocked(ctx_.L.lanes.g, p, reach, st_.lane_node_blocked, st_.lane_edge_blocked);
   }
+  if (signature() != before) st_.replan = true;
   if (!st_.trace.on) return;
   // Operations held up by fallen cargo on their way, and set free again.
   for (size_t i = 0; i < st_.agvs.size(); ++i) {
     Agv& a = st_.agvs[i];
     bool blocked = false;
     if (a.task.valid())
-      for (NodeId n : a.route) blocked |= st_.node_blocked[n] != 0;
+      for (NodeId n : a.route) blocked |= st_.lane_node_blocked[n] != 0;
     if (blocked == a.route_blocked) continue;
     a.route_blocked = blocked;
     if (blocked) a.blocked_task = a.task;

@@ -46,6 +46,8 @@ class Simulation {
   // Tracing (engine/sim/trace.hpp): events are recorded from the next reset
   // on; take_trace moves those since the last call into `out`.
   void set_trace(bool on) { trace_ = on; }
+  // AGVs as ghosts that never meet (the traffic bound; from the next reset).
+  void set_ghost_agvs(bool on) { ghosts_ = on; }
   void take_trace(std::vector<TraceEvent>& out) {
     out.clear();
     out.swap(st_.trace.events);
@@ -70,6 +72,7 @@ class Simulation {
   double next_dispatch_ = 0, next_fire_ = 0, next_block_ = 0;
   double last_loss_frac_ = 0;
   std::vector<uint8_t> pair_close_;  // responder x AGV pairs inside d
+  bool ghosts_ = false;
   SimScratch scratch_;               // the one scratch arena of this simulation
   bool trace_ = false;
 };

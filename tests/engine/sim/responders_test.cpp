@@ -187,6 +187,8 @@ TEST(Responders, AFireDisabledAgvIsClearedAndItsOperationGoesToAnother) {
     const SimState& st = sim.state();
     std::vector<std::pair<TaskId, int>> before(st.agvs.size());  // each AGV's task and load just before the fire
     TaskId unloaded = kNone;
+    AgvId taken_by;  // the first AGV the unloaded operation went to after the fire
+    bool taken_by_failed = false;  // ... and whether that AGV was still stopped then
     while (!sim.done()) {
       const bool waiting = st.incidents.front().state == IncidentState::scheduled;
       if (waiting)
@@ -198,12 +200,18 @@ TEST(Responders, AFireDisabledAgvIsClearedAndItsOperationGoesToAnother) {
         if (task.valid() && load == 0 && st.agvs[fire.agv].carrying == 0) unloaded = task;
         EXPECT_FALSE(st.agvs[fire.agv].task.valid() && st.agvs[fire.agv].carrying == 0) << "seed " << seed << ": it gave its task up";
       }
+      if (unloaded.valid() && !taken_by.valid() && st.tasks[unloaded].agv.valid()) {
+        taken_by = st.tasks[unloaded].agv;
+        taken_by_failed = st.agvs[taken_by].failed;
+      }
     }
     const Incident& fire = st.incidents.front();
     if (fire.type != IncidentType::fire || !fire.agv.valid()) continue;
     if (unloaded.valid()) {
-      EXPECT_NE(st.tasks[unloaded].agv, fire.agv) << "seed " << seed;
-      handed_over += st.tasks[unloaded].agv.valid();
+      // It went back to dispatch, and to an AGV that could drive: another one,
+      // or the burnt one once repaired.
+      EXPECT_FALSE(taken_by_failed) << "seed " << seed;
+      handed_over += taken_by.valid() && taken_by != fire.agv;
     }
     // The fire's end left a device failure at the burnt AGV to clear.
     const auto repair = std::find_if(st.incidents.begin(), st.incidents.end(), [&](const Incident& i) {

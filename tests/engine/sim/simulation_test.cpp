@@ -68,7 +68,14 @@ TEST(Simulation, WithoutIncidentsEveryTaskFinishesAndAgvsNeverTouch) {
       HeuristicPolicy p(PolicyKind::idle);
       while (!sim.done()) sim.step(p.act(sim));
       const EpisodeMetrics m = sim.metrics();
-      EXPECT_EQ(m.ops_done, 20) << file << " seed " << seed;
+      std::string stuck;  // where the AGVs with work were at the end
+      for (size_t i = 0; i < sim.state().agvs.size(); ++i) {
+        const Agv& a = sim.state().agvs[i];
+        if (!a.task.valid()) continue;
+        stuck += " agv " + std::to_string(i) + " " + to_string(a.mode) + " at " + std::to_string(a.place.from.value()) + "->" +
+                 std::to_string(a.place.to.value()) + " goal " + std::to_string(a.goal.value()) + " waited " + std::to_string(a.waited) + ";";
+      }
+      EXPECT_EQ(m.ops_done, 20) << file << " seed " << seed << ":" << stuck;
       EXPECT_EQ(m.agv_contacts, 0) << file << " seed " << seed;
       EXPECT_GE(sim.state().counters.min_agv_gap, 0.0) << file << " seed " << seed;
       EXPECT_EQ(m.blew_up, 0);
