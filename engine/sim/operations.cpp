@@ -249,8 +249,9 @@ void plan_traffic(const SimContext& c, SimState& st, SimScratch& sc) {
   held.assign(st.agvs.size(), Visit{});
   for (size_t i = 0; i < st.agvs.size(); ++i) {
     const Agv& a = st.agvs[i];
+    if (!a.next_ready) continue;  // (only after a first round: nothing is held before)
     const std::vector<Visit>& old = st.traffic.visits(i);
-    if (a.next_ready && static_cast<size_t>(a.visit) + 1 < old.size()) held[i] = old[static_cast<size_t>(a.visit) + 1];
+    if (static_cast<size_t>(a.visit) + 1 < old.size()) held[i] = old[static_cast<size_t>(a.visit) + 1];
   }
   st.traffic.plan(c.traffic, agents, [&](NodeId n) { return !st.lane_node_blocked[n]; },
                   [&](EdgeId e) { return !st.lane_edge_blocked[e]; });
