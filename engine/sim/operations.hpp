@@ -1,5 +1,6 @@
 // Operations O (paper Def. 3, and the ω(t) of its missing Algorithm 1): tasks,
-// their dispatch to idle AGVs, and AGVs driving G' under node/edge reservations.
+// their dispatch to idle AGVs, and AGVs driving the lane graph, planned by the
+// traffic planner (traffic.hpp) and kept apart by node/edge reservations.
 #pragma once
 
 #include "engine/physics/physics_world.hpp"

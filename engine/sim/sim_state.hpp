@@ -18,7 +18,8 @@
 namespace wire::engine {
 
 
-// Where a body driven along G' is: at a node, or on an edge from `from` to `to`.
+// Where a body driven along a graph is (G' for responders, the lane graph for
+// AGVs): at a node, or on an edge from `from` to `to`.
 struct GraphPlace {
   NodeId from = kNoNode;
   NodeId to = kNoNode;     // == from when standing at a node
