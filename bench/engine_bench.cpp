@@ -1,5 +1,6 @@
 // The engine beside bare Bullet holding the same bodies (layout A 3x6): the
-// world's step, the whole simulation with the greedy policy, and memory.
+// world's step, the whole simulation with the greedy policy, memory, and AGV
+// traffic at saturated demand beside AGVs that never meet.
 //
 //   build/bench/engine_bench
 #include <benchmark/benchmark.h>
@@ -71,6 +72,37 @@ void BM_SimulationGreedy(benchmark::State& state) {
   state.counters["steps/s"] = benchmark::Counter(static_cast<double>(decisions * sim.substeps()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SimulationGreedy)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+
+// Traffic at saturated demand: layout A with 80 operations and no incidents,
+// idle responders, one whole episode per iteration. Operations done per
+// simulated minute, beside the same episodes with the AGVs as ghosts that
+// never meet (the bound).
+void traffic_throughput(benchmark::State& state, bool ghosts) {
+  static const ModelPtr model = [] {
+    Scenario s = fx().s;
+    s.operations.count = 80;
+    s.incidents.count = 0;
+    return Model::make(std::move(s));
+  }();
+  Simulation sim(model);
+  sim.set_ghost_agvs(ghosts);
+  HeuristicPolicy idle(PolicyKind::idle);
+  uint64_t seed = 0;
+  double done = 0, minutes = 0, contacts = 0;
+  for (auto _ : state) {
+    sim.reset(++seed);
+    while (!sim.done()) sim.step(idle.act(sim));
+    done += sim.metrics().ops_done;
+    contacts += sim.metrics().agv_contacts;
+    minutes += sim.state().time / 60;
+  }
+  state.counters["ops/min"] = done / minutes;
+  state.counters["contacts"] = contacts;
+}
+void BM_TrafficThroughput(benchmark::State& state) { traffic_throughput(state, false); }
+void BM_TrafficGhosts(benchmark::State& state) { traffic_throughput(state, true); }
+BENCHMARK(BM_TrafficThroughput)->Unit(benchmark::kMillisecond)->Iterations(4);
+BENCHMARK(BM_TrafficGhosts)->Unit(benchmark::kMillisecond)->Iterations(4);
 
 long resident_kib() {
   std::ifstream in("/proc/self/statm");

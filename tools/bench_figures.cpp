@@ -35,6 +35,8 @@ const std::map<std::string, std::vector<Spec>>& specs() {
            {"engine.simulation_steps", {"BM_SimulationGreedy", "steps/s"}, "steps/s", {"BM_BareBullet", "steps/s"}, "bare Bullet steps/s, same bodies"},
            {"engine.simulation_real_time", {"BM_SimulationGreedy", "sim_s/s"}, "x real time"},
            {"engine.episode_memory", {"BM_EpisodeMemory", "MiB/episode"}, "MiB"},
+           {"traffic.throughput", {"BM_TrafficThroughput", "ops/min"}, "operations/min", {"BM_TrafficGhosts", "ops/min"}, "the same episodes, AGVs as ghosts that never meet"},
+           {"traffic.contacts", {"BM_TrafficThroughput", "contacts"}, "AGV contacts"},
        }},
       {"env",
        {
