@@ -38,10 +38,11 @@ using test::slurp;
 // exists, then sends `signal` every second until it exits; returns its exit
 // status. A background job of a non-interactive shell ignores SIGINT until
 // wire installs its handler, so a signal sent before that would be lost.
-int signal_when_started(const std::string& args, const std::string& started, const std::string& signal) {
+// `settle`: seconds to let it work once started before the signal.
+int signal_when_started(const std::string& args, const std::string& started, const std::string& signal, int settle = 1) {
   const std::string cmd = std::string(WIRE_BINARY) + " " + args + " >/dev/null 2>&1 & pid=$!; " +
                           "for i in $(seq 1200); do ls -d " + started + " >/dev/null 2>&1 && break; sleep 0.1; done; " +
-                          "sleep 1; while kill -" + signal + " $pid 2>/dev/null; do sleep 1; done; wait $pid";
+                          "sleep " + std::to_string(settle) + "; while kill -" + signal + " $pid 2>/dev/null; do sleep 1; done; wait $pid";
   return WEXITSTATUS(std::system(cmd.c_str()));
 }
 
@@ -241,8 +242,9 @@ TEST(Cli, SimulateIsDeterministicWhateverTheThreadCount) {
 TEST(Cli, SimulateStopsCleanlyOnInterrupt) {
   test::ScratchDir dir;
   const std::string out = (dir.path() / "int").string();
+  // Long enough for an episode to finish first, even under the sanitizers.
   EXPECT_EQ(signal_when_started("simulate " + test::repo_path("scenarios/layout-a-3x6.yaml") + " --episodes 100000 --out " + out,
-                                out, "INT"),
+                                out, "INT", 5),
             130);
   const auto j = nlohmann::json::parse(slurp(out + "/metrics.json"));
   EXPECT_GT(j["rate_s"]["n"].get<int>(), 0);
