@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace wire::engine {
 
@@ -45,19 +44,6 @@ std::vector<Corridor> corridors(const OperationGraph& g) {
   return out;
 }
 
-bool free_at(const OccupancyRaster& r, const std::vector<uint8_t>& agv_free, Vec2 p) {
-  int x, y;
-  return r.grid.cell_of(p, x, y) && agv_free[r.grid.index(x, y)];
-}
-
-bool free_segment(const OccupancyRaster& r, const std::vector<uint8_t>& agv_free, Vec2 a, Vec2 b) {
-  const double len = distance(a, b);
-  const int n = std::max(1, static_cast<int>(std::ceil(len / 0.1)));
-  for (int i = 0; i <= n; ++i)
-    if (!free_at(r, agv_free, a + (static_cast<double>(i) / n) * (b - a))) return false;
-  return true;
-}
-
 EdgeId add_edge(LaneGraph& L, NodeId a, NodeId b, bool one_way) {
   OpEdge e;
   e.a = a;
@@ -75,10 +61,10 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
                       const std::vector<uint8_t>& agv_free) {
   LaneGraph L;
   L.g.nodes = gp.nodes;
-  L.gp_node.resize(gp.nodes.size());
-  for (size_t n = 0; n < gp.nodes.size(); ++n) L.gp_node[n] = NodeId(n);
-  L.gp_lane_.resize(gp.nodes.size());
-  for (size_t n = 0; n < gp.nodes.size(); ++n) L.gp_lane_[n] = NodeId(n);
+  for (size_t n = 0; n < gp.nodes.size(); ++n) {
+    L.gp_node.push_back(NodeId(n));
+    L.gp_lane.push_back(NodeId(n));
+  }
   // Lanes this far either side of the corridor's line: two AGVs on them
   // never come within their clearance.
   const double offset = 0.5 * agv_clearance(s) + 0.01;
@@ -108,7 +94,7 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
       const Vec2 p = gp.nodes[c.nodes[i]].pos;
       const auto reach = [&](double dir) {
         double t = 0;
-        while (t < offset + 0.5 && free_at(r, agv_free, p + (dir * (t + 0.02)) * right[i])) t += 0.02;
+        while (t < offset + 0.5 && on_mask(r.grid, agv_free, p + (dir * (t + 0.02)) * right[i])) t += 0.02;
         return t;
       };
       middle[i] = std::clamp(0.5 * (reach(1.0) - reach(-1.0)), -0.25, 0.25);
@@ -131,7 +117,7 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
       wide = turn < 1.05;  // 60 degrees: lanes offset at a sharper bend would cross
     }
     for (double side : {1.0, -1.0})
-      for (size_t i = 0; i + 1 < k && wide; ++i) wide = free_segment(r, agv_free, lane_point(i, side), lane_point(i + 1, side));
+      for (size_t i = 0; i + 1 < k && wide; ++i) wide = segment_on_mask(r.grid, agv_free, lane_point(i, side), lane_point(i + 1, side), 0.1);
     if (!wide) {
       ++L.one_lane_corridors;
       continue;
@@ -153,7 +139,7 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
     for (size_t i = 1; i + 1 < k; ++i) {
       lane_of[c.nodes[i].index()] = {ahead[i], back[i]};
       L.g.nodes[c.nodes[i]].roles = 0;  // the corridor's own node: no longer driven
-      L.gp_lane_[c.nodes[i].index()] = c.nodes[0] < c.nodes[k - 1] ? ahead[i] : back[i];
+      L.gp_lane[c.nodes[i]] = c.nodes[0] < c.nodes[k - 1] ? ahead[i] : back[i];
     }
     for (size_t i = 0; i + 1 < k; ++i) {
       add_edge(L, ahead[i], ahead[i + 1], true);
@@ -186,32 +172,10 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
   return L;
 }
 
-namespace {
-using Item = std::pair<double, NodeId>;
-const auto kLater = [](const Item& a, const Item& b) { return a > b; };
-}  // namespace
-
-void distances_to(const LaneGraph& lanes, NodeId to, NodeDistances& d, SearchScratch& scratch) {
-  const OperationGraph& g = lanes.g;
-  d.assign(g.nodes.size(), std::numeric_limits<double>::infinity());
-  auto& heap = scratch.heap;
-  heap.assign(1, {0.0, to});
-  d[to] = 0;
-  while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), kLater);
-    const auto [dn, n] = heap.back();
-    heap.pop_back();
-    if (dn > d[n]) continue;
-    for (auto l = g.links_begin(n); l != g.links_end(n); ++l) {
-      if (!lanes.drivable(l->edge, l->node)) continue;  // from the neighbour toward n
-      const double nd = dn + g.edges[l->edge].length;
-      if (nd < d[l->node]) {
-        d[l->node] = nd;
-        heap.push_back({nd, l->node});
-        std::push_heap(heap.begin(), heap.end(), kLater);
-      }
-    }
-  }
+void distances_to(const LaneGraph& lanes, NodeId to, NodeDistances& out, SearchScratch& scratch) {
+  // Outward from `to`, each step taken backwards: from the neighbour toward n.
+  const auto back = [&](NodeId, const OperationGraph::Link& l) { return lanes.drivable(l.edge, l.node); };
+  lanes.g.distances_by(to, out, scratch, back);
 }
 
 NodeDistances distances_to(const LaneGraph& lanes, NodeId to) {
@@ -223,39 +187,11 @@ NodeDistances distances_to(const LaneGraph& lanes, NodeId to) {
 
 void drive_path(const LaneGraph& lanes, NodeId from, NodeId to, std::vector<NodeId>& out, SearchScratch& scratch,
                 OperationGraph::NodeFilter node_ok, OperationGraph::EdgeFilter edge_ok) {
-  const OperationGraph& g = lanes.g;
-  out.clear();
-  NodeDistances& d = scratch.dist;
-  IdVec<NodeId, NodeId>& prev = scratch.prev;
-  d.assign(g.nodes.size(), std::numeric_limits<double>::infinity());
-  prev.assign(g.nodes.size(), kNoNode);
-  auto& heap = scratch.heap;
-  heap.assign(1, {0.0, from});
-  d[from] = 0;
-  while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), kLater);
-    const auto [dn, n] = heap.back();
-    heap.pop_back();
-    if (dn > d[n]) continue;
-    if (n == to) break;
-    for (auto l = g.links_begin(n); l != g.links_end(n); ++l) {
-      if (!lanes.drivable(l->edge, n)) continue;
-      if ((node_ok && l->node != to && !node_ok(l->node)) || (edge_ok && !edge_ok(l->edge))) continue;
-      const double nd = dn + g.edges[l->edge].length;
-      if (nd < d[l->node] || (nd == d[l->node] && n < prev[l->node])) {
-        d[l->node] = nd;
-        prev[l->node] = n;
-        heap.push_back({nd, l->node});
-        std::push_heap(heap.begin(), heap.end(), kLater);
-      }
-    }
-  }
-  if (!std::isfinite(d[to])) return;
-  for (NodeId n = to; n.valid(); n = prev[n]) {
-    out.push_back(n);
-    if (n == from) break;
-  }
-  std::reverse(out.begin(), out.end());
+  // The goal itself may be shut (its filter is for the way there).
+  const auto ok = [&](NodeId n, const OperationGraph::Link& l) {
+    return lanes.drivable(l.edge, n) && (!node_ok || l.node == to || node_ok(l.node)) && (!edge_ok || edge_ok(l.edge));
+  };
+  lanes.g.shortest_path_by(from, to, out, scratch, ok);
 }
 
 void drive_path(const LaneGraph& lanes, NodeId from, NodeId to, std::vector<NodeId>& out, OperationGraph::NodeFilter node_ok,

@@ -29,12 +29,11 @@ struct LaneGraph {
   std::vector<NodeId> station_node;  // per station
   int two_lane_corridors = 0, one_lane_corridors = 0;
 
-  bool drivable(EdgeId e, NodeId from) const { return !one_way[e.index()] || g.edges[e].a == from; }
-  // A node of the lane graph standing for G' node n (n itself, or its lane
-  // going toward higher ids when n is inside a two-lane corridor).
-  NodeId of_gp(NodeId n) const { return gp_lane_[n.index()]; }
+  // Per G' node n: a node of the lane graph standing for it (n itself, or its
+  // lane toward the corridor's higher end when n is inside a two-lane one).
+  IdVec<NodeId, NodeId> gp_lane;
 
-  std::vector<NodeId> gp_lane_;      // per G' node
+  bool drivable(EdgeId e, NodeId from) const { return !one_way[e.index()] || g.edges[e].a == from; }
 };
 
 LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const OccupancyRaster& r,

@@ -26,9 +26,8 @@ namespace {
 
 using Item = std::pair<double, NodeId>;
 
-void dijkstra(const OperationGraph& g, NodeId from, NodeId stop_at, OperationGraph::NodeFilter node_ok,
-              OperationGraph::EdgeFilter edge_ok, NodeDistances& dist, IdVec<NodeId, NodeId>& prev,
-              std::vector<Item>& heap) {
+void dijkstra(const OperationGraph& g, NodeId from, NodeId stop_at, OperationGraph::StepFilter step_ok,
+              NodeDistances& dist, IdVec<NodeId, NodeId>& prev, std::vector<Item>& heap) {
   dist.assign(g.nodes.size(), std::numeric_limits<double>::infinity());
   prev.assign(g.nodes.size(), kNoNode);
   heap.clear();
@@ -46,7 +45,7 @@ void dijkstra(const OperationGraph& g, NodeId from, NodeId stop_at, OperationGra
     if (d > dist[n]) continue;
     if (n == stop_at) return;
     for (auto l = g.links_begin(n); l != g.links_end(n); ++l) {
-      if ((edge_ok && !edge_ok(l->edge)) || (node_ok && !node_ok(l->node))) continue;
+      if (step_ok && !step_ok(n, *l)) continue;
       const double nd = d + g.edges[l->edge].length;
       if (nd < dist[l->node] || (nd == dist[l->node] && n < prev[l->node])) {
         dist[l->node] = nd;
@@ -59,9 +58,14 @@ void dijkstra(const OperationGraph& g, NodeId from, NodeId stop_at, OperationGra
 
 }  // namespace
 
+void OperationGraph::distances_by(NodeId from, NodeDistances& out, SearchScratch& scratch, StepFilter step_ok) const {
+  dijkstra(*this, from, kNoNode, step_ok, out, scratch.prev, scratch.heap);
+}
+
 void OperationGraph::distances_from(NodeId from, NodeDistances& out, SearchScratch& scratch,
                                     NodeFilter node_ok) const {
-  dijkstra(*this, from, kNoNode, node_ok, nullptr, out, scratch.prev, scratch.heap);
+  const auto ok = [&](NodeId, const Link& l) { return !node_ok || node_ok(l.node); };
+  distances_by(from, out, scratch, ok);
 }
 
 NodeDistances OperationGraph::distances_from(NodeId from, NodeFilter node_ok) const {
@@ -73,6 +77,12 @@ NodeDistances OperationGraph::distances_from(NodeId from, NodeFilter node_ok) co
 
 void OperationGraph::shortest_path(NodeId from, NodeId to, std::vector<NodeId>& path, SearchScratch& scratch,
                                    NodeFilter node_ok, EdgeFilter edge_ok) const {
+  const auto ok = [&](NodeId, const Link& l) { return (!edge_ok || edge_ok(l.edge)) && (!node_ok || node_ok(l.node)); };
+  shortest_path_by(from, to, path, scratch, ok);
+}
+
+void OperationGraph::shortest_path_by(NodeId from, NodeId to, std::vector<NodeId>& path, SearchScratch& scratch,
+                                      StepFilter step_ok) const {
   path.clear();
   if (from == to) {
     path.push_back(from);
@@ -80,7 +90,7 @@ void OperationGraph::shortest_path(NodeId from, NodeId to, std::vector<NodeId>& 
   }
   NodeDistances& dist = scratch.dist;
   IdVec<NodeId, NodeId>& prev = scratch.prev;
-  dijkstra(*this, from, to, node_ok, edge_ok, dist, prev, scratch.heap);
+  dijkstra(*this, from, to, step_ok, dist, prev, scratch.heap);
   if (prev[to] == kNoNode) return;
   for (NodeId n = to; n != kNoNode; n = prev[n]) path.push_back(n);
   std::reverse(path.begin(), path.end());

@@ -90,6 +90,12 @@ class OperationGraph {
                                     EdgeFilter edge_ok = nullptr) const;
   void shortest_path(NodeId from, NodeId to, std::vector<NodeId>& out, SearchScratch& scratch,
                      NodeFilter node_ok = nullptr, EdgeFilter edge_ok = nullptr) const;
+  // The same searches with a filter on each step (from a node, over one of
+  // its links), for graphs that are not driven both ways everywhere: a path
+  // from `from` to `to`, and distances from `from` to every node.
+  using StepFilter = FnRef<bool(NodeId from, const Link& step)>;
+  void shortest_path_by(NodeId from, NodeId to, std::vector<NodeId>& out, SearchScratch& scratch, StepFilter step_ok) const;
+  void distances_by(NodeId from, NodeDistances& out, SearchScratch& scratch, StepFilter step_ok) const;
   // Number of connected components.
   int components() const;
 

@@ -382,15 +382,7 @@ class Builder {
     return out;
   }
 
-  bool segment_free(Vec2 a, Vec2 b) const {
-    const double len = distance(a, b);
-    const int n = std::max(1, static_cast<int>(std::ceil(len / (0.25 * g_.cell))));
-    for (int i = 0; i <= n; ++i) {
-      int x, y;
-      if (!g_.cell_of(a + (static_cast<double>(i) / n) * (b - a), x, y) || !main_[g_.index(x, y)]) return false;
-    }
-    return true;
-  }
+  bool segment_free(Vec2 a, Vec2 b) const { return segment_on_mask(g_, main_, a, b, 0.25 * g_.cell); }
 
   void add_edge(NodeId a, NodeId b, std::vector<Vec2> raw) {
     raw.front() = out_.nodes[a].pos;

@@ -118,4 +118,16 @@ std::vector<uint8_t> free_mask(const OccupancyRaster& r, double half_width) {
   return m;
 }
 
+bool on_mask(const Grid& g, const std::vector<uint8_t>& mask, Vec2 p) {
+  int x, y;
+  return g.cell_of(p, x, y) && mask[g.index(x, y)];
+}
+
+bool segment_on_mask(const Grid& g, const std::vector<uint8_t>& mask, Vec2 a, Vec2 b, double step) {
+  const int n = std::max(1, static_cast<int>(std::ceil(distance(a, b) / step)));
+  for (int i = 0; i <= n; ++i)
+    if (!on_mask(g, mask, a + (static_cast<double>(i) / n) * (b - a))) return false;
+  return true;
+}
+
 }  // namespace wire::engine

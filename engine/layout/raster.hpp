@@ -46,4 +46,9 @@ OccupancyRaster rasterise(Vec2 floor_size, double cell, const std::vector<Solid>
 // Cells where a body of half-width `half_width` may stand.
 std::vector<uint8_t> free_mask(const OccupancyRaster& r, double half_width);
 
+// Whether point p lies in a cell `mask` marks, and the segment a-b, sampled
+// every `step` m, ends included.
+bool on_mask(const Grid& g, const std::vector<uint8_t>& mask, Vec2 p);
+bool segment_on_mask(const Grid& g, const std::vector<uint8_t>& mask, Vec2 a, Vec2 b, double step);
+
 }  // namespace wire::engine

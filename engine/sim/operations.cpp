@@ -83,18 +83,17 @@ void release_node(SimState& st, NodeId n, AgvId me) {
   if (n.valid() && st.node_holder[n] == me) st.node_holder[n] = kNone;
 }
 
-void release_edge(SimState& st, EdgeId e, AgvId me) {
-  if (e.valid() && st.edge_holder[e] == me) st.edge_holder[e] = kNone;
-}
-
 // Lets go of every reservation an AGV no longer needs: it keeps the node it
 // stands on (or the edge it drives and its end, and the node it left while
 // still close to it) and, driving through, its next visit.
 void tidy_holds(SimState& st, AgvId id) {
   const Agv& a = st.agvs[id];
   if (a.failed) return;
-  const std::vector<Visit>& plan = st.traffic.visits(id.index());
-  const Visit* next = a.next_ready && static_cast<size_t>(a.visit) + 1 < plan.size() ? &plan[static_cast<size_t>(a.visit) + 1] : nullptr;
+  const Visit* next = nullptr;
+  if (a.next_ready) {
+    const std::vector<Visit>& plan = st.traffic.visits(id.index());
+    if (static_cast<size_t>(a.visit) + 1 < plan.size()) next = &plan[static_cast<size_t>(a.visit) + 1];
+  }
   const auto keep_node = [&](NodeId n) {
     return n == a.place.to || (n == a.place.from && (a.place.at_node() || a.held_from)) || (next && n == next->node);
   };
@@ -263,11 +262,7 @@ void plan_traffic(const SimContext& c, SimState& st, SimScratch& sc) {
     a.reached = a.place.at_node();
     // Driving through: it keeps that way when the new plan takes it too,
     // else lets it go (and stops at the end of its edge).
-    if (a.next_ready && !(plan.size() > 1 && plan[1].via == held[i].via && plan[1].node == held[i].node)) {
-      if (held[i].via != a.place.edge) release_edge(st, held[i].via, id);
-      if (held[i].node != a.place.to && held[i].node != a.place.from) release_node(st, held[i].node, id);
-      a.next_ready = false;
-    }
+    if (a.next_ready && !(plan.size() > 1 && plan[1].via == held[i].via && plan[1].node == held[i].node)) a.next_ready = false;
     tidy_holds(st, id);
     if (!a.failed && a.goal.valid() && a.dwell <= 0) set_route(c, st, sc, id, a.goal);
   }
@@ -439,16 +434,9 @@ void dispatch_tasks(const SimContext& c, SimState& st, SimScratch& sc) {
     a.task = t;
     a.mode = AgvMode::to_pickup;
     // On an edge it finishes the edge it holds; the new route starts there.
-    if (!a.place.at_node()) {
-      for (size_t n = 0; n < st.node_holder.size(); ++n)
-        if (st.node_holder[n] == best && static_cast<NodeId>(n) != a.place.to &&
-            !(a.held_from && static_cast<NodeId>(n) == a.place.from))
-          st.node_holder[n] = kNone;
-      for (size_t e = 0; e < st.edge_holder.size(); ++e)
-        if (st.edge_holder[e] == best && static_cast<EdgeId>(e) != a.place.edge) st.edge_holder[e] = kNone;
-    }
-    set_route(c, st, sc, best, pickup_node(task));
     a.next_ready = false;
+    tidy_holds(st, best);
+    set_route(c, st, sc, best, pickup_node(task));
   }
 }
 
@@ -511,8 +499,6 @@ void drive_agvs(const SimContext& c, SimState& st, SimScratch& sc, PhysicsWorld&
     if (a.place.along >= len) {
       const NodeId to = a.place.to;
       const double over = a.place.along - len;
-      if (!(next && next->via == a.place.edge)) release_edge(st, a.place.edge, id);
-      if (a.held_from && !(next && next->node == a.place.from)) release_node(st, a.place.from, id);
       a.held_from = false;
       a.reached = true;
       if (!a.route.empty() && a.route.front() == to) a.route.erase(a.route.begin());
@@ -521,17 +507,13 @@ void drive_agvs(const SimContext& c, SimState& st, SimScratch& sc, PhysicsWorld&
         ++a.visit;
         a.reached = false;
         a.held_from = true;
-      } else {
-        if (next) {  // at its goal after all: what it took on past it goes back
-          release_edge(st, next->via, id);
-          if (next->node != to) release_node(st, next->node, id);
-        }
+      } else {  // stops here (at its goal after all, it gives back what it took on past it)
         a.place = {to, to, kNoEdge, 0};
         a.speed = 0;
         a.moving = false;
       }
       a.next_ready = false;
-      tidy_holds(st, id);
+      tidy_holds(st, id);  // lets go of the edge behind, the node left and what it no longer drives to
     }
     double heading = a.yaw;
     a.pos = lane_position(c, a.place, &heading);

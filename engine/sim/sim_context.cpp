@@ -67,7 +67,7 @@ SimContext::SimContext(const Scenario& sc, const Layout& lay) : s(sc), L(lay) {
   std::stable_sort(rest.begin(), rest.end(), [&](NodeId a, NodeId b) { return penalty(a) < penalty(b); });
   order.insert(order.end(), rest.begin(), rest.end());
   // On the lane graph: a node inside a two-lane corridor parks on a lane.
-  for (NodeId& n : order) n = L.lanes.of_gp(n);
+  for (NodeId& n : order) n = L.lanes.gp_lane[n];
   IdVec<NodeId, uint8_t> taken(L.lanes.g.nodes.size(), 0);
   for (NodeId n : order) {
     if (static_cast<int>(parking.size()) >= s.fleet.count) break;

@@ -389,9 +389,7 @@ bool TrafficPlanner::repair(const TrafficMap& m, const std::vector<TrafficAgent>
   root.plans.resize(g);
   root.costs.resize(g);
   for (size_t k = 0; k < g; ++k) {
-    if (!search(m, group[k], agents[group[k]])) {
-      return false;
-    }
+    if (!search(m, group[k], agents[group[k]])) return false;
     root.plans[k] = plans_[group[k]];
     root.costs[k] = last_cost_;
     root.cost += last_cost_;
@@ -568,7 +566,7 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
   }
   plans_.resize(na);
   for (auto& p : plans_) p.clear();
-  // Committed AGVs (on an edge, handling) first, then by rank.
+  // Who plans: every AGV not stopped for good.
   order_.clear();
   for (size_t i = 0; i < na; ++i)
     if (!agents[i].fixed) order_.push_back(i);
@@ -651,15 +649,15 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
   at_edge_.resize(ne);
   for (auto& v : at_edge_) v.clear();
   for (size_t i = 0; i < na; ++i) {
-    for (size_t k = 0; k < plans_[i].size(); ++k)
-      if (plans_[i][k].via.valid()) at_edge_[plans_[i][k].via.index()].push_back({static_cast<int32_t>(i), static_cast<int32_t>(k)});
-    if (agents[i].left.valid()) at_node_[agents[i].left.index()].push_back({static_cast<int32_t>(i), kNearFlag | 0});
+    const int32_t who = static_cast<int32_t>(i);
+    if (agents[i].left.valid()) at_node_[agents[i].left.index()].push_back({who, kNearFlag | 0});
     for (size_t k = 0; k < plans_[i].size(); ++k) {
       const Visit& x = plans_[i][k];
-      at_node_[x.node.index()].push_back({static_cast<int32_t>(i), static_cast<int32_t>(k)});
-      if (x.via.valid())
-        for (NodeId near : m.conflicts->edge_near_nodes[x.via])
-          at_node_[near.index()].push_back({static_cast<int32_t>(i), kNearFlag | static_cast<int32_t>(k)});
+      const int32_t visit = static_cast<int32_t>(k);
+      at_node_[x.node.index()].push_back({who, visit});
+      if (!x.via.valid()) continue;
+      at_edge_[x.via.index()].push_back({who, visit});
+      for (NodeId near : m.conflicts->edge_near_nodes[x.via]) at_node_[near.index()].push_back({who, kNearFlag | visit});
     }
   }
   rank_pos_.assign(na, static_cast<int>(na));
@@ -700,14 +698,12 @@ bool TrafficPlanner::may_start(const TrafficMap& m, size_t agent, size_t k, cons
     }
     return true;
   };
-  if (v.via.valid()) {
-    if (!edge_clear(v.via)) return false;
-    for (EdgeId x : m.conflicts->edge_conflicts[v.via])
-      if (!edge_clear(x)) return false;
-  }
-  if (v.via.valid())
-    for (NodeId x : m.conflicts->edge_near_nodes[v.via])
-      if (!clear(x)) return false;
+  if (!v.via.valid()) return true;
+  if (!edge_clear(v.via)) return false;
+  for (EdgeId x : m.conflicts->edge_conflicts[v.via])
+    if (!edge_clear(x)) return false;
+  for (NodeId x : m.conflicts->edge_near_nodes[v.via])
+    if (!clear(x)) return false;
   return true;
 }
 

@@ -1,5 +1,6 @@
 #include "support/test_files.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -10,6 +11,21 @@ namespace wire::test {
 
 std::string source_dir() { return WIRE_SOURCE_DIR; }
 std::string repo_path(const std::string& relative) { return (std::filesystem::path(WIRE_SOURCE_DIR) / relative).string(); }
+
+std::vector<std::string> shipped_scenarios() {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(repo_path("scenarios")))
+    if (e.path().extension() == ".yaml") out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::string scenario_param_name(const std::string& file) {
+  std::string name = file.substr(0, file.size() - 5);
+  for (char& c : name)
+    if (c == '-') c = '_';
+  return name;
+}
 
 ScratchDir::ScratchDir() {
   static std::mt19937_64 rng(std::random_device{}());

@@ -18,6 +18,11 @@ namespace wire::test {
 std::string source_dir();
 std::string repo_path(const std::string& relative);
 
+// The shipped scenario files (names in scenarios/, sorted), and a test
+// parameter's name for one ("layout-a-3x6.yaml" -> "layout_a_3x6").
+std::vector<std::string> shipped_scenarios();
+std::string scenario_param_name(const std::string& file);
+
 // A fresh folder under the system temp dir, removed when the object dies.
 class ScratchDir {
  public:

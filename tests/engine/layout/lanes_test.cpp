@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
 
 #include "engine/layout/layout.hpp"
 #include "support/test_files.hpp"
@@ -25,11 +24,6 @@ void expect_both_ways(const LaneGraph& lanes, NodeId to, const std::string& what
   }
 }
 
-bool on_agv_floor(const Layout& L, Vec2 p) {
-  int x, y;
-  return L.raster.grid.cell_of(p, x, y) && L.agv_free[L.raster.grid.index(x, y)];
-}
-
 class ShippedLanes : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ShippedLanes, DrivableEverywhereApartAndOnTheFloor) {
@@ -42,7 +36,7 @@ TEST_P(ShippedLanes, DrivableEverywhereApartAndOnTheFloor) {
   const size_t first_lane = L.gp.nodes.size();
   for (size_t n = first_lane; n < lanes.g.nodes.size(); ++n) {
     const Vec2 p = lanes.g.nodes[n].pos;
-    EXPECT_TRUE(on_agv_floor(L, p)) << GetParam() << ": lane node " << n;
+    EXPECT_TRUE(on_mask(L.raster.grid, L.agv_free, p)) << GetParam() << ": lane node " << n;
     // The two lanes beside one G' node never come within the clearance.
     for (size_t m = n + 1; m < lanes.g.nodes.size(); ++m) {
       if (lanes.gp_node[NodeId(m)] != lanes.gp_node[NodeId(n)]) continue;
@@ -67,20 +61,8 @@ TEST_P(ShippedLanes, DrivableEverywhereApartAndOnTheFloor) {
   }
 }
 
-std::vector<std::string> shipped() {
-  std::vector<std::string> out;
-  for (const auto& e : std::filesystem::directory_iterator(test::repo_path("scenarios")))
-    if (e.path().extension() == ".yaml") out.push_back(e.path().filename().string());
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-INSTANTIATE_TEST_SUITE_P(AllNine, ShippedLanes, ::testing::ValuesIn(shipped()), [](const auto& info) {
-  std::string name = info.param.substr(0, info.param.size() - 5);
-  for (char& c : name)
-    if (c == '-') c = '_';
-  return name;
-});
+INSTANTIATE_TEST_SUITE_P(AllNine, ShippedLanes, ::testing::ValuesIn(test::shipped_scenarios()),
+                         [](const auto& info) { return test::scenario_param_name(info.param); });
 
 // Layout A's 2.4 m aisles take two 0.7 m AGVs: each aisle between two rack
 // rows becomes two lanes, one each way, kept to the right.

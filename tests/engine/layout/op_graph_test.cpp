@@ -93,16 +93,8 @@ TEST_P(ShippedScenario, GraphProperties) {
   EXPECT_GT(L.g.edges.size(), s.shelves.size() / 2);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllNine, ShippedScenario,
-                         ::testing::Values("layout-a-2x4.yaml", "layout-a-3x6.yaml", "layout-a-4x8.yaml",
-                                           "layout-b-2x4.yaml", "layout-b-3x6.yaml", "layout-b-4x8.yaml",
-                                           "layout-c-2x4.yaml", "layout-c-3x6.yaml", "layout-c-4x8.yaml"),
-                         [](const auto& info) {
-                           std::string n = info.param.substr(0, info.param.size() - 5);
-                           for (char& c : n)
-                             if (c == '-') c = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(AllNine, ShippedScenario, ::testing::ValuesIn(test::shipped_scenarios()),
+                         [](const auto& info) { return test::scenario_param_name(info.param); });
 
 std::string stations_at(const std::string& a, const std::string& b, const std::string& c) {
   return "stations:\n  - {id: in, kind: inbound, pos: " + a + "}\n  - {id: out, kind: outbound, pos: " + b +
