@@ -50,6 +50,7 @@ wire_test_suite(engine_physics_tests
 
 wire_test_suite(engine_sim_tests
   SOURCES
+    engine/sim/avoidance_test.cpp
     engine/sim/fire_test.cpp
     engine/sim/incidents_test.cpp
     engine/sim/metrics_test.cpp

@@ -1,7 +1,8 @@
 // The AGVs' lane graph (docs/operation-graph.md, "Lanes"): G' where a
 // corridor fits one AGV, and two one-way lanes, one each way and each kept to
 // the right, where it fits two side by side with their clearance. AGVs drive
-// it; responders keep to G', the paper's graph.
+// it; responders keep to G', the paper's graph (in the lane of their way
+// where there are two: SimContext::keep_right).
 #pragma once
 
 #include <cstdint>

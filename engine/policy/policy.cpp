@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "engine/policy/hungarian.hpp"
+#include "engine/sim/avoidance.hpp"
 #include "engine/sim/incidents.hpp"
 #include "engine/sim/motion.hpp"
 
@@ -47,11 +48,14 @@ NodeId responder_node_near(const SimContext& c, const SimState* st, Vec2 p) {
 ResponderAction move_toward(const SimContext& c, const SimState& st, ResponderId rid, NodeId goal) {
   const Responder& r = st.responders[rid];
   if (goal == kNoNode) return {};
-  auto ok = [&](NodeId n) { return responder_may_enter(c, st, n); };
+  // Round AGVs standing in the way where there is a way round (else up to
+  // them: it waits there for them to move on).
+  auto ok = [&](NodeId n) { return responder_may_enter(c, st, n) && (n == goal || !agv_stands_at(c, st, n)); };
   auto edge_ok = [&](EdgeId e) { return !st.edge_blocked[e]; };  // the moves action_options allows
   if (r.place.at_node()) {
     if (r.place.from == goal) return {};
-    const std::vector<NodeId> path = plan_route(c, r.place.from, goal, ok, edge_ok);
+    std::vector<NodeId> path = plan_route(c, r.place.from, goal, ok, edge_ok);
+    if (path.size() < 2) path = plan_route(c, r.place.from, goal, [&](NodeId n) { return responder_may_enter(c, st, n); }, edge_ok);
     if (path.size() < 2) return {};
     return {ActionKind::move, path[1]};
   }

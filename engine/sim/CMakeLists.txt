@@ -1,5 +1,6 @@
 # wire_sim: one episode: operations, incidents, fire, responders, metrics over the episode state.
 add_library(wire_sim STATIC
+  avoidance.cpp
   cargo.cpp
   fire.cpp
   incidents.cpp

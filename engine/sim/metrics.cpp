@@ -46,6 +46,9 @@ EpisodeMetrics compute_metrics(const SimContext& c, const SimState& st) {
   m.deadline_violations = k.deadline_violations;
   m.resource_exhaustions = k.resource_exhaustions;
   m.agv_contacts = k.agv_contacts;
+  m.responder_contacts = k.responder_contacts;
+  m.responder_held_seconds = k.responder_held_seconds;
+  m.agv_held_seconds = k.agv_held_seconds;
   m.agv_wait_share = k.agv_task_seconds > 0 ? k.agv_wait_seconds / k.agv_task_seconds : 0;
   m.agv_metres_per_op = k.ops_done > 0 ? k.agv_metres / k.ops_done : 0;
   m.sim_time = st.time;
@@ -74,6 +77,9 @@ std::vector<std::pair<std::string, double>> metric_list(const EpisodeMetrics& m)
           {"deadline_violations", m.deadline_violations},
           {"resource_exhaustions", m.resource_exhaustions},
           {"agv_contacts", m.agv_contacts},
+          {"responder_contacts", m.responder_contacts},
+          {"responder_held_seconds", m.responder_held_seconds},
+          {"agv_held_seconds", m.agv_held_seconds},
           {"agv_wait_share", m.agv_wait_share},
           {"agv_metres_per_op", m.agv_metres_per_op},
           {"sim_time", m.sim_time},

@@ -27,6 +27,9 @@ struct EpisodeMetrics {
   double deadline_violations = 0;                                 // eq. 3.2
   double resource_exhaustions = 0;
   double agv_contacts = 0;
+  double responder_contacts = 0;
+  double responder_held_seconds = 0;
+  double agv_held_seconds = 0;
   double agv_wait_share = 0;      // of AGV time on operations, standing waiting for the way
   double agv_metres_per_op = 0;   // driven per operation done
   double sim_time = 0;

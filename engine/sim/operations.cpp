@@ -6,6 +6,7 @@
 #include <functional>
 #include <numeric>
 
+#include "engine/sim/avoidance.hpp"
 #include "engine/sim/cargo.hpp"
 #include "engine/sim/motion.hpp"
 
@@ -104,6 +105,19 @@ void tidy_holds(SimState& st, AgvId id) {
     if (st.edge_holder[e] == id && !keep_edge(EdgeId(e))) st.edge_holder[e] = kNone;
 }
 
+// An AGV stopping in a lane turns to face along it (it may have come in by a
+// crossing): across it, it would stand out into the other lane.
+double lane_heading(const SimContext& c, NodeId n, double yaw) {
+  const OperationGraph& g = c.L.lanes.g;
+  for (auto l = g.links_begin(n); l != g.links_end(n); ++l)
+    if (c.L.lanes.one_way[l->edge.index()] && g.edges[l->edge].a == n) {
+      double heading = yaw;
+      c.lane_point(l->edge, n, 0, &heading);
+      return heading;
+    }
+  return yaw;
+}
+
 // How far each AGV has come along its plan, for the dependency graph.
 void fill_progress(const SimState& st, std::vector<int>& progress) {
   progress.resize(st.agvs.size());
@@ -123,6 +137,10 @@ bool take_next(const SimContext& c, SimState& st, SimScratch& sc, AgvId id) {
   fill_progress(st, sc.progress);
   if (!st.traffic.may_start(c.traffic, id.index(), k, sc.progress)) return false;
   if (!edge_available(c, st, v.via, id) || !node_available(c, st, v.node, id)) return false;
+  if (!lane_edge_clear_of_responders(c, st, v.via, plan[k - 1].node)) {
+    st.counters.agv_held_seconds += 1.0 / c.s.episode.physics_rate;
+    return false;
+  }
   st.edge_holder[v.via] = id;
   st.node_holder[v.node] = id;
   return true;
@@ -219,6 +237,32 @@ void clear_the_ways(const SimContext& c, SimState& st, SimScratch& sc) {
   }
 }
 
+// Where the fleet's round must keep off responders (avoidance.hpp): lane
+// places touching one where it is now are closed, as fallen cargo is (but
+// where an AGV is now stays open to it: it may drive off); the way of one on
+// the move, to the end of the edge it drives, is to be left clear (yields).
+void mark_responders(const SimContext& c, const SimState& st, SimScratch& sc, const std::vector<TrafficAgent>& agents) {
+  IdVec<NodeId, uint8_t>& rn = sc.responder_node;
+  IdVec<EdgeId, uint8_t>& re = sc.responder_edge;
+  rn.assign(c.L.lanes.g.nodes.size(), 0);
+  re.assign(c.L.lanes.g.edges.size(), 0);
+  sc.yield_node.assign(c.L.lanes.g.nodes.size(), 0);
+  sc.yield_edge.assign(c.L.lanes.g.edges.size(), 0);
+  for (const Responder& r : st.responders) {
+    if (r.action.kind == ActionKind::move) {
+      responder_way(c, r, sc.responder_way);
+      mark_near_way(c, sc.responder_way, sc.yield_node, sc.yield_edge);
+    }
+    for (size_t n = 0; n < rn.size(); ++n) rn[n] |= lane_node_near_responder(c, r, NodeId(n));
+    for (size_t e = 0; e < re.size(); ++e) re[e] |= lane_edge_near_responder(c, r, EdgeId(e));
+  }
+  for (const TrafficAgent& t : agents) {
+    rn[t.at] = 0;
+    if (t.left.valid()) rn[t.left] = 0;
+    for (auto l = c.L.lanes.g.links_begin(t.at); l != c.L.lanes.g.links_end(t.at); ++l) re[l->edge] = 0;
+  }
+}
+
 // One planning round for the whole fleet, from where each AGV is now.
 void plan_traffic(const SimContext& c, SimState& st, SimScratch& sc) {
   clear_the_ways(c, st, sc);
@@ -243,6 +287,8 @@ void plan_traffic(const SimContext& c, SimState& st, SimScratch& sc) {
     t.rank = a.task.valid() ? a.goal_since : 1e12 + static_cast<double>(i);
     t.idle = !a.task.valid();
   }
+  for (const Responder& r : st.responders)
+    if (r.held_by.valid()) agents[r.held_by.index()].make_way = true;
   // What each AGV driving through already holds of its old plan's next visit.
   std::vector<Visit>& held = sc.held_next;
   held.assign(st.agvs.size(), Visit{});
@@ -252,8 +298,11 @@ void plan_traffic(const SimContext& c, SimState& st, SimScratch& sc) {
     const std::vector<Visit>& old = st.traffic.visits(i);
     if (static_cast<size_t>(a.visit) + 1 < old.size()) held[i] = old[static_cast<size_t>(a.visit) + 1];
   }
-  st.traffic.plan(c.traffic, agents, [&](NodeId n) { return !st.lane_node_blocked[n]; },
-                  [&](EdgeId e) { return !st.lane_edge_blocked[e]; });
+  mark_responders(c, st, sc, agents);
+  const IdVec<NodeId, uint8_t>& rn = sc.responder_node;
+  const IdVec<EdgeId, uint8_t>& re = sc.responder_edge;
+  st.traffic.plan(c.traffic, agents, [&](NodeId n) { return !st.lane_node_blocked[n] && !rn[n]; },
+                  [&](EdgeId e) { return !st.lane_edge_blocked[e] && !re[e]; }, &sc.yield_node, &sc.yield_edge);
   for (size_t i = 0; i < st.agvs.size(); ++i) {
     Agv& a = st.agvs[i];
     const AgvId id = static_cast<AgvId>(i);
@@ -478,6 +527,12 @@ void drive_agvs(const SimContext& c, SimState& st, SimScratch& sc, PhysicsWorld&
       a.place = {a.place.from, v.node, v.via, 0};
       a.held_from = true;
     }
+    // Stopped on its edge (repaired after a failure), it sets off again only
+    // onto a way clear of responders.
+    if (a.speed <= 0 && !st.traffic.ghosts && !way_on_clear_of_responders(c, st, i)) {
+      st.counters.agv_held_seconds += dt;
+      continue;
+    }
     // On an edge: take the next visit before the end, else brake to stop there.
     const double len = c.lane_length(a.place.edge);
     if (!a.next_ready && len - a.place.along < 0.5 * a.speed * a.speed / acc + 0.5) {
@@ -511,6 +566,8 @@ void drive_agvs(const SimContext& c, SimState& st, SimScratch& sc, PhysicsWorld&
         a.place = {to, to, kNoEdge, 0};
         a.speed = 0;
         a.moving = false;
+        const double turned = lane_heading(c, to, a.yaw);
+        if (footprint_clear_of_responders(c, st, c.L.lanes.g.nodes[to].pos, turned)) a.yaw = turned;
       }
       a.next_ready = false;
       tidy_holds(st, id);  // lets go of the edge behind, the node left and what it no longer drives to

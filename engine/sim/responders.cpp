@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/sim/avoidance.hpp"
 #include "engine/sim/fire.hpp"
 #include "engine/sim/incidents.hpp"
 #include "engine/sim/motion.hpp"
@@ -195,12 +196,85 @@ void begin_decision(const SimContext& c, SimState& st, PhysicsWorld& world, cons
   }
 }
 
+namespace {
+
+// Takes a responder to where its place now says, keeping to the lane of
+// its way where AGVs drive two, unless that would bring it into an AGV's room
+// (avoidance.hpp). There it overtakes an AGV in its lane by the other lane
+// when that is clear, sliding across first if it must (there and back at most
+// once per edge: it would see-saw between two AGVs); else it stays where it
+// was, stopped, and the fleet is asked to make way. One already too close may
+// move, but not closer.
+void move_clear_of_agvs(const SimContext& c, SimState& st, Responder& r, const GraphPlace& before, double dt, PhysicsWorld& world) {
+  const double gap_now = gap_to_agvs(c, st, r.pos, r.yaw);
+  AgvId blocker;
+  Vec2 p, shift;
+  double yaw = r.yaw;
+  const auto clear_at = [&](const GraphPlace& at, bool other_lane) {
+    yaw = r.yaw;
+    shift = r.shift;
+    if (!at.at_node()) {
+      const Vec2 want = other_lane ? c.keep_right_shift(at.edge, at.to, c.edge_length(at.edge) - at.along)
+                                   : c.keep_right_shift(at.edge, at.from, at.along);
+      const Vec2 d = want - shift;
+      const double n = norm(d), most = c.k.responder_slide_speed * dt;
+      shift = shift + (n > most ? most / n : 1.0) * d;
+    }
+    p = place_position(c, at, &yaw) + shift;
+    if (at.at_node()) yaw = r.yaw;
+    const double gap = gap_to_agvs(c, st, p, yaw, &blocker);
+    return gap >= std::min(kBodyMargin, gap_now) - 1e-9;  // (sliding past keeps the gap it had)
+  };
+  if (r.place.edge != before.edge) {
+    r.overtaking = false;
+    r.lane_changes = 0;
+  }
+  bool two_lanes = false;
+  if (!r.place.at_node())
+    for (const Vec2& k : c.keep_right[r.place.edge]) two_lanes |= k != Vec2{};
+  // Sideways: where it was, but heading along its edge (it may only just
+  // have left a node).
+  const auto sideways = [&](bool other) {
+    if (!two_lanes) return false;
+    GraphPlace at = r.place;
+    at.along = before.edge == r.place.edge ? before.along : 0.0;
+    if (!clear_at(at, other) || distance(shift, r.shift) < 1e-9) return false;
+    r.place = at;
+    r.speed = 0;
+    return true;
+  };
+  const bool keep = r.overtaking;
+  if (clear_at(r.place, keep)) {
+  } else if (two_lanes && clear_at(r.place, !keep)) {
+    r.overtaking = !keep;
+  } else if (r.lane_changes > 0 && sideways(keep)) {  // on across, once begun
+  } else if (r.lane_changes < 2 && sideways(!keep)) {
+    r.overtaking = !keep;
+    ++r.lane_changes;
+  } else {
+    r.place = before;
+    r.speed = 0;
+    st.counters.responder_held_seconds += dt;
+    if (blocker.valid() && r.held_by != blocker) st.replan = true;
+    r.held_by = blocker;
+    return;
+  }
+  r.held_by = kNone;
+  r.pos = p;
+  r.yaw = yaw;
+  r.shift = shift;
+  world.set_kinematic_pose(r.body, {p.x, p.y, body_z(c)}, yaw);
+}
+
+}  // namespace
+
 void drive_responders(const SimContext& c, SimState& st, PhysicsWorld& world, double dt) {
   const double vmax = c.s.responders.max_speed, acc = c.k.responder_accel;
   for (size_t i = 0; i < st.responders.size(); ++i) {
     Responder& r = st.responders[i];
     r.working_on = kNone;
     r.spraying = false;
+    const GraphPlace before = r.place;
     if (r.action.kind == ActionKind::move) {
       const NodeId target = r.action.target;
       if (r.place.at_node()) {
@@ -219,14 +293,14 @@ void drive_responders(const SimContext& c, SimState& st, PhysicsWorld& world, do
       } else {
         r.speed = 0;
       }
-      pose_on_graph(c, r, body_z(c), world);
+      move_clear_of_agvs(c, st, r, before, dt, world);
     } else {
       // Any other action: brake to a stop where it is.
       r.speed = approach(r.speed, 0.0, 4 * acc, dt);
       if (!r.place.at_node() && r.speed > 0) {
         r.place.along += r.speed * dt;
         if (r.place.along >= c.edge_length(r.place.edge)) r.place = {r.place.to, r.place.to, kNoEdge, 0};
-        pose_on_graph(c, r, body_z(c), world);
+        move_clear_of_agvs(c, st, r, before, dt, world);
       }
     }
     if (r.action.kind == ActionKind::respond) {

@@ -26,6 +26,10 @@ struct SimScratch {
   std::vector<int> progress;
   IdVec<NodeId, uint8_t> on_way, seen;  // clearing the ways of parked AGVs
   std::vector<NodeId> queue;
+  IdVec<NodeId, uint8_t> responder_node;  // lane places touching a responder now
+  IdVec<EdgeId, uint8_t> responder_edge;
+  std::vector<uint8_t> yield_node, yield_edge;  // lane places a moving responder's way needs
+  std::vector<Vec2> responder_way;
   // Fire: packages burning, clusters' HRR weights, cells ignited by the last update.
   std::vector<uint32_t> flames;
   std::vector<double> weight;

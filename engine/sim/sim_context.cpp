@@ -19,6 +19,22 @@ SimContext::SimContext(const Scenario& sc, const Layout& lay) : s(sc), L(lay) {
   arcs(gp, edge_arc);
   arcs(L.lanes.g, lane_arc);
 
+  // The lanes along G' edges: lane edges whose ends stand for the G' edge's.
+  keep_right.assign(gp.edges.size(), {});
+  const LaneGraph& lanes = L.lanes;
+  for (size_t e = 0; e < lanes.g.edges.size(); ++e) {
+    if (!lanes.one_way[e]) continue;
+    const NodeId a = lanes.g.edges[e].a, b = lanes.g.edges[e].b;
+    const NodeId ga = lanes.gp_node[a], gb = lanes.gp_node[b];
+    const EdgeId ge = edge_between(ga, gb);
+    if (!ge.valid()) continue;
+    const size_t first = gp.edges[ge].a == ga ? 0 : 2;
+    keep_right[ge][first] = lanes.g.nodes[a].pos - gp.nodes[ga].pos;
+    keep_right[ge][first + 1] = lanes.g.nodes[b].pos - gp.nodes[gb].pos;
+  }
+  in_two_lanes.assign(gp.nodes.size(), 0);
+  for (size_t n = gp.nodes.size(); n < lanes.g.nodes.size(); ++n) in_two_lanes[lanes.gp_node[NodeId(n)]] = 1;
+
   agv_clearance = engine::agv_clearance(s);
   conflicts = reservation_conflicts(L.lanes.g, agv_clearance);
   traffic = make_traffic_map(L.lanes.g, conflicts, &L.lanes.one_way, &L.lanes.junction, s.fleet.max_speed, k.plan_step,
@@ -134,6 +150,13 @@ EdgeId between(const OperationGraph& g, NodeId a, NodeId b) {
   return kNoEdge;
 }
 }  // namespace
+
+Vec2 SimContext::keep_right_shift(EdgeId e, NodeId from, double along) const {
+  const std::array<Vec2, 4>& k = keep_right[e];
+  const size_t first = L.gp.edges[e].a == from ? 0 : 2;
+  const double len = edge_length(e), t = len > 0 ? std::clamp(along / len, 0.0, 1.0) : 0.0;
+  return (1 - t) * k[first] + t * k[first + 1];
+}
 
 Vec2 SimContext::edge_point(EdgeId e, NodeId from, double along, double* heading) const {
   return point_on(L.gp.edges[e], edge_arc[e], from, along, heading);

@@ -4,6 +4,8 @@
 // constant for every episode.
 #pragma once
 
+#include <array>
+
 #include <cmath>
 #include <vector>
 
@@ -33,6 +35,7 @@ struct ModelConstants {
   double incident_time_limit = 120;    // s an incident may stay open before it has failed
   double agv_accel = 1.0;              // m/s^2
   double responder_accel = 2.0;        // m/s^2
+  double responder_slide_speed = 1.0;  // m/s sideways, moving to its lane
   double handling_base = 2.0;          // s per load or unload
   double handling_per_good = 1.0;      // s per unit
   double respond_range = 2.0;          // m: a responder at a device or cargo
@@ -65,6 +68,14 @@ struct SimContext {
   ReservationConflicts conflicts;
   TrafficMap traffic;        // G' as the fleet's planner sees it (refers to the above)
   std::vector<NodeId> parking;  // one per AGV
+  // Responders keep right where AGVs do: per G' edge inside a two-lane
+  // corridor, the lane of each way of driving it as a shift from G' at each
+  // end ({at a, at b} driving a to b, then {at b, at a} driving b to a; zero
+  // elsewhere).
+  IdVec<EdgeId, std::array<Vec2, 4>> keep_right;
+  IdVec<NodeId, uint8_t> in_two_lanes;  // per G' node: inside a two-lane corridor
+  // The shift from G' of a responder `along` metres into edge e from `from`.
+  Vec2 keep_right_shift(EdgeId e, NodeId from, double along) const;
 
   // Cargo: size and slots per shelf type (levels x goods_per_level).
   std::vector<Vec3> cargo_size;

@@ -202,6 +202,10 @@ struct Responder {
   double yaw = 0;
   double speed = 0;
   GraphPlace place;
+  Vec2 shift;                   // m from G' (keeping right where AGVs drive lanes)
+  bool overtaking = false;      // in the other lane, past an AGV standing in its own
+  int lane_changes = 0;         // sideways on this edge: there and back at most
+  AgvId held_by;                // the AGV it stopped for this step (none: it moved)
   ResponderAction action;
   double extinguishant = 0;     // s of spraying left
   int carrying = 0;             // cargo units on board
@@ -225,6 +229,9 @@ struct EpisodeCounters {
   int deadline_violations = 0;       // eq. 3.2 judged at each deadline
   int resource_exhaustions = 0;      // extinguishant ran out, or a pickup found the responder full
   int agv_contacts = 0;              // AGV pairs closer than their footprints (should stay 0)
+  int responder_contacts = 0;        // responder-AGV pairs overlapping, per physics step (should stay 0)
+  double responder_held_seconds = 0; // responders stopped short of an AGV's room
+  double agv_held_seconds = 0;       // AGVs waiting for a responder to clear their way
   double min_agv_gap = 1e9;          // m between AGV footprints, smallest seen
   double agv_task_seconds = 0;       // AGV-seconds on an operation
   double agv_wait_seconds = 0;       // of those, standing and waiting for the way

@@ -200,6 +200,13 @@ void Simulation::count_distances(double dt) {
       st_.counters.min_agv_gap = std::min(st_.counters.min_agv_gap, -depth);
       if (depth > 1e-3) ++st_.counters.agv_contacts;
     }
+  // Nor do responders and AGVs (avoidance.hpp).
+  const Vec2 rs{ctx_.s.responders.size.x, ctx_.s.responders.size.y};
+  const double rreach = 0.5 * (reach + std::hypot(rs.x, rs.y));
+  for (const Responder& r : st_.responders)
+    for (const Agv& a : st_.agvs)
+      if (distance(r.pos, a.pos) < rreach && rect_penetration(r.pos, rs, r.yaw, a.pos, fs, a.yaw) > 1e-3)
+        ++st_.counters.responder_contacts;
 }
 
 void Simulation::finish() {

@@ -151,6 +151,7 @@ const std::vector<int>& TrafficPlanner::field(const TrafficMap& m, NodeId goal) 
 bool TrafficPlanner::free_at(const TrafficMap& m, NodeId n, int t, int me) const {
   const size_t nn = m.g->nodes.size();
   if (closed_node_[n.index()]) return false;
+  if (yield_node_ && t >= kYieldFrom && (*yield_node_)[n.index()]) return false;
   if (forbid_)
     for (const Forbid& f : *forbid_)
       if (f.node == n && t >= f.t0 && t <= f.t1) return false;
@@ -168,6 +169,7 @@ bool TrafficPlanner::edge_free(const TrafficMap& m, NodeId from, NodeId to, Edge
   const size_t ne = m.g->edges.size();
   for (int t = t0; t <= t1; ++t) {
     if (!free_at(m, from, t, me) || !free_at(m, to, t, me)) return false;
+    if (yield_edge_ && t >= kYieldFrom && (*yield_edge_)[e.index()]) return false;
     if (forbid_)
       for (const Forbid& f : *forbid_)
         if (f.edge == e && t >= f.t0 && t <= f.t1) return false;
@@ -469,6 +471,20 @@ void TrafficPlanner::plan_alone(const TrafficMap& m, const std::vector<TrafficAg
     reserve(m, i);
     return;
   }
+  // No way out of a responder's way in time: better on as planned than stood
+  // there (the responder waits; its way is asked again next round).
+  if (yield_node_ || yield_edge_) {
+    const auto* yn = yield_node_;
+    const auto* ye = yield_edge_;
+    yield_node_ = yield_edge_ = nullptr;
+    const bool ok = search(m, i, agents[i]);
+    yield_node_ = yn;
+    yield_edge_ = ye;
+    if (ok) {
+      reserve(m, i);
+      return;
+    }
+  }
   // Who is in its way: those planned before whose places its own best
   // plan, made as if it were alone, runs into.
   std::vector<size_t> group{i};
@@ -531,8 +547,11 @@ void TrafficPlanner::way_of(const TrafficMap& m, const TrafficAgent& a, std::vec
 }
 
 void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& agents, OperationGraph::NodeFilter open_node,
-                          OperationGraph::EdgeFilter open_edge) {
+                          OperationGraph::EdgeFilter open_edge, const std::vector<uint8_t>* yield_node,
+                          const std::vector<uint8_t>* yield_edge) {
   ++stats_.plans;
+  yield_node_ = yield_node;
+  yield_edge_ = yield_edge;
   const OperationGraph& g = *m.g;
   const size_t nn = g.nodes.size(), ne = g.edges.size(), na = agents.size();
   const int W = m.window;
@@ -579,6 +598,7 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
   // Where every AGV is bound to be first (the rest of its edge, its
   // handling) is reserved before anyone plans; then all plan in priority order.
   std::stable_sort(order_.begin(), order_.end(), [&](size_t x, size_t y) {
+    if (agents[x].make_way != agents[y].make_way) return agents[x].make_way;
     if (promoted[x] != promoted[y]) return promoted[x] > promoted[y];
     return agents[x].rank < agents[y].rank;
   });
@@ -626,6 +646,10 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
       if (agents[pusher].left.valid()) keep_off.push_back({agents[pusher].left, kNoEdge, 0, W});
       if (!committed(i)) keep_off.push_back({agents[i].at, kNoEdge, std::max(1, needed - 2), W});
     }
+    if (agents[i].make_way && !committed(i)) {
+      keep_off.push_back({agents[i].at, kNoEdge, kMakeWayBy, W});
+      for (NodeId x : m.conflicts->node_conflicts[agents[i].at]) keep_off.push_back({x, kNoEdge, kMakeWayBy, W});
+    }
     plan_alone(m, agents, i, planned, keep_off.empty() ? nullptr : &keep_off);
     planned[i] = 1;
     sequence_.push_back(i);
@@ -662,6 +686,7 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
   }
   rank_pos_.assign(na, static_cast<int>(na));
   for (size_t k = 0; k < sequence_.size(); ++k) rank_pos_[sequence_[k]] = static_cast<int>(k);
+  yield_node_ = yield_edge_ = nullptr;
 }
 
 bool TrafficPlanner::may_start(const TrafficMap& m, size_t agent, size_t k, const std::vector<int>& progress) const {

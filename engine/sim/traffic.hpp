@@ -57,6 +57,7 @@ struct TrafficAgent {
   NodeId goal = kNoNode;    // where it is bound (none: stay)
   bool fixed = false;       // stopped for good: an obstacle where it stands
   bool idle = false;        // no work: it gives way (never planned ahead of those it is in the way of)
+  bool make_way = false;    // a responder is held up by it: off where it stands, if it can
   double rank = 0;          // lower plans first
 };
 
@@ -81,8 +82,14 @@ class TrafficPlanner {
  public:
   // Plans every agent from where it is. `open_node` / `open_edge` say what
   // an AGV may use (fallen cargo, fire); stopped agents are obstacles.
+  // `yield_node` / `yield_edge` (per node / edge, none: nowhere) are ways
+  // that must be left clear from kYieldFrom steps on: a responder is coming
+  // through, and AGVs give way to it.
   void plan(const TrafficMap& m, const std::vector<TrafficAgent>& agents, OperationGraph::NodeFilter open_node = nullptr,
-            OperationGraph::EdgeFilter open_edge = nullptr);
+            OperationGraph::EdgeFilter open_edge = nullptr, const std::vector<uint8_t>* yield_node = nullptr,
+            const std::vector<uint8_t>* yield_edge = nullptr);
+  static constexpr int kYieldFrom = 6;  // steps (3 s): time to drive off
+  static constexpr int kMakeWayBy = 4;  // steps (2 s): an AGV asked to make way is off its node by then
 
   const std::vector<Visit>& visits(size_t agent) const { return plans_[agent]; }
   // The action dependency graph: may `agent` start its visit k, given how
@@ -136,6 +143,8 @@ class TrafficPlanner {
 
   const std::vector<TrafficAgent>* agents_ = nullptr;  // the round's agents
   const std::vector<Forbid>* forbid_ = nullptr;        // the searching agent's constraints
+  const std::vector<uint8_t>* yield_node_ = nullptr;   // the round's ways to give way on
+  const std::vector<uint8_t>* yield_edge_ = nullptr;
   bool ignore_reservations_ = false;
   int last_cost_ = 0;  // the last search's cost, in quarter steps (with the heuristic past the window)
   std::vector<Span> spans_a_, spans_b_;

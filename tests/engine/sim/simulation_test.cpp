@@ -83,6 +83,24 @@ TEST(Simulation, WithoutIncidentsEveryTaskFinishesAndAgvsNeverTouch) {
   }
 }
 
+TEST(Simulation, RespondersAtWorkNeverTouchAnAgv) {
+  for (const char* file : {"layout-a-3x6.yaml", "layout-b-3x6.yaml", "layout-c-2x4.yaml"}) {
+    const Scenario s = load_scenario(test::repo_path(std::string("scenarios/") + file));
+    const Layout L = derive_layout(s);
+    for (PolicyKind kind : {PolicyKind::greedy, PolicyKind::assign}) {
+      double resolved = 0;
+      for (int e = 0; e < 2; ++e) {
+        const uint64_t seed = episode_seed(42, 0, e);  // wire simulate's first episodes
+        const EpisodeMetrics m = run_episode(s, L, kind, seed);
+        EXPECT_EQ(m.responder_contacts, 0) << file << " " << to_string(kind) << " seed " << seed;
+        EXPECT_EQ(m.agv_contacts, 0) << file << " " << to_string(kind) << " seed " << seed;
+        resolved += m.incidents_resolved;
+      }
+      EXPECT_GT(resolved, 0) << file << " " << to_string(kind) << ": the responders got nowhere";
+    }
+  }
+}
+
 TEST(Simulation, SameSeedSameEpisode) {
   const Scenario s = load_scenario(test::repo_path("scenarios/layout-a-3x6.yaml"));
   const Layout L = derive_layout(s);

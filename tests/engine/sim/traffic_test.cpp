@@ -263,5 +263,64 @@ TEST(Traffic, PlansAreDeterministic) {
   }
 }
 
+// Where the plan has an agent at step t (its last visit begun by then).
+NodeId node_at(const std::vector<Visit>& plan, int t) {
+  NodeId at = plan.front().node;
+  for (const Visit& v : plan)
+    if (v.arrive <= t) at = v.node;
+  return at;
+}
+
+// A responder is coming down the corridor: the AGV standing in its way
+// drives off it into the side spur by kYieldFrom, and stays off.
+TEST(Traffic, AgvsGiveWayToAResponderOnTheMove) {
+  Tiny t;
+  std::vector<NodeId> c;
+  for (int i = 0; i < 5; ++i) c.push_back(t.add(i * kSpacing, 0));
+  for (int i = 0; i + 1 < 5; ++i) t.link(c[i], c[i + 1]);
+  const NodeId spur = t.add(2 * kSpacing, 2 * kSpacing);
+  t.link(c[2], spur);
+  t.g.build_adjacency();
+  const ReservationConflicts rc = reservation_conflicts(t.g, kClearance);
+  const TrafficMap m = make_traffic_map(t.g, rc, nullptr, nullptr, kSpeed);
+  TrafficAgent a;
+  a.at = a.goal = c[2];  // it would rather stay where it is
+  std::vector<uint8_t> yield_node(t.g.nodes.size(), 0), yield_edge(t.g.edges.size(), 0);
+  for (NodeId n : c) yield_node[n.index()] = 1;  // the responder's way: the whole corridor
+  for (size_t e = 0; e + 1 < t.g.edges.size(); ++e) yield_edge[e] = 1;
+  TrafficPlanner p;
+  p.plan(m, {a}, nullptr, nullptr, &yield_node, &yield_edge);
+  const std::vector<Visit>& plan = p.visits(0);
+  for (int step = TrafficPlanner::kYieldFrom; step <= m.window; ++step)
+    EXPECT_EQ(node_at(plan, step), spur) << "step " << step;
+  // Without the responder it stays.
+  p.plan(m, {a});
+  EXPECT_EQ(p.visits(0).size(), 1u);
+}
+
+// A responder is held up by an AGV standing still: asked to make way, it
+// leaves its node by kMakeWayBy, though its goal is where it stands.
+TEST(Traffic, AnAgvAskedToMakeWayLeavesItsNode) {
+  Tiny t;
+  std::vector<NodeId> c;
+  for (int i = 0; i < 4; ++i) c.push_back(t.add(i * kSpacing, 0));
+  for (int i = 0; i + 1 < 4; ++i) t.link(c[i], c[i + 1]);
+  t.g.build_adjacency();
+  const ReservationConflicts rc = reservation_conflicts(t.g, kClearance);
+  const TrafficMap m = make_traffic_map(t.g, rc, nullptr, nullptr, kSpeed);
+  TrafficAgent a;
+  a.at = a.goal = c[1];
+  a.make_way = true;
+  TrafficPlanner p;
+  p.plan(m, {a});
+  const std::vector<Visit>& plan = p.visits(0);
+  ASSERT_GT(plan.size(), 1u);
+  for (int step = TrafficPlanner::kMakeWayBy; step <= m.window; ++step) {
+    const NodeId n = node_at(plan, step);
+    EXPECT_NE(n, c[1]) << "step " << step;
+    for (NodeId x : rc.node_conflicts[c[1]]) EXPECT_NE(n, x) << "step " << step;
+  }
+}
+
 }  // namespace
 }  // namespace wire::engine

@@ -1,0 +1,205 @@
+#include "engine/sim/avoidance.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace wire::engine {
+
+namespace {
+
+constexpr double kSample = 0.05;  // m between footprints checked along a path
+
+Vec2 agv_size(const SimContext& c) { return {c.s.fleet.size.x, c.s.fleet.size.y}; }
+Vec2 responder_size(const SimContext& c) { return {c.s.responders.size.x, c.s.responders.size.y}; }
+double half_diagonal(Vec2 s) { return 0.5 * std::hypot(s.x, s.y); }
+
+// The gap between an AGV's and a responder's footprints: their separation
+// where they are near, else the cheaper bound by their half-diagonals (never
+// below kFar, so far beyond any margin).
+constexpr double kFar = 0.5;
+struct Bodies {
+  Vec2 agv, responder;  // extents
+  double reach;         // the sum of their half-diagonals
+  explicit Bodies(const SimContext& c)
+      : agv{c.s.fleet.size.x, c.s.fleet.size.y},
+        responder{c.s.responders.size.x, c.s.responders.size.y},
+        reach(half_diagonal(agv) + half_diagonal(responder)) {}
+  double gap(Vec2 pa, double ya, Vec2 pr, double yr) const {
+    const Vec2 d = pa - pr;
+    const double far = reach + kFar;
+    if (d.x * d.x + d.y * d.y >= far * far) return std::sqrt(d.x * d.x + d.y * d.y) - reach;
+    return -rect_penetration(pa, agv, ya, pr, responder, yr);
+  }
+};
+
+// Gap between the AGV footprints along lane edge e (driven from `from`,
+// from `along0` to its end) and a responder footprint; stops early once
+// below `floor`.
+double sweep_gap(const SimContext& c, const Bodies& b, EdgeId e, NodeId from, double along0, Vec2 p, double yaw, double floor) {
+  // Far from the whole edge: the bound will do.
+  const auto& path = c.L.lanes.g.edges[e].path;
+  double near = 1e300;
+  for (size_t k = 1; k < path.size(); ++k) near = std::min(near, point_segment_distance(p, path[k - 1], path[k]));
+  if (near - b.reach >= kFar) return near - b.reach;
+  const double len = c.lane_length(e);
+  double best = 1e300;
+  for (double s = std::clamp(along0, 0.0, len);; s = std::min(len, s + kSample)) {
+    double heading = 0;
+    const Vec2 q = c.lane_point(e, from, s, &heading);
+    best = std::min(best, b.gap(q, heading, p, yaw));
+    if (best < floor || s >= len) break;
+  }
+  return best;
+}
+
+// Distance from q to the footprint of extent `size` at (p, yaw).
+double point_rect_distance(Vec2 q, Vec2 p, Vec2 size, double yaw) {
+  const Vec2 l = rotate(q - p, -yaw);
+  const double dx = std::max(0.0, std::abs(l.x) - 0.5 * size.x), dy = std::max(0.0, std::abs(l.y) - 0.5 * size.y);
+  return std::hypot(dx, dy);
+}
+
+// The lane edges an AGV drives next: its own, then the one it holds past it.
+void ways_ahead(const SimState& st, size_t i, EdgeId& e1, NodeId& from1, double& along1, EdgeId& e2, NodeId& from2) {
+  const Agv& a = st.agvs[i];
+  e1 = a.place.edge;
+  from1 = a.place.from;
+  along1 = a.place.along;
+  e2 = kNoEdge;
+  from2 = a.place.to;
+  const std::vector<Visit>& plan = st.traffic.visits(i);
+  const size_t k = static_cast<size_t>(a.visit) + 1;
+  if (a.next_ready && k < plan.size()) e2 = plan[k].via;
+}
+
+}  // namespace
+
+double gap_to_agvs(const SimContext& c, const SimState& st, Vec2 p, double yaw, AgvId* closest) {
+  const Bodies b(c);
+  const double reach = b.reach + kFar;
+  double best = 1e300;
+  for (size_t i = 0; i < st.agvs.size(); ++i) {
+    const double before = best;
+    const auto note = [&] {
+      if (closest && best < before) *closest = AgvId(i);
+    };
+    const Agv& a = st.agvs[i];
+    const double cd = distance(a.pos, p);
+    best = std::min(best, b.gap(a.pos, a.yaw, p, yaw));
+    note();
+    // Standing (at a node, or stopped on its edge by a failure), it claims
+    // its footprint only: it sets off only onto a way that is clear.
+    if (a.place.at_node() || a.speed <= 0) continue;
+    EdgeId e1, e2;
+    NodeId from1, from2;
+    double along1;
+    ways_ahead(st, i, e1, from1, along1, e2, from2);
+    if (!e2.valid() && cd > c.lane_length(e1) - along1 + reach) continue;  // too far to reach p on this edge
+    best = std::min(best, sweep_gap(c, b, e1, from1, along1, p, yaw, -1e300));
+    if (e2.valid()) best = std::min(best, sweep_gap(c, b, e2, from2, 0, p, yaw, -1e300));
+    note();
+  }
+  return best;
+}
+
+bool way_on_clear_of_responders(const SimContext& c, const SimState& st, size_t i) {
+  EdgeId e1, e2;
+  NodeId from1, from2;
+  double along1;
+  ways_ahead(st, i, e1, from1, along1, e2, from2);
+  const Bodies b(c);
+  for (const Responder& r : st.responders) {
+    if (sweep_gap(c, b, e1, from1, along1, r.pos, r.yaw, kBodyMargin) < kBodyMargin) return false;
+    if (e2.valid() && sweep_gap(c, b, e2, from2, 0, r.pos, r.yaw, kBodyMargin) < kBodyMargin) return false;
+  }
+  return true;
+}
+
+bool lane_edge_clear_of_responders(const SimContext& c, const SimState& st, EdgeId e, NodeId from) {
+  const Bodies b(c);
+  for (const Responder& r : st.responders)
+    if (sweep_gap(c, b, e, from, 0, r.pos, r.yaw, kBodyMargin) < kBodyMargin) return false;
+  return true;
+}
+
+bool footprint_clear_of_responders(const SimContext& c, const SimState& st, Vec2 p, double yaw) {
+  const Bodies b(c);
+  for (const Responder& r : st.responders)
+    if (b.gap(p, yaw, r.pos, r.yaw) < kBodyMargin) return false;
+  return true;
+}
+
+bool lane_node_near_responder(const SimContext& c, const Responder& r, NodeId n) {
+  return point_rect_distance(c.L.lanes.g.nodes[n].pos, r.pos, responder_size(c), r.yaw) <
+         half_diagonal(agv_size(c)) + kBodyMargin;
+}
+
+bool lane_edge_near_responder(const SimContext& c, const Responder& r, EdgeId e) {
+  const auto& path = c.L.lanes.g.edges[e].path;
+  const double reach = half_diagonal(agv_size(c)) + kBodyMargin;
+  for (size_t k = 1; k < path.size(); ++k) {
+    const double len = distance(path[k - 1], path[k]);
+    if (point_segment_distance(r.pos, path[k - 1], path[k]) > reach + half_diagonal(responder_size(c))) continue;
+    for (double s = 0; s <= len + 1e-9; s += kSample)
+      if (point_rect_distance(path[k - 1] + (len > 0 ? s / len : 0.0) * (path[k] - path[k - 1]), r.pos, responder_size(c), r.yaw) < reach)
+        return true;
+  }
+  return false;
+}
+
+bool agv_stands_at(const SimContext& c, const SimState& st, NodeId n) {
+  if (c.in_two_lanes[n]) return false;  // it passes in its own lane
+  const Vec2 p = c.L.gp.nodes[n].pos;
+  const double reach = half_diagonal(agv_size(c)) + half_diagonal(responder_size(c));
+  for (const Agv& a : st.agvs)
+    if (a.speed == 0 && distance(a.pos, p) < reach) return true;
+  return false;
+}
+
+void responder_way(const SimContext& c, const Responder& r, std::vector<Vec2>& out) {
+  out.assign(1, r.pos);
+  EdgeId e = r.place.edge;
+  NodeId from = r.place.from;
+  double along = r.place.along;
+  if (r.place.at_node()) {
+    e = c.edge_between(r.place.from, r.action.target);
+    along = 0;
+  } else if (r.action.target == r.place.from) {  // turning back
+    from = r.place.to;
+    along = c.edge_length(e) - r.place.along;
+  }
+  if (!e.valid()) return;
+  const double len = c.edge_length(e);
+  for (double s = along;; s = std::min(len, s + kSample)) {
+    out.push_back(c.edge_point(e, from, s) + c.keep_right_shift(e, from, s));
+    if (s >= len) break;
+  }
+}
+
+void mark_near_way(const SimContext& c, const std::vector<Vec2>& way, std::vector<uint8_t>& nodes, std::vector<uint8_t>& edges) {
+  const OperationGraph& g = c.L.lanes.g;
+  const double reach = half_diagonal(agv_size(c)) + half_diagonal(responder_size(c)) + kBodyMargin;
+  Vec2 lo = way.front(), hi = way.front();
+  for (const Vec2& p : way) {
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+  }
+  const auto near = [&](Vec2 q) {
+    if (q.x < lo.x - reach || q.y < lo.y - reach || q.x > hi.x + reach || q.y > hi.y + reach) return false;
+    for (const Vec2& p : way)
+      if (distance(p, q) < reach) return true;
+    return false;
+  };
+  for (size_t n = 0; n < g.nodes.size(); ++n) nodes[n] |= near(g.nodes[n].pos);
+  for (size_t e = 0; e < g.edges.size(); ++e) {
+    if (edges[e]) continue;
+    const auto& path = g.edges[e].path;
+    for (size_t k = 1; k < path.size() && !edges[e]; ++k) {
+      const double len = distance(path[k - 1], path[k]);
+      for (double s = 0; s <= len + 1e-9 && !edges[e]; s += kSample)
+        edges[e] = near(path[k - 1] + (len > 0 ? s / len : 0.0) * (path[k] - path[k - 1]));
+    }
+  }
+}
+
+}  // namespace wire::engine
