@@ -67,9 +67,10 @@ void ways_ahead(const SimState& st, size_t i, EdgeId& e1, NodeId& from1, double&
   along1 = a.place.along;
   e2 = kNoEdge;
   from2 = a.place.to;
+  if (!a.next_ready) return;  // (before the first round there is no plan to read)
   const std::vector<Visit>& plan = st.traffic.visits(i);
   const size_t k = static_cast<size_t>(a.visit) + 1;
-  if (a.next_ready && k < plan.size()) e2 = plan[k].via;
+  if (k < plan.size()) e2 = plan[k].via;
 }
 
 }  // namespace

@@ -29,17 +29,6 @@ std::vector<NodeId> plan_route(const SimContext& c, NodeId from, NodeId to,
 // Distances from `from` to every node under the same filters.
 NodeDistances route_distances(const SimContext& c, NodeId from, OperationGraph::NodeFilter node_ok = nullptr);
 
-// Moves a body driven along G' (an Agv or a Responder) to where its place
-// says: its position, its heading while on an edge, and its kinematic pose
-// at height z.
-template <class Driven>
-void pose_on_graph(const SimContext& c, Driven& d, double z, PhysicsWorld& world) {
-  double heading = d.yaw;
-  d.pos = place_position(c, d.place, &heading);
-  if (!d.place.at_node()) d.yaw = heading;
-  world.set_kinematic_pose(d.body, {d.pos.x, d.pos.y, z}, d.yaw);
-}
-
 // Speed after one step toward `target`, changing by at most accel * dt.
 inline double approach(double speed, double target, double accel, double dt) {
   if (speed < target) return std::min(target, speed + accel * dt);
