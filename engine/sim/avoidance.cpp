@@ -75,31 +75,26 @@ void ways_ahead(const SimState& st, size_t i, EdgeId& e1, NodeId& from1, double&
 
 }  // namespace
 
-double gap_to_agvs(const SimContext& c, const SimState& st, Vec2 p, double yaw, AgvId* closest) {
+double gap_to_agv(const SimContext& c, const SimState& st, size_t i, Vec2 p, double yaw) {
   const Bodies b(c);
-  const double reach = b.reach + kFar;
+  const Agv& a = st.agvs[i];
+  double best = b.gap(a.pos, a.yaw, p, yaw);
+  // Standing (at a node, or stopped on its edge by a failure), it claims
+  // its footprint only: it sets off only onto a way that is clear.
+  if (a.place.at_node() || a.speed <= 0) return best;
+  EdgeId e1, e2;
+  NodeId from1, from2;
+  double along1;
+  ways_ahead(st, i, e1, from1, along1, e2, from2);
+  if (!e2.valid() && distance(a.pos, p) > c.lane_length(e1) - along1 + b.reach + kFar) return best;  // too far to reach p
+  best = std::min(best, sweep_gap(c, b, e1, from1, along1, p, yaw, -1e300));
+  if (e2.valid()) best = std::min(best, sweep_gap(c, b, e2, from2, 0, p, yaw, -1e300));
+  return best;
+}
+
+double gap_to_agvs(const SimContext& c, const SimState& st, Vec2 p, double yaw) {
   double best = 1e300;
-  for (size_t i = 0; i < st.agvs.size(); ++i) {
-    const double before = best;
-    const auto note = [&] {
-      if (closest && best < before) *closest = AgvId(i);
-    };
-    const Agv& a = st.agvs[i];
-    const double cd = distance(a.pos, p);
-    best = std::min(best, b.gap(a.pos, a.yaw, p, yaw));
-    note();
-    // Standing (at a node, or stopped on its edge by a failure), it claims
-    // its footprint only: it sets off only onto a way that is clear.
-    if (a.place.at_node() || a.speed <= 0) continue;
-    EdgeId e1, e2;
-    NodeId from1, from2;
-    double along1;
-    ways_ahead(st, i, e1, from1, along1, e2, from2);
-    if (!e2.valid() && cd > c.lane_length(e1) - along1 + reach) continue;  // too far to reach p on this edge
-    best = std::min(best, sweep_gap(c, b, e1, from1, along1, p, yaw, -1e300));
-    if (e2.valid()) best = std::min(best, sweep_gap(c, b, e2, from2, 0, p, yaw, -1e300));
-    note();
-  }
+  for (size_t i = 0; i < st.agvs.size(); ++i) best = std::min(best, gap_to_agv(c, st, i, p, yaw));
   return best;
 }
 

@@ -22,10 +22,10 @@ namespace wire::engine {
 // m: the gap bodies keep beyond touching (covers sampling the path every 5 cm).
 inline constexpr double kBodyMargin = 0.05;
 
-// The smallest gap between a responder footprint at (p, yaw) and any AGV's
-// room (negative: they overlap by that much).
-// `closest`, when given, is set to the AGV that gap is to.
-double gap_to_agvs(const SimContext& c, const SimState& st, Vec2 p, double yaw, AgvId* closest = nullptr);
+// The gap between a responder footprint at (p, yaw) and AGV i's room
+// (negative: they overlap by that much); the smallest over every AGV.
+double gap_to_agv(const SimContext& c, const SimState& st, size_t i, Vec2 p, double yaw);
+double gap_to_agvs(const SimContext& c, const SimState& st, Vec2 p, double yaw);
 
 // Whether AGV i, stopped on its edge, may drive on: its way to the edge's
 // end (and on, driving through) clears every responder.

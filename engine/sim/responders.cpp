@@ -206,7 +206,6 @@ namespace {
 // was, stopped, and the fleet is asked to make way. One already too close may
 // move, but not closer.
 void move_clear_of_agvs(const SimContext& c, SimState& st, Responder& r, const GraphPlace& before, double dt, PhysicsWorld& world) {
-  const double gap_now = gap_to_agvs(c, st, r.pos, r.yaw);
   AgvId blocker;
   Vec2 p, shift;
   double yaw = r.yaw;
@@ -222,8 +221,17 @@ void move_clear_of_agvs(const SimContext& c, SimState& st, Responder& r, const G
     }
     p = place_position(c, at, &yaw) + shift;
     if (at.at_node()) yaw = r.yaw;
-    const double gap = gap_to_agvs(c, st, p, yaw, &blocker);
-    return gap >= std::min(kBodyMargin, gap_now) - 1e-9;  // (sliding past keeps the gap it had)
+    // Into no AGV's room; to one it is already too close to, no closer
+    // (sliding past keeps the gap it had).
+    for (size_t i = 0; i < st.agvs.size(); ++i) {
+      const double gap = gap_to_agv(c, st, i, p, yaw);
+      if (gap >= kBodyMargin) continue;
+      if (gap < std::min(kBodyMargin, gap_to_agv(c, st, i, r.pos, r.yaw)) - 1e-9) {
+        blocker = AgvId(i);
+        return false;
+      }
+    }
+    return true;
   };
   if (r.place.edge != before.edge) {
     r.overtaking = false;
@@ -237,14 +245,18 @@ void move_clear_of_agvs(const SimContext& c, SimState& st, Responder& r, const G
   const auto sideways = [&](bool other) {
     if (!two_lanes) return false;
     GraphPlace at = r.place;
-    at.along = before.edge == r.place.edge ? before.along : 0.0;
+    at.along = before.edge != r.place.edge ? 0.0
+               : before.from == r.place.from ? before.along
+                                             : c.edge_length(before.edge) - before.along;  // it has just turned back
     if (!clear_at(at, other) || distance(shift, r.shift) < 1e-9) return false;
     r.place = at;
     r.speed = 0;
     return true;
   };
   const bool keep = r.overtaking;
-  if (clear_at(r.place, keep)) {
+  const bool on = clear_at(r.place, keep);
+  const AgvId ahead = blocker;  // the AGV in the way on
+  if (on) {
   } else if (two_lanes && clear_at(r.place, !keep)) {
     r.overtaking = !keep;
   } else if (r.lane_changes > 0 && sideways(keep)) {  // on across, once begun
@@ -255,11 +267,11 @@ void move_clear_of_agvs(const SimContext& c, SimState& st, Responder& r, const G
     r.place = before;
     r.speed = 0;
     st.counters.responder_held_seconds += dt;
-    if (blocker.valid() && r.held_by != blocker) st.replan = true;
-    r.held_by = blocker;
+    // The fleet is asked (once per AGV in its way) to make way.
+    if (ahead.valid() && r.asked != ahead) st.replan = true;
+    r.held_by = r.asked = ahead;
     return;
   }
-  r.held_by = kNone;
   r.pos = p;
   r.yaw = yaw;
   r.shift = shift;
@@ -274,6 +286,7 @@ void drive_responders(const SimContext& c, SimState& st, PhysicsWorld& world, do
     Responder& r = st.responders[i];
     r.working_on = kNone;
     r.spraying = false;
+    r.held_by = kNone;  // until it is held up again this step
     const GraphPlace before = r.place;
     if (r.action.kind == ActionKind::move) {
       const NodeId target = r.action.target;

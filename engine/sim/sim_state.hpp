@@ -206,6 +206,7 @@ struct Responder {
   bool overtaking = false;      // in the other lane, past an AGV standing in its own
   int lane_changes = 0;         // sideways on this edge: there and back at most
   AgvId held_by;                // the AGV it stopped for this step (none: it moved)
+  AgvId asked;                  // the AGV it last asked to make way
   ResponderAction action;
   double extinguishant = 0;     // s of spraying left
   int carrying = 0;             // cargo units on board
