@@ -50,12 +50,13 @@ ResponderAction move_toward(const SimContext& c, const SimState& st, ResponderId
   if (goal == kNoNode) return {};
   // Round AGVs standing in the way where there is a way round (else up to
   // them: it waits there for them to move on).
-  auto ok = [&](NodeId n) { return responder_may_enter(c, st, n) && (n == goal || !agv_stands_at(c, st, n)); };
+  auto enter = [&](NodeId n) { return responder_may_enter(c, st, n); };
+  auto ok = [&](NodeId n) { return enter(n) && (n == goal || !agv_stands_at(c, st, n)); };
   auto edge_ok = [&](EdgeId e) { return !st.edge_blocked[e]; };  // the moves action_options allows
   if (r.place.at_node()) {
     if (r.place.from == goal) return {};
     std::vector<NodeId> path = plan_route(c, r.place.from, goal, ok, edge_ok);
-    if (path.size() < 2) path = plan_route(c, r.place.from, goal, [&](NodeId n) { return responder_may_enter(c, st, n); }, edge_ok);
+    if (path.size() < 2) path = plan_route(c, r.place.from, goal, enter, edge_ok);
     if (path.size() < 2) return {};
     return {ActionKind::move, path[1]};
   }

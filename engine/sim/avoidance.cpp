@@ -9,9 +9,7 @@ namespace {
 
 constexpr double kSample = 0.05;  // m between footprints checked along a path
 
-Vec2 agv_size(const SimContext& c) { return {c.s.fleet.size.x, c.s.fleet.size.y}; }
 Vec2 responder_size(const SimContext& c) { return {c.s.responders.size.x, c.s.responders.size.y}; }
-double half_diagonal(Vec2 s) { return 0.5 * std::hypot(s.x, s.y); }
 
 // The gap between an AGV's and a responder's footprints: their separation
 // where they are near, else the cheaper bound by their half-diagonals (never
@@ -23,7 +21,7 @@ struct Bodies {
   explicit Bodies(const SimContext& c)
       : agv{c.s.fleet.size.x, c.s.fleet.size.y},
         responder{c.s.responders.size.x, c.s.responders.size.y},
-        reach(half_diagonal(agv) + half_diagonal(responder)) {}
+        reach(c.agv_half_diagonal + c.responder_half_diagonal) {}
   double gap(Vec2 pa, double ya, Vec2 pr, double yr) const {
     const Vec2 d = pa - pr;
     const double far = reach + kFar;
@@ -98,24 +96,26 @@ double gap_to_agvs(const SimContext& c, const SimState& st, Vec2 p, double yaw) 
   return best;
 }
 
+namespace {
+// Whether every AGV footprint along lane edge e (from `along` on) clears every responder.
+bool clear_ahead(const SimContext& c, const SimState& st, EdgeId e, NodeId from, double along) {
+  const Bodies b(c);
+  for (const Responder& r : st.responders)
+    if (sweep_gap(c, b, e, from, along, r.pos, r.yaw, kBodyMargin) < kBodyMargin) return false;
+  return true;
+}
+}  // namespace
+
 bool way_on_clear_of_responders(const SimContext& c, const SimState& st, size_t i) {
   EdgeId e1, e2;
   NodeId from1, from2;
   double along1;
   ways_ahead(st, i, e1, from1, along1, e2, from2);
-  const Bodies b(c);
-  for (const Responder& r : st.responders) {
-    if (sweep_gap(c, b, e1, from1, along1, r.pos, r.yaw, kBodyMargin) < kBodyMargin) return false;
-    if (e2.valid() && sweep_gap(c, b, e2, from2, 0, r.pos, r.yaw, kBodyMargin) < kBodyMargin) return false;
-  }
-  return true;
+  return clear_ahead(c, st, e1, from1, along1) && (!e2.valid() || clear_ahead(c, st, e2, from2, 0));
 }
 
 bool lane_edge_clear_of_responders(const SimContext& c, const SimState& st, EdgeId e, NodeId from) {
-  const Bodies b(c);
-  for (const Responder& r : st.responders)
-    if (sweep_gap(c, b, e, from, 0, r.pos, r.yaw, kBodyMargin) < kBodyMargin) return false;
-  return true;
+  return clear_ahead(c, st, e, from, 0);
 }
 
 bool footprint_clear_of_responders(const SimContext& c, const SimState& st, Vec2 p, double yaw) {
@@ -127,15 +127,15 @@ bool footprint_clear_of_responders(const SimContext& c, const SimState& st, Vec2
 
 bool lane_node_near_responder(const SimContext& c, const Responder& r, NodeId n) {
   return point_rect_distance(c.L.lanes.g.nodes[n].pos, r.pos, responder_size(c), r.yaw) <
-         half_diagonal(agv_size(c)) + kBodyMargin;
+         c.agv_half_diagonal + kBodyMargin;
 }
 
 bool lane_edge_near_responder(const SimContext& c, const Responder& r, EdgeId e) {
   const auto& path = c.L.lanes.g.edges[e].path;
-  const double reach = half_diagonal(agv_size(c)) + kBodyMargin;
+  const double reach = c.agv_half_diagonal + kBodyMargin;
   for (size_t k = 1; k < path.size(); ++k) {
     const double len = distance(path[k - 1], path[k]);
-    if (point_segment_distance(r.pos, path[k - 1], path[k]) > reach + half_diagonal(responder_size(c))) continue;
+    if (point_segment_distance(r.pos, path[k - 1], path[k]) > reach + c.responder_half_diagonal) continue;
     for (double s = 0; s <= len + 1e-9; s += kSample)
       if (point_rect_distance(path[k - 1] + (len > 0 ? s / len : 0.0) * (path[k] - path[k - 1]), r.pos, responder_size(c), r.yaw) < reach)
         return true;
@@ -146,7 +146,7 @@ bool lane_edge_near_responder(const SimContext& c, const Responder& r, EdgeId e)
 bool agv_stands_at(const SimContext& c, const SimState& st, NodeId n) {
   if (c.in_two_lanes[n]) return false;  // it passes in its own lane
   const Vec2 p = c.L.gp.nodes[n].pos;
-  const double reach = half_diagonal(agv_size(c)) + half_diagonal(responder_size(c));
+  const double reach = c.agv_half_diagonal + c.responder_half_diagonal;
   for (const Agv& a : st.agvs)
     if (a.speed == 0 && distance(a.pos, p) < reach) return true;
   return false;
@@ -174,7 +174,7 @@ void responder_way(const SimContext& c, const Responder& r, std::vector<Vec2>& o
 
 void mark_near_way(const SimContext& c, const std::vector<Vec2>& way, std::vector<uint8_t>& nodes, std::vector<uint8_t>& edges) {
   const OperationGraph& g = c.L.lanes.g;
-  const double reach = half_diagonal(agv_size(c)) + half_diagonal(responder_size(c)) + kBodyMargin;
+  const double reach = c.agv_half_diagonal + c.responder_half_diagonal + kBodyMargin;
   Vec2 lo = way.front(), hi = way.front();
   for (const Vec2& p : way) {
     lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};

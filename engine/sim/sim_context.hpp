@@ -63,6 +63,7 @@ struct SimContext {
   // responders) and of the lane graph (for AGVs).
   IdVec<EdgeId, std::vector<double>> edge_arc, lane_arc;
   double agv_clearance = 0;  // m: centres closer than this may touch
+  double agv_half_diagonal = 0, responder_half_diagonal = 0;  // m, of their footprints
   // Reservation conflicts (docs/model.md): nodes within the AGV clearance of a
   // node, and nodes within it of an edge's inner part.
   ReservationConflicts conflicts;

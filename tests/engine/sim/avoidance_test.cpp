@@ -42,13 +42,20 @@ void stand_agv(Simulation& sim, NodeId n, double yaw) {
   a.speed = 0;
 }
 
-TEST(Avoidance, GapToAStandingAgvIsTheFootprintsDistance) {
-  Simulation sim(quiet_model());
-  sim.reset(1);
+// A quiet floor and a lane edge inside a two-lane corridor (`from` its start).
+class AvoidanceOnALane : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    sim.reset(1);
+    ASSERT_TRUE(lane_edge(c, e, from));
+  }
+  Simulation sim{quiet_model()};
   const SimContext& c = sim.context();
   EdgeId e;
   NodeId from;
-  ASSERT_TRUE(lane_edge(c, e, from));
+};
+
+TEST_F(AvoidanceOnALane, GapToAStandingAgvIsTheFootprintsDistance) {
   stand_agv(sim, from, 0.0);
   const Vec2 p = sim.state().agvs[0].pos;
   const double ax = 0.5 * c.s.fleet.size.x, ay = 0.5 * c.s.fleet.size.y;
@@ -59,13 +66,7 @@ TEST(Avoidance, GapToAStandingAgvIsTheFootprintsDistance) {
   EXPECT_NEAR(gap_to_agvs(c, sim.state(), p + Vec2{ax + rx - 0.05, 0}, 0.0), -0.05, 1e-9);
 }
 
-TEST(Avoidance, AMovingAgvClaimsTheRestOfItsEdgeNotWhatLiesBehind) {
-  Simulation sim(quiet_model());
-  sim.reset(1);
-  const SimContext& c = sim.context();
-  EdgeId e;
-  NodeId from;
-  ASSERT_TRUE(lane_edge(c, e, from));
+TEST_F(AvoidanceOnALane, AMovingAgvClaimsTheRestOfItsEdgeNotWhatLiesBehind) {
   SimState& st = sim.state_for_testing();
   Agv& a = st.agvs[0];
   const OpEdge& ed = c.L.lanes.g.edges[e];
@@ -85,13 +86,7 @@ TEST(Avoidance, AMovingAgvClaimsTheRestOfItsEdgeNotWhatLiesBehind) {
   EXPECT_GT(gap_to_agvs(c, st, ahead, heading), kBodyMargin);
 }
 
-TEST(Avoidance, AnAgvDoesNotSetOffIntoAResponder) {
-  Simulation sim(quiet_model());
-  sim.reset(1);
-  const SimContext& c = sim.context();
-  EdgeId e;
-  NodeId from;
-  ASSERT_TRUE(lane_edge(c, e, from));
+TEST_F(AvoidanceOnALane, AnAgvDoesNotSetOffIntoAResponder) {
   SimState& st = sim.state_for_testing();
   const OpEdge& ed = c.L.lanes.g.edges[e];
   Responder& r = st.responders[0];
@@ -140,15 +135,9 @@ TEST(Avoidance, AResponderStopsShortOfAFailedAgvAndCanStillRepairIt) {
   EXPECT_LT(distance(sim.state().responders[0].pos, agv.pos), sim.context().k.respond_range) << "it got near enough to repair it";
 }
 
-TEST(Avoidance, AResponderOvertakesAFailedAgvInATwoLaneCorridor) {
-  Simulation sim(quiet_model());
-  sim.reset(1);
-  const SimContext& c = sim.context();
+TEST_F(AvoidanceOnALane, AResponderOvertakesAFailedAgvInATwoLaneCorridor) {
   const OperationGraph& gp = c.L.gp;
-  // A lane edge in the corridor's inside, and G' nodes behind and beyond it.
-  EdgeId e;
-  NodeId from;
-  ASSERT_TRUE(lane_edge(c, e, from));
+  // G' nodes behind and beyond the lane edge.
   const NodeId u = c.L.lanes.gp_node[from], v = c.L.lanes.gp_node[c.L.lanes.g.edges[e].b];
   const auto other = [&](NodeId n, NodeId not_this) {
     for (auto l = gp.links_begin(n); l != gp.links_end(n); ++l)
