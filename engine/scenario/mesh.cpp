@@ -1,6 +1,7 @@
 #include "engine/scenario/mesh.hpp"
 
 #include <assimp/BaseImporter.h>
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -39,11 +40,75 @@ bool accepted(const std::string& ext) {
   return ext == "obj" || ext == "stl" || ext == "dae" || ext == "gltf" || ext == "glb";
 }
 
+// What an import may open. Every file assimp reads (the mesh, a glTF's
+// buffers and images, an OBJ's mtllib, ...) must resolve, symlinks
+// followed, inside the mesh's own folder, be a regular file, and fit with
+// everything opened before it in the 256 MiB a mesh may read: a .gltf of a
+// few hundred bytes must not pull in a 3 GB buffer or /etc/passwd. The first
+// refusal is kept and fails the import (assimp itself would often just skip
+// a file it cannot open).
+class SandboxIO : public Assimp::DefaultIOSystem {
+ public:
+  // An empty `root` allows no file at all (imports from memory).
+  explicit SandboxIO(const std::string& root) {
+    std::error_code ec;
+    if (!root.empty()) root_ = std::filesystem::canonical(root, ec);
+    if (ec) root_.clear();
+  }
+  bool Exists(const char* file) const override { return allowed(file, /*opening=*/false); }
+  Assimp::IOStream* Open(const char* file, const char* mode) override {
+    if (!mode || std::strchr(mode, 'w') || std::strchr(mode, 'a') || std::strchr(mode, '+')) {
+      refuse(std::string("tries to write '") + (file ? file : "") + "'");
+      return nullptr;
+    }
+    std::filesystem::path real;
+    if (!allowed(file, /*opening=*/true, &real)) return nullptr;
+    return DefaultIOSystem::Open(real.c_str(), mode);  // what was checked, not what the name points at by now
+  }
+  const std::string& refusal() const { return refusal_; }
+
+ private:
+  bool allowed(const char* file, bool opening, std::filesystem::path* resolved = nullptr) const {
+    const std::string name = file ? file : "";
+    if (root_.empty()) return refuse("refers to the file '" + name + "' (a mesh read from memory may refer to none)");
+    std::error_code ec;
+    const std::filesystem::path lexical = std::filesystem::absolute(name, ec).lexically_normal();
+    if (std::filesystem::symlink_status(lexical, ec).type() == std::filesystem::file_type::not_found)
+      return false;  // absent: nothing is read (assimp says so where it needs the file)
+    const std::filesystem::path real = std::filesystem::canonical(lexical, ec);
+    if (ec) return refuse("refers to '" + name + "', which cannot be resolved (" + ec.message() + ")");
+    const auto [r, p] = std::mismatch(root_.begin(), root_.end(), real.begin(), real.end());
+    if (r != root_.end()) return refuse("refers to '" + name + "', outside its folder " + root_.string());
+    if (!std::filesystem::is_regular_file(real, ec)) return refuse("refers to '" + name + "', which is not a regular file");
+    if (resolved) *resolved = real;
+    if (!opening || std::find(counted_.begin(), counted_.end(), real) != counted_.end()) return true;
+    const uint64_t size = std::filesystem::file_size(real, ec);
+    if (ec) return refuse("cannot read '" + name + "': " + ec.message());
+    if (size > kMaxMeshFileBytes - used_)
+      return refuse("refers to '" + name + "' (" + std::to_string(size >> 20) + " MiB): with the files before it, more than the " +
+                    std::to_string(kMaxMeshFileBytes >> 20) + " MiB a mesh may read");
+    used_ += size;  // each file once, however often assimp opens it
+    counted_.push_back(real);
+    return true;
+  }
+  bool refuse(const std::string& why) const {
+    if (refusal_.empty()) refusal_ = why;
+    return false;
+  }
+
+  std::filesystem::path root_;
+  mutable uint64_t used_ = 0;
+  mutable std::vector<std::filesystem::path> counted_;
+  mutable std::string refusal_;
+};
+
 // An importer that knows only the format the file's extension names, so a
-// file is never handed to one of assimp's other parsers because of its content.
+// file is never handed to one of assimp's other parsers because of its content;
+// it reads files only through `io` (the importer owns it).
 class RestrictedImporter {
  public:
-  explicit RestrictedImporter(const std::string& ext) {
+  RestrictedImporter(const std::string& ext, SandboxIO* io) : io_(io) {
+    importer_.SetIOHandler(io);
     importer_.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
     importer_.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
     for (size_t i = importer_.GetImporterCount(); i-- > 0;) {
@@ -64,8 +129,14 @@ class RestrictedImporter {
     }
   }
   Assimp::Importer& get() { return importer_; }
+  // Throws the sandbox's refusal, if any: an import that tried to read what
+  // it may not fails, even where assimp went on without the file.
+  void check_io() const {
+    if (!io_->refusal().empty()) throw MeshError(io_->refusal());
+  }
 
  private:
+  SandboxIO* io_;
   Assimp::Importer importer_;
   std::vector<std::unique_ptr<Assimp::BaseImporter>> removed_;
 };
@@ -101,6 +172,9 @@ TriMesh convert_scene(const aiScene* scene, const std::string& ext, const std::s
     }
   }
   if (mesh.triangles.empty()) throw MeshError("the file holds no triangles");
+  // Textures are never read (wire draws meshes in flat colours), only looked
+  // for, so that one line can say the asset is incomplete.
+  std::vector<std::string> missing;
   for (unsigned i = 0; i < scene->mNumMaterials; ++i) {
     const aiMaterial* mat = scene->mMaterials[i];
     for (aiTextureType type : {aiTextureType_DIFFUSE, aiTextureType_BASE_COLOR, aiTextureType_NORMALS}) {
@@ -110,13 +184,16 @@ TriMesh convert_scene(const aiScene* scene, const std::string& ext, const std::s
         std::string name(tex.C_Str());
         if (name.rfind("file://", 0) == 0) name.erase(0, 7);
         std::error_code ec;
-        if (!dir.empty() && !std::filesystem::exists(std::filesystem::path(dir) / name, ec))
-          mesh.warnings.push_back("texture '" + name + "' not found; drawn untextured");
+        if (!dir.empty() && !std::filesystem::exists(std::filesystem::path(dir) / name, ec)) missing.push_back(name);
       }
     }
   }
-  std::sort(mesh.warnings.begin(), mesh.warnings.end());
-  mesh.warnings.erase(std::unique(mesh.warnings.begin(), mesh.warnings.end()), mesh.warnings.end());
+  std::sort(missing.begin(), missing.end());
+  missing.erase(std::unique(missing.begin(), missing.end()), missing.end());
+  if (!missing.empty())
+    mesh.warnings.push_back(std::to_string(missing.size()) + (missing.size() == 1 ? " texture" : " textures") +
+                            " it names not found (first '" + missing[0] +
+                            "'); no matter here: wire draws meshes without textures");
   mesh.min = {1e300, 1e300, 1e300};
   mesh.max = {-1e300, -1e300, -1e300};
   for (const Vec3& p : mesh.vertices) {
@@ -242,8 +319,9 @@ bool is_supported_mesh_extension(const std::string& path) { return accepted(lowe
 
 TriMesh load_mesh_in_process(const std::string& path) {
   check_file(path);
-  RestrictedImporter imp(lower_extension(path));
+  RestrictedImporter imp(lower_extension(path), new SandboxIO(std::filesystem::path(path).parent_path().empty() ? "." : std::filesystem::path(path).parent_path().string()));
   const aiScene* scene = imp.get().ReadFile(path, kImportFlags);
+  imp.check_io();
   if (!scene) {
     std::string why = imp.get().GetErrorString();
     if (why.find("No suitable reader") != std::string::npos) why = "not a valid ." + lower_extension(path) + " file";
@@ -256,8 +334,9 @@ TriMesh load_mesh_from_memory(const void* data, size_t size, const std::string& 
   std::string ext = lower_extension("x." + extension);
   if (!accepted(ext)) throw MeshError("unsupported mesh format '." + extension + "'");
   if (size == 0) throw MeshError("the buffer is empty");
-  RestrictedImporter imp(ext);
+  RestrictedImporter imp(ext, new SandboxIO(""));
   const aiScene* scene = imp.get().ReadFileFromMemory(data, size, kImportFlags, ext.c_str());
+  imp.check_io();
   if (!scene) throw MeshError(std::string("cannot be read: ") + imp.get().GetErrorString());
   return convert_scene(scene, ext, "");
 }
