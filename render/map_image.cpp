@@ -18,9 +18,11 @@ Rgb map_colours::station(engine::StationKind kind) {
   return {0, 0, 0};
 }
 
-double map_scale(const engine::Scenario& s, const MapOptions& opt) {
+double map_scale(const engine::Scenario& s, const MapOptions& opt, bool* clamped) {
   const double side = std::max(s.floor.size.x, s.floor.size.y);
-  return std::clamp((opt.max_side_px - 2 * kMapMargin) / side, 2.0, 60.0);
+  const double want = (opt.max_side_px - 2 * kMapMargin) / side, ppm = std::clamp(want, kMinPxPerM, kMaxPxPerM);
+  if (clamped) *clamped = ppm != want;
+  return ppm;
 }
 
 Image draw_layout_map(const engine::Scenario& s, const engine::Layout& L, const MapOptions& opt) {

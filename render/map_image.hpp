@@ -30,8 +30,11 @@ Rgb station(engine::StationKind kind);
 
 Image draw_layout_map(const engine::Scenario& s, const engine::Layout& L, const MapOptions& opt = {});
 
-// Pixels per metre that draw_layout_map uses, and the margin in pixels.
-double map_scale(const engine::Scenario& s, const MapOptions& opt);
+// Pixels per metre that draw_layout_map uses (max_side_px over the floor's
+// longer side, kept within [kMinPxPerM, kMaxPxPerM]: legible lines on a
+// hall, no giant images of a room), and the margin in pixels.
+inline constexpr double kMinPxPerM = 2, kMaxPxPerM = 60;
+double map_scale(const engine::Scenario& s, const MapOptions& opt, bool* clamped = nullptr);
 inline constexpr int kMapMargin = 12;
 
 }  // namespace wire::render

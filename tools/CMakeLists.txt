@@ -10,6 +10,7 @@ add_executable(wire
   guarded.cpp
   main.cpp
   progress.cpp
+  seed_option.cpp
   version.cpp
 )
 target_link_libraries(wire PRIVATE wire_options wire_env wire_learning wire_render CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)

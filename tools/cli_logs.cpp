@@ -34,7 +34,7 @@ void add_logs(CLI::App& app, Action& action) {
   gen->add_option("SCENARIO", a->file, "Scenario YAML file")->required();
   gen->add_option("-n,--episodes", a->episodes, "Episodes to log")->check(CLI::Range(1, 100000))->capture_default_str();
   gen->add_option("-p,--policy", a->policy, "random | greedy")->check(CLI::IsMember({"random", "greedy"}))->capture_default_str();
-  gen->add_option("-s,--seed", a->seed, "Base seed (default: the scenario's)")->each([a](const std::string&) { a->seed_given = true; });
+  add_seed_option(gen, a->seed, a->seed_given, "Base seed");
   gen->add_option("-o,--out", a->out, "Output folder")->required();
   gen->callback([&action, a] {
     action = [a] {

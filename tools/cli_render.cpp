@@ -1,8 +1,13 @@
 // wire render: episode videos (MP4), PNG frames and layout stills, off-screen.
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "engine/base/output_file.hpp"
 #include "engine/sim/model.hpp"
 #include "engine/policy/policy.hpp"
 #include "engine/scenario/scenario.hpp"
@@ -18,13 +23,38 @@ struct RenderArgs {
   int fps = 30, threads = 2, encode_threads = 1, crf = 23;
   double duration = 0, speed = 1;
   uint64_t seed = 0;
-  bool seed_given = false, graph = false, no_hud = false;
+  bool seed_given = false, graph = false, no_hud = false, force = false;
 };
 
 bool parse_size(const std::string& text, int& w, int& h) {
   int n = 0;
   if (std::sscanf(text.c_str(), "%dx%d%n", &w, &h, &n) != 2 || n != static_cast<int>(text.size())) return false;
   return w >= 16 && h >= 16 && w <= 7680 && h <= 4320 && w % 2 == 0 && h % 2 == 0;
+}
+
+bool has_extension(const std::string& path, const char* ext) {
+  std::string e = std::filesystem::path(path).extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e == ext;
+}
+
+// What is wrong with the outputs asked for, or "": each the right kind of
+// file, and no two the same place.
+std::string output_clash(const RenderArgs& a) {
+  if (!a.out.empty() && !has_extension(a.out, ".mp4")) return "--out " + a.out + ": the video is an MP4; name it .mp4";
+  if (!a.still.empty() && !has_extension(a.still, ".png")) return "--still " + a.still + ": the still is a PNG; name it .png";
+  std::error_code ec;
+  const auto same = [&](const std::string& x, const std::string& y) {
+    return !x.empty() && !y.empty() && std::filesystem::weakly_canonical(x, ec) == std::filesystem::weakly_canonical(y, ec);
+  };
+  if (same(a.out, a.still)) return "--out and --still both name " + a.out;
+  if (same(a.out, a.frames) || same(a.still, a.frames)) return "--frames " + a.frames + " is also a file to write";
+  const auto inside = [&](const std::string& file) {
+    return !file.empty() && !a.frames.empty() &&
+           std::filesystem::weakly_canonical(file, ec).parent_path() == std::filesystem::weakly_canonical(a.frames, ec);
+  };
+  if (inside(a.out) || inside(a.still)) return "--frames " + a.frames + " must hold only frames; write --out and --still elsewhere";
+  return "";
 }
 
 void print_warnings(const render::RenderReport& r) {
@@ -47,6 +77,15 @@ int run_render(const RenderArgs& a) {
     std::fprintf(stderr, "wire render: say what to write: --out VIDEO.mp4, --frames DIR or --still PICTURE.png\n");
     return kUsage;
   }
+  if (const std::string bad = output_clash(a); !bad.empty()) {
+    std::fprintf(stderr, "wire render: %s\n", bad.c_str());
+    return kUsage;
+  }
+  // Every output is checked before any work, so none is written and then another fails.
+  if (!a.out.empty()) engine::check_output_file(a.out);
+  if (!a.still.empty()) engine::check_output_file(a.still);
+  std::optional<engine::OutputDir> frames;
+  if (!a.frames.empty()) frames.emplace(a.frames, /*fresh=*/!a.force);
   const engine::Scenario s = engine::load_scenario(a.file);
   for (const std::string& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   const engine::ModelPtr model = engine::Model::make(s);
@@ -73,6 +112,7 @@ int run_render(const RenderArgs& a) {
                 a.camera.c_str(), a.still.c_str(), r.wall_s);
     if (a.out.empty() && a.frames.empty()) return kOk;
   }
+  if (frames) frames->keep();  // frames, even of an interrupted render, stay
   job.video = a.out;
   job.frames_dir = a.frames;
   install_interrupt_handler();
@@ -121,11 +161,12 @@ void add_render(CLI::App& app, Action& action) {
       ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str();
   cmd->add_option("--speed", a->speed, "Simulated seconds per second of video")->check(CLI::Range(0.01, 1000.0))->capture_default_str();
-  cmd->add_option("-s,--seed", a->seed, "Episode seed (default: the scenario's)")->each([a](const std::string&) { a->seed_given = true; });
+  add_seed_option(cmd, a->seed, a->seed_given, "Episode seed");
   cmd->add_flag("--graph", a->graph, "Draw G' over the floor (blocked nodes and edges in red)");
   cmd->add_flag("--no-hud", a->no_hud, "Leave out the time, incident and metric overlay");
   cmd->add_option("-o,--out", a->out, "Write an H.264 MP4 video here");
-  cmd->add_option("--frames", a->frames, "Write PNG frames into this folder");
+  cmd->add_option("--frames", a->frames, "Write PNG frames into this folder (new or empty, unless --force)");
+  cmd->add_flag("--force", a->force, "Write --frames into a folder that already holds files (frames of the same names are replaced)");
   cmd->add_option("--still", a->still, "Write a PNG of the layout at the episode's start");
   cmd->add_option("--threads", a->threads, "Rasteriser threads (llvmpipe LP_NUM_THREADS; 0 = the calling thread)")
       ->check(CLI::Range(0, 64))

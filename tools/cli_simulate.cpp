@@ -195,7 +195,7 @@ void add_simulate(CLI::App& app, Action& action) {
       ->check(CLI::IsMember({"idle", "greedy", "assign"}))
       ->capture_default_str();
   cmd->add_option("-n,--episodes", a->episodes, "Episodes to run")->check(CLI::Range(1, 1000000))->capture_default_str();
-  cmd->add_option("-s,--seed", a->seed, "Base seed (default: the scenario's)")->each([a](const std::string&) { a->seed_given = true; });
+  add_seed_option(cmd, a->seed, a->seed_given, "Base seed");
   cmd->add_option("-o,--out", a->out, "Output folder for metrics.json and episodes.csv");
   cmd->add_option("--trace", a->trace, "Write the episodes' timelines here (JSON lines)");
   cmd->add_flag("--ghost-agvs", a->ghosts, "AGVs pass through each other (the bound traffic is measured against)");

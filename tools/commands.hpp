@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <functional>
 #include <string>
 
@@ -21,6 +22,10 @@ void add_simulate(CLI::App& app, Action& action);
 void add_logs(CLI::App& app, Action& action);
 void add_render(CLI::App& app, Action& action);
 void add_bench(CLI::App& app, Action& action);
+
+// -s,--seed into `seed` (and `given`): a whole number below 2^64 by the
+// scenario's own rule; "-5" or 2^64 is a usage error, never a wrapped seed.
+CLI::Option* add_seed_option(CLI::App* cmd, uint64_t& seed, bool& given, const std::string& what);
 
 // Runs an action, printing InputError / OutputError / other failures as one
 // clean message each.

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <utility>
@@ -91,6 +92,45 @@ void make_output_dir(const std::string& dir) {
   if (ec) throw OutputError("cannot create output folder " + dir + ": " + ec.message());
   if (!std::filesystem::is_directory(dir, ec)) throw OutputError("output path " + dir + " is not a folder");
   if (::access(dir.c_str(), W_OK) != 0) throw OutputError("output folder " + dir + " is not writable");
+}
+
+void check_output_file(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw OutputError("cannot write " + path + ": it is a folder");
+  const fs::path parent = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
+  if (!fs::is_directory(parent, ec)) throw OutputError("cannot write " + path + ": folder " + parent.string() + " does not exist");
+  std::string probe = (parent / ".wire-probe-XXXXXX").string();
+  const int fd = ::mkstemp(probe.data());
+  if (fd < 0) throw OutputError("cannot write " + path + ": " + std::strerror(errno));
+  ::close(fd);
+  ::unlink(probe.c_str());
+}
+
+OutputDir::OutputDir(std::string dir, bool fresh) : dir_(std::move(dir)) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  // The outermost missing folder on the way, so that all of it can go again.
+  fs::path missing;
+  for (fs::path p = fs::absolute(dir_, ec).lexically_normal(); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
+    missing = p;
+    if (p == p.parent_path()) break;
+  }
+  if (fresh && missing.empty() && fs::is_directory(dir_, ec) && !fs::is_empty(dir_, ec))
+    throw OutputError("output folder " + dir_ + " is not empty (files of an earlier run would mix in); empty it, name another, or pass --force");
+  make_output_dir(dir_);
+  made_ = missing.string();
+}
+
+OutputDir::~OutputDir() {
+  if (keep_ || made_.empty()) return;
+  // Only folders this made, and only while they hold nothing.
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (fs::path p = fs::absolute(dir_, ec).lexically_normal();; p = p.parent_path()) {
+    if (!fs::is_directory(p, ec) || !fs::is_empty(p, ec) || !fs::remove(p, ec)) break;
+    if (p == fs::path(made_) || p == p.parent_path()) break;
+  }
 }
 
 }  // namespace wire::engine

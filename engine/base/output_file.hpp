@@ -48,4 +48,30 @@ void produce_file_atomic(const std::string& path, const std::function<void(const
 // Creates a folder (and its parents) for outputs; throws OutputError.
 void make_output_dir(const std::string& dir);
 
+// Throws OutputError unless a file can be written at `path` now: its folder
+// exists and takes a new file, and `path` is not a folder. Tried by creating
+// and removing a temporary file there, so a command checks every output
+// before it starts work (nothing written, then a later output failing).
+void check_output_file(const std::string& path);
+
+// A folder for outputs, made (with its parents) if missing. One it made is
+// removed again by the destructor, if still empty, unless keep() was called:
+// a command that fails leaves no empty folder behind. `fresh`: an existing
+// folder must be empty (files of an earlier run would mix in); throws
+// OutputError otherwise, as for every failure to make or write it.
+class OutputDir {
+ public:
+  explicit OutputDir(std::string dir, bool fresh = false);
+  ~OutputDir();
+  OutputDir(const OutputDir&) = delete;
+  OutputDir& operator=(const OutputDir&) = delete;
+  void keep() { keep_ = true; }
+  const std::string& path() const { return dir_; }
+
+ private:
+  std::string dir_;
+  std::string made_;  // the outermost folder this made ("" when it existed)
+  bool keep_ = false;
+};
+
 }  // namespace wire::engine

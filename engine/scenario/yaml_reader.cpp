@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "engine/base/number_text.hpp"
+
 namespace wire::engine::yaml {
 namespace {
 
@@ -154,10 +156,9 @@ int64_t integer(const Field& f, int64_t lo, int64_t hi) {
 uint64_t unsigned_integer(const Field& f) {
   const std::string& s = plain_scalar(f, "a non-negative integer");
   uint64_t v = 0;
-  const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (res.ec == std::errc::result_out_of_range) f.fail("must be below 2^64, got " + s);
-  if (res.ec != std::errc() || res.ptr != s.data() + s.size() || s.empty())
-    f.fail("expected a non-negative integer, got " + shown(f.node));
+  const U64Text r = parse_u64(s, v);
+  if (r == U64Text::too_large) f.fail("must be below 2^64, got " + s);
+  if (r != U64Text::ok) f.fail("expected a non-negative integer, got " + shown(f.node));
   return v;
 }
 

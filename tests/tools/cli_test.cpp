@@ -329,6 +329,61 @@ TEST(Cli, RenderRejectsBadArgumentsBeforeWriting) {
   EXPECT_NE(broken.out.find("bad.yaml:1:"), std::string::npos) << broken.out;
 }
 
+// Outputs that would clash, overwrite or be written only partly are refused
+// before any work (issue 15, defect 5).
+TEST(Cli, RenderRefusesClashingOutputsBeforeWritingAny) {
+  test::ScratchDir dir;
+  const std::string scen = test::repo_path("scenarios/layout-a-2x4.yaml") + " --size 64x48 --duration 0.2";
+  const std::string d = dir.path().string();
+  for (const std::string& bad : {" --out " + d + "/x.png --still " + d + "/x.png",  // an MP4 under a PNG's name
+                                 " --out " + d + "/v.mp4 --still " + d + "/v.mp4",
+                                 " --out " + d + "/v.mp4 --frames " + d,  // the video among the frames
+                                 " --still " + d + "/s.png --out " + d + "/missing/v.mp4"}) {
+    const CmdResult r = run("render " + scen + bad);
+    EXPECT_NE(r.status, 0) << bad << ": " << r.out;
+    EXPECT_TRUE(std::filesystem::is_empty(dir.path())) << bad;  // not even the still
+  }
+  // Frames go into a new or empty folder; an earlier run's files would mix in.
+  const std::string frames = d + "/frames";
+  ASSERT_EQ(run("render " + scen + " --frames " + frames).status, 0);
+  const CmdResult again = run("render " + scen + " --frames " + frames);
+  EXPECT_EQ(again.status, 3) << again.out;
+  EXPECT_NE(again.out.find("not empty"), std::string::npos) << again.out;
+  EXPECT_EQ(run("render " + scen + " --frames " + frames + " --force").status, 0);
+  // A render that fails leaves no folder it made.
+  EXPECT_EQ(run("render " + dir.path().string() + "/none.yaml --frames " + d + "/new/frames").status, 1);
+  EXPECT_FALSE(std::filesystem::exists(d + "/new"));
+}
+
+TEST(Cli, SeedsAreWholeNumbersBelow2To64) {
+  const std::string scen = test::repo_path("scenarios/layout-a-2x4.yaml");
+  test::ScratchDir dir;
+  for (const char* bad : {"-5", "18446744073709551616", "99999999999999999999999", "0x10", "1e3", "' 7'"}) {
+    const CmdResult r = run("simulate " + scen + " --episodes 1 --out " + dir.path().string() + " --seed " + bad);
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.out;
+    EXPECT_NE(r.out.find("--seed"), std::string::npos) << r.out;
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
+  const CmdResult top = run("simulate " + scen + " --episodes 1 --out " + dir.path().string() + " --seed 18446744073709551615");
+  EXPECT_EQ(top.status, 0) << top.out;
+  EXPECT_EQ(nlohmann::json::parse(slurp((dir.path() / "metrics.json").string()))["seed"].get<uint64_t>(), 18446744073709551615ull);
+  EXPECT_EQ(run("logs generate " + scen + " --episodes 1 --out " + dir.path().string() + "/l --seed -1").status, 2);
+  EXPECT_EQ(run("render " + scen + " --still " + dir.path().string() + "/s.png --seed -1").status, 2);
+}
+
+TEST(Cli, GraphSaysWhenItChangesTheMapSize) {
+  test::ScratchDir dir;
+  // Layout A is 40 m long: 8000 px would be 200 px/m, past the 60 allowed.
+  const CmdResult r = run("graph " + test::repo_path("scenarios/layout-a-2x4.yaml") + " --size 8000 -o " + dir.path().string());
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("warning: --size 8000: map.png is 2424x1464 instead"), std::string::npos) << r.out;
+  EXPECT_EQ(run("graph " + test::repo_path("scenarios/layout-a-2x4.yaml") + " --size 1600 -o " + dir.path().string()).out.find("warning"),
+            std::string::npos);
+  // A graph that cannot be made leaves no folder behind.
+  EXPECT_EQ(run("graph " + dir.write("bad.yaml", "floor: {size: [10, ten]}\n") + " -o " + dir.path().string() + "/g/h").status, 1);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "g"));
+}
+
 TEST(Cli, RenderKilledOrInterruptedNeverLeavesAHalfVideo) {
   test::ScratchDir dir;
   const std::string scen = test::repo_path("scenarios/layout-a-2x4.yaml");

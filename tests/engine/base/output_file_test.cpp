@@ -57,5 +57,40 @@ TEST(OutputFile, UnwritableFolderIsAClearError) {
   EXPECT_THROW(write_file_atomic((dir.path() / "x").string(), "x"), OutputError);
 }
 
+TEST(OutputFile, CheckingAFileLeavesNothing) {
+  test::ScratchDir dir;
+  EXPECT_NO_THROW(check_output_file((dir.path() / "a.png").string()));
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
+  EXPECT_THROW(check_output_file((dir.path() / "missing" / "a.png").string()), OutputError);
+  EXPECT_THROW(check_output_file(dir.path().string()), OutputError);  // a folder
+  const std::string file = dir.write("plain", "x");
+  EXPECT_THROW(check_output_file(file + "/a.png"), OutputError);
+}
+
+TEST(OutputFile, AFolderMadeForAFailedRunGoesAgain) {
+  test::ScratchDir dir;
+  const std::filesystem::path deep = dir.path() / "a" / "b" / "c";
+  { OutputDir out(deep.string()); EXPECT_TRUE(std::filesystem::is_directory(deep)); }
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "a"));  // all it made, not only c
+  {
+    OutputDir out(deep.string());
+    out.keep();
+  }
+  EXPECT_TRUE(std::filesystem::is_directory(deep));
+  // It never removes what it did not make, nor a folder that holds something.
+  { OutputDir out(deep.string()); }
+  EXPECT_TRUE(std::filesystem::is_directory(deep));
+  std::filesystem::remove_all(dir.path() / "a");
+  {
+    OutputDir out(deep.string());
+    std::ofstream((deep / "f").string()) << "x";
+  }
+  EXPECT_TRUE(std::filesystem::exists(deep / "f"));
+  // fresh: an existing folder must be empty.
+  EXPECT_THROW(OutputDir(deep.string(), true), OutputError);
+  std::filesystem::remove(deep / "f");
+  EXPECT_NO_THROW(OutputDir(deep.string(), true));
+}
+
 }  // namespace
 }  // namespace wire::engine
