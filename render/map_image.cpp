@@ -89,6 +89,15 @@ Image draw_layout_map(const engine::Scenario& s, const engine::Layout& L, const 
     }
     for (size_t i = L.gp.nodes.size(); i < lanes.g.nodes.size(); ++i) c.disc(lanes.g.nodes[i].pos, 0.08, map_colours::lane);
   }
+  if (opt.draw_graph) {
+    // G' nodes responders cannot reach from the depot: a cross over them.
+    for (size_t n = 0; n < L.gp.nodes.size() && n < L.responder_reachable.size(); ++n) {
+      if (L.responder_reachable[engine::NodeId(n)]) continue;
+      const Vec2 p = L.gp.nodes[engine::NodeId(n)].pos;
+      c.line(p + Vec2{-0.3, -0.3}, p + Vec2{0.3, 0.3}, 0.08, map_colours::unreachable);
+      c.line(p + Vec2{-0.3, 0.3}, p + Vec2{0.3, -0.3}, 0.08, map_colours::unreachable);
+    }
+  }
   return downsample(big, kSuper);
 }
 

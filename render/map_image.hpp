@@ -1,5 +1,6 @@
 // A top-down map of a layout: floor, the floor AGVs can use, solids, stations,
-// and G' drawn over them, with the AGVs' lanes. For `wire graph` and the docs.
+// and G' drawn over them, with the AGVs' lanes and crosses where responders
+// cannot go. For `wire graph` and the docs.
 #pragma once
 
 #include "engine/layout/layout.hpp"
@@ -25,6 +26,7 @@ inline constexpr Rgb edge{40, 96, 200};
 inline constexpr Rgb junction{20, 50, 130};
 inline constexpr Rgb access{20, 150, 150};
 inline constexpr Rgb lane{225, 105, 25};
+inline constexpr Rgb unreachable{200, 20, 30};  // a cross: G' nodes responders cannot reach
 Rgb station(engine::StationKind kind);
 }  // namespace map_colours
 

@@ -12,6 +12,7 @@ add_executable(wire
   progress.cpp
   seed_option.cpp
   version.cpp
+  warnings.cpp
 )
 target_link_libraries(wire PRIVATE wire_options wire_env wire_learning wire_render CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
 # build/wire, so the README's commands stay short.

@@ -41,8 +41,8 @@ void add_graph(CLI::App& app, Action& action) {
   cmd->callback([&action, a] {
     action = [a] {
       const engine::Scenario s = engine::load_scenario(a->file);
-      for (const std::string& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
       const engine::Layout L = engine::derive_layout(s);
+      print_input_warnings(s, L);
       render::MapOptions opt;
       opt.max_side_px = a->size;
       opt.draw_graph = !a->no_graph;

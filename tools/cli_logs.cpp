@@ -40,6 +40,7 @@ void add_logs(CLI::App& app, Action& action) {
     action = [a] {
       const engine::Scenario s = engine::load_scenario(a->file);
       const engine::ModelPtr model = engine::Model::make(s);
+      print_input_warnings(s, model->layout);
       install_interrupt_handler();
       Progress progress("logs " + s.name, a->episodes);
       const engine::LogManifest m = engine::generate_logs(

@@ -87,8 +87,8 @@ int run_render(const RenderArgs& a) {
   std::optional<engine::OutputDir> frames;
   if (!a.frames.empty()) frames.emplace(a.frames, /*fresh=*/!a.force);
   const engine::Scenario s = engine::load_scenario(a.file);
-  for (const std::string& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   const engine::ModelPtr model = engine::Model::make(s);
+  print_input_warnings(s, model->layout);
   if (job.camera.kind == render::CameraKind::follow && job.camera.responder >= s.responders.count) {
     std::fprintf(stderr, "wire render: --camera %s: %s has %d responders (follow:0 to follow:%d)\n", a.camera.c_str(),
                  a.file.c_str(), s.responders.count, s.responders.count - 1);

@@ -64,17 +64,12 @@ std::string number(double v) {
 
 int run_simulate(const SimulateArgs& a) {
   const engine::Scenario s = engine::load_scenario(a.file);
-  for (const std::string& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   const engine::ModelPtr model = engine::Model::make(s);
+  print_input_warnings(s, model->layout);
   const engine::PolicyKind kind = engine::parse_policy(a.policy);
   const uint64_t base = a.seed_given ? a.seed : s.seed;
   if (!a.out.empty()) engine::make_output_dir(a.out);
-  if (!a.trace.empty()) {
-    // Found out now, not after the episodes have run.
-    const std::filesystem::path t(a.trace), dir = t.has_parent_path() ? t.parent_path() : std::filesystem::path(".");
-    if (std::filesystem::is_directory(t)) throw engine::OutputError("cannot write " + a.trace + ": it is a directory");
-    if (!std::filesystem::is_directory(dir)) throw engine::OutputError("cannot write " + a.trace + ": no folder " + dir.string());
-  }
+  if (!a.trace.empty()) engine::check_output_file(a.trace);  // found out now, not after the episodes have run
 
   install_interrupt_handler();
   std::vector<engine::EpisodeMetrics> results(a.episodes);

@@ -7,6 +7,9 @@
 #include <functional>
 #include <string>
 
+#include "engine/layout/layout.hpp"
+#include "engine/scenario/scenario.hpp"
+
 namespace wire::tools {
 
 // Exit statuses shared by every subcommand.
@@ -26,6 +29,11 @@ void add_bench(CLI::App& app, Action& action);
 // -s,--seed into `seed` (and `given`): a whole number below 2^64 by the
 // scenario's own rule; "-5" or 2^64 is a usage error, never a wrapped seed.
 CLI::Option* add_seed_option(CLI::App* cmd, uint64_t& seed, bool& given, const std::string& what);
+
+// Prints a scenario's and its layout's warnings to stderr
+// (file:line:col: warning: key: message; `as_errors`: "error" instead, for
+// validate --strict); returns how many.
+int print_input_warnings(const engine::Scenario& s, const engine::Layout& L, bool as_errors = false);
 
 // Runs an action, printing InputError / OutputError / other failures as one
 // clean message each.

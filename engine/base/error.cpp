@@ -13,6 +13,10 @@ std::string to_string(const SourceLoc& loc) {
   return out;
 }
 
+std::string to_string(const InputWarning& w, bool as_error) {
+  return to_string(w.loc) + (as_error ? ": error: " : ": warning: ") + (w.key.empty() ? "" : w.key + ": ") + w.message;
+}
+
 std::string format_number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", v);

@@ -20,6 +20,18 @@ std::string to_string(const SourceLoc& loc);
 std::string format_number(double v);
 std::string format_metres(double v);
 
+// What is legal but self-defeating in a user's file (onsets after the
+// episode's end, shelves responders cannot reach, ...): the run goes on.
+struct InputWarning {
+  SourceLoc loc;
+  std::string key;
+  std::string message;
+};
+
+// Renders "file:line:col: warning: key: message", or with "error" in place
+// of "warning" (`as_error`: validate --strict).
+std::string to_string(const InputWarning& w, bool as_error = false);
+
 // Bad user input: a scenario, mesh or log that cannot be used. Caught at the CLI
 // boundary and printed as "file:line:col: key: message".
 class InputError : public std::runtime_error {

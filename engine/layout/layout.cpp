@@ -63,6 +63,15 @@ void check_responders(const Scenario& s, Layout& L) {
   if (!any_shelf)
     fail("responders (" + format_metres(2 * h) + " wide) cannot reach any shelf from depot '" + depot->id +
          "': every aisle is narrower than they are");
+  // Some shelves out of reach: their incidents sit where responders cannot go.
+  int cut_off = 0;
+  for (NodeId n : L.gp.shelf_node) cut_off += !L.responder_reachable[n];
+  if (cut_off > 0)
+    L.warnings.push_back({r.loc.line ? r.loc : SourceLoc{s.file, 0, 0}, "responders.size",
+                          "responders (" + format_metres(2 * h) + " wide) cannot reach the access nodes of " +
+                              std::to_string(cut_off) + " of " + std::to_string(L.gp.shelf_node.size()) +
+                              " shelves from depot '" + depot->id +
+                              "': incidents there, and cargo thrown into those aisles, are out of their reach (wire graph marks the nodes)"});
 }
 
 }  // namespace

@@ -42,6 +42,7 @@ struct Layout {
   LaneGraph lanes;                // what the AGVs drive (lanes.hpp)
   PhysicalGraph g;
   IdVec<NodeId, uint8_t> responder_reachable;  // per G' node
+  std::vector<InputWarning> warnings;          // legal but self-defeating (shelves responders cannot reach)
 };
 
 // Derives the layout; throws InputError when a station or shelf cannot be

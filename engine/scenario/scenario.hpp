@@ -197,7 +197,7 @@ struct Scenario {
   EpisodeDef episode;
   RewardDef reward;
   EnvConfig env;
-  std::vector<std::string> warnings;  // located, for the CLI to print
+  std::vector<InputWarning> warnings;  // located, for the CLI to print
 
   const ShelfType& type_of(const Shelf& s) const { return shelf_types[s.shelf_type]; }
   // A shelf's face on the floor: the middle of that side and its outward normal.

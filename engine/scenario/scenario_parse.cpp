@@ -87,8 +87,7 @@ class Parser {
     ref.given = yaml::string(f);
     // SCENARIO_FORMAT's example writes `mesh: optional` for "may be left out".
     if (ref.given == "optional" || ref.given == "none") {
-      s_.warnings.push_back(to_string(f.loc()) + ": " + f.path + ": 'mesh: " + ref.given +
-                            "' means no mesh (a box of `size`); leave the key out instead");
+      s_.warnings.push_back({f.loc(), f.path, "'mesh: " + ref.given + "' means no mesh (a box of `size`); leave the key out instead"});
       return std::nullopt;
     }
     ref.loc = f.loc();
@@ -106,7 +105,7 @@ class Parser {
       try {
         auto loaded = std::make_shared<TriMesh>(load_mesh(ref.resolved));
         for (const std::string& w : loaded->warnings)
-          s_.warnings.push_back(to_string(ref.loc) + ": " + f.path + ": mesh '" + ref.given + "': " + w);
+          s_.warnings.push_back({ref.loc, f.path, "mesh '" + ref.given + "': " + w});
         it = meshes_.emplace(ref.resolved, std::move(loaded)).first;
       } catch (const MeshError& e) {
         f.fail("mesh '" + ref.given + "' " + (std::string(e.what()).rfind("cannot", 0) == 0 ? "" : "is unusable: ") +
@@ -319,7 +318,10 @@ class Parser {
       if (g[0] != std::floor(g[0]) || g[1] != std::floor(g[1])) v->fail("goods are whole units: expected integers");
       d.goods = {static_cast<int>(g[0]), static_cast<int>(g[1])};
     }
-    if (auto v = m.get("release")) d.release = yaml::interval(*v, between(0, 1e7));
+    if (auto v = m.get("release")) {
+      d.release = yaml::interval(*v, between(0, 1e7));
+      release_at_ = {v->loc(), v->path};
+    }
     if (auto v = m.get("deadline_slack")) d.deadline_slack = yaml::interval(*v, above(0, 1000));
   }
 
@@ -360,8 +362,12 @@ class Parser {
       }
       if (d.weights[0] + d.weights[1] + d.weights[2] <= 0 && d.count > 0)
         v->fail("at least one incident type needs a weight > 0");
+      types_at_ = {v->loc(), v->path};
     }
-    if (auto v = m.get("onset")) d.onset = yaml::interval(*v, between(0, 1e7));
+    if (auto v = m.get("onset")) {
+      d.onset = yaml::interval(*v, between(0, 1e7));
+      onset_at_ = {v->loc(), v->path};
+    }
     if (auto v = m.get("response_time")) d.response_time = yaml::number(*v, above(0, 1e6));
     if (auto v = m.get("severity")) {
       const Map sm(*v, {"device_failure", "shelf_anomaly", "fire"});
@@ -402,7 +408,10 @@ class Parser {
   void episode(const Field& f) {
     const Map m(f, {"duration", "decision_interval", "physics_rate"});
     EpisodeDef& d = s_.episode;
-    if (auto v = m.get("duration")) d.duration = yaml::number(*v, above(0, 1e6));
+    if (auto v = m.get("duration")) {
+      d.duration = yaml::number(*v, above(0, 1e6));
+      duration_at_ = {v->loc(), v->path};
+    }
     if (auto v = m.get("physics_rate")) d.physics_rate = yaml::number(*v, between(10, 1000));
     if (auto v = m.get("decision_interval")) {
       d.decision_interval = yaml::number(*v, above(0, 1e6));
@@ -446,6 +455,57 @@ class Parser {
     }
     if (s_.incidents.count > 0 && s_.shelves.empty() && s_.fleet.count == 0)
       m.self().fail("incidents need shelves or AGVs to happen at");
+    self_defeating(m);
+  }
+
+  // A key and where it is, for warnings about keys that may be left out.
+  struct At {
+    SourceLoc loc;
+    std::string key;
+  };
+
+  // Legal but self-defeating: warnings (validate --strict makes them errors).
+  void self_defeating(const Map& m) {
+    const double end = s_.episode.duration;
+    const At file{m.self().loc(), ""};
+    const At& duration = duration_at_.loc.line ? duration_at_ : file;
+    const auto warn = [&](const At& at, const std::string& msg) { s_.warnings.push_back({at.loc, at.key, msg}); };
+    // The share of a uniform draw from [a, b] that falls after the episode's end.
+    const auto late_share = [&](const std::array<double, 2>& w) {
+      if (w[0] >= end) return 1.0;
+      return w[1] > end ? (w[1] - end) / (w[1] - w[0]) : 0.0;
+    };
+    const IncidentsDef& inc = s_.incidents;
+    if (inc.count > 0 && late_share(inc.onset) > 0) {
+      const double p = late_share(inc.onset);
+      warn(onset_at_.loc.line ? onset_at_ : duration,
+           "incident onsets are drawn from [" + format_number(inc.onset[0]) + ", " + format_number(inc.onset[1]) +
+               "] s but episodes end at " + format_number(end) + " s: " +
+               (p >= 1 ? "none of the " + std::to_string(inc.count) + " incidents can happen"
+                       : "about " + format_number(std::round(100 * p)) + " % of them never happen"));
+    }
+    const OperationsDef& op = s_.operations;
+    if (op.count > 0 && late_share(op.release) > 0) {
+      const double p = late_share(op.release);
+      warn(release_at_.loc.line ? release_at_ : duration,
+           "operations are released from [" + format_number(op.release[0]) + ", " + format_number(op.release[1]) +
+               "] s but episodes end at " + format_number(end) + " s: " +
+               (p >= 1 ? "none of the " + std::to_string(op.count) + " can be done"
+                       : "about " + format_number(std::round(100 * p)) + " % of them can never be done"));
+    }
+    if (inc.count == 0) return;
+    // Incident types that find nothing to strike: device failures strike AGVs,
+    // shelf anomalies stocked shelves, fires an AGV or else a stocked shelf.
+    const bool agvs = s_.fleet.count > 0;
+    const bool stock = goods_ > 0 || (op.count > 0 && op.inbound_share > 0);
+    const auto section = m.get("incidents");
+    const At types = types_at_.loc.line ? types_at_ : section ? At{section->loc(), "incidents"} : file;
+    const char* names[] = {"device_failure", "shelf_anomaly", "fire"};
+    const bool can[] = {agvs, stock, agvs || stock};
+    const char* why[] = {"they strike AGVs and the fleet has none", "no shelf ever holds goods",
+                         "there is no AGV and no shelf ever holds goods"};
+    for (int k = 0; k < kIncidentTypes; ++k)
+      if (inc.weights[k] > 0 && !can[k]) warn(types, std::string(names[k]) + " incidents can never happen: " + why[k]);
   }
 
   std::string file_;
@@ -454,6 +514,7 @@ class Parser {
   std::map<std::string, std::shared_ptr<const TriMesh>> meshes_;
   std::map<std::string, SourceLoc> shelf_ids_, obstacle_ids_, station_ids_;
   int64_t goods_ = 0;
+  At release_at_, onset_at_, types_at_, duration_at_;  // where these keys are, when given
 };
 
 }  // namespace

@@ -87,6 +87,23 @@ TEST(Cli, ValidateStopsAtTheFirstBadFileWithItsLocation) {
   EXPECT_EQ(r.out.find("layout-c-2x4"), std::string::npos);
 }
 
+TEST(Cli, ValidateWarnsAndStrictRefuses) {
+  test::ScratchDir dir;
+  const std::string text = test::minimal_scenario("episode: {duration: 100}\noperations: {count: 10, release: [0, 400]}\n");
+  const std::string file = dir.write("late.yaml", text);
+  const std::string at = file + ":" + std::to_string(test::line_of(text, "operations:")) + ":";
+  const CmdResult r = run("validate " + file);
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find(at), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(": warning: operations.release: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ok " + file), std::string::npos) << r.out;
+  const CmdResult strict = run("validate --strict " + file);
+  EXPECT_EQ(strict.status, 1) << strict.out;
+  EXPECT_NE(strict.out.find(": error: operations.release: "), std::string::npos) << strict.out;
+  EXPECT_EQ(strict.out.find("ok " + file), std::string::npos) << strict.out;
+  EXPECT_EQ(run("validate --strict " + test::repo_path("scenarios/layout-a-3x6.yaml")).status, 0);
+}
+
 TEST(Cli, HostileFilesNeverCrash) {
   test::ScratchDir dir;
   std::string junk;
@@ -218,7 +235,7 @@ TEST(Cli, SimulateTraceIsATimelineThatAddsUpToTheMetrics) {
   // A trace that cannot be written is an error before anything runs.
   const CmdResult bad = run(base + " --trace " + (dir.path() / "no/such/t.jsonl").string());
   EXPECT_NE(bad.status, 0);
-  EXPECT_NE(bad.out.find("no folder"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("does not exist"), std::string::npos) << bad.out;
   EXPECT_EQ(bad.out.find("rate_s"), std::string::npos) << "nothing ran";
   // The same with one thread: the trace does not depend on the thread count.
   const std::string trace1 = (dir.path() / "t1.jsonl").string();

@@ -86,6 +86,19 @@ responders: {size: [1.4, 1.4, 1]}
   EXPECT_NO_THROW(derive_layout(test::parse(text.substr(0, text.find("responders:")))));
 }
 
+TEST(Layout, ShelvesResponderCannotReachAreAWarning) {
+  // 2.4 m responders pass the outer ways but not the 2.5 m inner aisle, where
+  // every shelf of the minimal rack has its access node: legal, self-defeating.
+  const std::string text = minimal_scenario("responders: {size: [2.4, 2.4, 1]}\n");
+  const Layout L = derive_layout(test::parse(text));
+  ASSERT_EQ(L.warnings.size(), 1u);
+  EXPECT_EQ(L.warnings[0].key, "responders.size");
+  EXPECT_EQ(L.warnings[0].loc.line, line_of(text, "responders:"));
+  EXPECT_NE(L.warnings[0].message.find("cannot reach the access nodes of 10 of 10 shelves"), std::string::npos)
+      << to_string(L.warnings[0]);
+  EXPECT_TRUE(derive_layout(test::parse(minimal_scenario())).warnings.empty());
+}
+
 TEST(Layout, AgvWiderThanTheAislesLeavesShelvesUnreachable) {
   // 2.4 m wide AGVs cannot use 2.5 m aisles on a 0.25 m raster: the inner faces
   // close, but each shelf still has an outer face.

@@ -23,8 +23,9 @@ TEST(ScenarioFiles, NineLayoutConfigurationsAndTheDefault) {
     EXPECT_EQ(s.responders.count, std::stoi(m[2]));
     EXPECT_EQ(s.incidents.count, std::stoi(m[3]));
     EXPECT_EQ(2 * s.responders.count, s.incidents.count);
-    EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
-    EXPECT_NO_THROW(derive_layout(s));
+    EXPECT_TRUE(s.warnings.empty()) << to_string(s.warnings.front());
+    const Layout L = derive_layout(s);
+    EXPECT_TRUE(L.warnings.empty()) << to_string(L.warnings.front());
     ++count;
   }
   EXPECT_EQ(count, 9);

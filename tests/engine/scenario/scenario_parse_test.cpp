@@ -247,7 +247,9 @@ TEST(ScenarioParse, DocumentedExampleParsesVerbatim) {
   EXPECT_FALSE(s.fleet.mesh.has_value());
   EXPECT_FALSE(s.obstacles[0].mesh.has_value());
   ASSERT_EQ(s.warnings.size(), 3u);
-  EXPECT_NE(s.warnings[0].find("means no mesh"), std::string::npos) << s.warnings[0];
+  const std::string first = to_string(s.warnings[0]);
+  EXPECT_NE(first.find(": warning: "), std::string::npos) << first;
+  EXPECT_NE(first.find("'mesh: optional' means no mesh"), std::string::npos) << first;
   EXPECT_NO_THROW(derive_layout(s));
 }
 
@@ -256,6 +258,55 @@ TEST(ScenarioParse, KeysWithNoValueTakeTheirDefaults) {
   EXPECT_TRUE(s.obstacles.empty());
   EXPECT_EQ(s.seed, 0u);
   expect_error(scenario_with("floor:\n  size:\n"), "required key 'size' has no value", "  size:", "floor.size");
+}
+
+// Legal but self-defeating settings are warnings at their key (issue 15, defect 4).
+std::string warnings_of(const Scenario& s) {
+  std::string all;
+  for (const InputWarning& w : s.warnings) all += to_string(w) + "\n";
+  return all;
+}
+
+TEST(ScenarioParse, OnsetsAndReleasesAfterTheEndAreWarnings) {
+  const std::string text = minimal_scenario(
+      "episode: {duration: 100}\nincidents: {count: 4, onset: [50, 150]}\noperations: {count: 10, release: [0, 400]}\n");
+  const Scenario s = parse(text);
+  ASSERT_EQ(s.warnings.size(), 2u) << warnings_of(s);
+  EXPECT_EQ(s.warnings[0].key, "incidents.onset");
+  EXPECT_EQ(s.warnings[0].loc.line, line_of(text, "incidents:"));
+  EXPECT_NE(s.warnings[0].message.find("about 50 % of them never happen"), std::string::npos) << warnings_of(s);
+  EXPECT_EQ(s.warnings[1].key, "operations.release");
+  EXPECT_NE(s.warnings[1].message.find("about 75 % of them can never be done"), std::string::npos) << warnings_of(s);
+  // Left at its default, the onset window is judged against the duration given.
+  const Scenario none = parse(minimal_scenario("episode: {duration: 5}\nincidents: {count: 2}\noperations: {count: 0}\n"));
+  ASSERT_EQ(none.warnings.size(), 1u) << warnings_of(none);
+  EXPECT_EQ(none.warnings[0].key, "episode.duration");
+  EXPECT_NE(none.warnings[0].message.find("none of the 2 incidents can happen"), std::string::npos) << warnings_of(none);
+  EXPECT_TRUE(parse(minimal_scenario()).warnings.empty()) << warnings_of(parse(minimal_scenario()));
+}
+
+TEST(ScenarioParse, IncidentTypesWithNothingToStrikeAreWarnings) {
+  const Scenario no_agvs = parse(minimal_scenario(
+      "fleet: {count: 0}\noperations: {count: 0}\nincidents: {count: 3, types: {device_failure: 1, fire: 1}}\n"));
+  ASSERT_EQ(no_agvs.warnings.size(), 1u) << warnings_of(no_agvs);
+  EXPECT_EQ(no_agvs.warnings[0].key, "incidents.types");
+  EXPECT_NE(no_agvs.warnings[0].message.find("device_failure incidents can never happen"), std::string::npos);
+  // Empty shelves and no inbound work: no cargo to drop, ever.
+  const std::string empty = test::scenario_with(R"(floor: {size: [20, 12]}
+shelves:
+  - {id: s1, pos: [10, 6], size: [1.2, 1, 2], goods_per_level: 0}
+stations:
+  - {id: in, kind: inbound, pos: [1.5, 10.5]}
+  - {id: out, kind: outbound, pos: [18.5, 1.5]}
+  - {id: depot, kind: depot, pos: [1.5, 1.5]}
+operations: {count: 5, inbound_share: 0}
+incidents: {count: 2, types: {shelf_anomaly: 1}}
+)");
+  const Scenario s = parse(empty);
+  ASSERT_EQ(s.warnings.size(), 1u) << warnings_of(s);
+  EXPECT_NE(s.warnings[0].message.find("shelf_anomaly incidents can never happen: no shelf ever holds goods"),
+            std::string::npos)
+      << warnings_of(s);
 }
 
 TEST(ScenarioParse, NullMeshMeansNoMesh) {
