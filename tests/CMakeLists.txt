@@ -18,6 +18,7 @@ target_compile_definitions(wire_test_support PUBLIC WIRE_TEST_DATA="${CMAKE_CURR
 
 wire_test_suite(engine_base_tests
   SOURCES
+    engine/base/error_test.cpp
     engine/base/geometry_test.cpp
     engine/base/ids_test.cpp
     engine/base/output_file_test.cpp

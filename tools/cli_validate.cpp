@@ -31,12 +31,12 @@ void add_validate(CLI::App& app, Action& action) {
         const engine::Scenario s = engine::load_scenario(f);
         const engine::Layout L = engine::derive_layout(s);
         if (print_input_warnings(s, L, *strict) > 0 && *strict) {
-          std::fprintf(stderr, "%s: error: warnings are errors under --strict\n", f.c_str());
+          std::fprintf(stderr, "%s: error: warnings are errors under --strict\n", engine::printable(f).c_str());
           return int(kBadInput);
         }
         const engine::LayoutSummary m = engine::summarise(s, L);
         if (!*quiet)
-          std::printf("ok %s (%s): %d shelves, %d goods, G |V|=%d |E|=%d, G' |V'|=%d |E'|=%d\n", f.c_str(),
+          std::printf("ok %s (%s): %d shelves, %d goods, G |V|=%d |E|=%d, G' |V'|=%d |E'|=%d\n", engine::printable(f).c_str(),
                       s.name.c_str(), m.shelves, m.goods, m.g_nodes, m.g_edges, m.gp_nodes, m.gp_edges);
       }
       return int(kOk);

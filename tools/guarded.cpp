@@ -13,11 +13,12 @@ int run_guarded(const Action& action) {
   try {
     return action();
   } catch (const engine::InputError& e) {
-    std::fprintf(stderr, "%s: error: %s%s\n", engine::to_string(e.loc()).c_str(),
-                 e.key().empty() ? "" : (e.key() + ": ").c_str(), e.message().c_str());
+    // The file's name, key and message may carry what its author typed: printed safe.
+    std::fprintf(stderr, "%s: error: %s%s\n", engine::printable(engine::to_string(e.loc())).c_str(),
+                 e.key().empty() ? "" : engine::printable(e.key() + ": ").c_str(), engine::printable(e.message()).c_str());
     return kBadInput;
   } catch (const engine::OutputError& e) {
-    std::fprintf(stderr, "wire: error: %s\n", e.what());
+    std::fprintf(stderr, "wire: error: %s\n", engine::printable(e.what()).c_str());
     return kOutputFailed;
   } catch (const render::RenderError& e) {
     std::fprintf(stderr, "wire: error: %s\n", e.what());

@@ -9,7 +9,7 @@ int print_input_warnings(const engine::Scenario& s, const engine::Layout& L, boo
   int n = 0;
   for (const auto* list : {&s.warnings, &L.warnings})
     for (const engine::InputWarning& w : *list) {
-      std::fprintf(stderr, "%s\n", engine::to_string(w, as_errors).c_str());
+      std::fprintf(stderr, "%s\n", engine::printable(engine::to_string(w, as_errors)).c_str());
       ++n;
     }
   return n;

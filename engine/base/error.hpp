@@ -16,6 +16,12 @@ struct SourceLoc {
 // Renders "file:line:col" (omitting what is unknown).
 std::string to_string(const SourceLoc& loc);
 
+// Text from a user's files made safe to print: control characters, invisible
+// ones (zero-width spaces, byte-order marks) and bidirectional overrides, which
+// can make a message read other than it is, become \u{XXXX}; bytes that are
+// not UTF-8 become \xNN. Everything else passes unchanged.
+std::string printable(const std::string& text);
+
 // Numbers in messages: "%g", and lengths as "%.3g m".
 std::string format_number(double v);
 std::string format_metres(double v);

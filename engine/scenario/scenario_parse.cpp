@@ -536,7 +536,13 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
 
 Scenario load_scenario(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError({path, 0, 0}, "", "no such file");
+  if (!std::filesystem::exists(path, ec)) {
+    // exists() is false for a link that leads nowhere too: say which.
+    if (ec && ec != std::errc::no_such_file_or_directory) throw InputError({path, 0, 0}, "", "cannot be opened: " + ec.message());
+    if (std::filesystem::is_symlink(std::filesystem::symlink_status(path, ec)))
+      throw InputError({path, 0, 0}, "", "is a symbolic link to '" + std::filesystem::read_symlink(path, ec).string() + "', which does not exist");
+    throw InputError({path, 0, 0}, "", "no such file");
+  }
   if (std::filesystem::is_directory(path, ec)) throw InputError({path, 0, 0}, "", "is a directory, not a scenario file");
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError({path, 0, 0}, "", "is not a regular file");
   const auto size = std::filesystem::file_size(path, ec);

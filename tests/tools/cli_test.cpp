@@ -104,6 +104,28 @@ TEST(Cli, ValidateWarnsAndStrictRefuses) {
   EXPECT_EQ(run("validate --strict " + test::repo_path("scenarios/layout-a-3x6.yaml")).status, 0);
 }
 
+TEST(Cli, LinksAndInvisibleCharactersAreReportedPlainly) {
+  test::ScratchDir dir;
+  const auto link = [&](const std::string& to, const std::string& name) {
+    std::filesystem::create_symlink(to, dir.path() / name);
+    return (dir.path() / name).string();
+  };
+  link(dir.path() / "b.yaml", "a.yaml");
+  const CmdResult loop = run("validate " + link(dir.path() / "a.yaml", "b.yaml"));
+  EXPECT_EQ(loop.status, 1);
+  EXPECT_NE(loop.out.find("Too many levels of symbolic links"), std::string::npos) << loop.out;
+  const CmdResult dangling = run("validate " + link("/nonexistent/x.yaml", "c.yaml"));
+  EXPECT_NE(dangling.out.find("is a symbolic link to '/nonexistent/x.yaml', which does not exist"), std::string::npos)
+      << dangling.out;
+  // A name with a right-to-left override and a zero-width space is echoed escaped.
+  std::string text = test::minimal_scenario();
+  text.replace(text.find("name: test"), 10, "name: \"ev\u202Eil\u200B\"");
+  const CmdResult bidi = run("validate " + dir.write("bidi.yaml", text));
+  EXPECT_EQ(bidi.status, 1) << bidi.out;
+  EXPECT_NE(bidi.out.find("ev\\u{202E}il\\u{200B}"), std::string::npos) << bidi.out;
+  EXPECT_EQ(bidi.out.find("\u202E"), std::string::npos);
+}
+
 TEST(Cli, HostileFilesNeverCrash) {
   test::ScratchDir dir;
   std::string junk;
