@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
 #include <sstream>
 
 #include "support/test_files.hpp"
@@ -59,6 +61,41 @@ TEST(Cli, HelpAndVersion) {
   const CmdResult none = run("");
   EXPECT_NE(none.status, 0);
   EXPECT_EQ(run("frobnicate").status, 2);
+}
+
+// Every subcommand and every option `--help` lists is documented in docs/
+// or the README (issue 15, defect 7): a flag only in the code is a flag no
+// user finds.
+TEST(Cli, EveryOptionInHelpIsDocumented) {
+  std::string docs = slurp(test::repo_path("README.md"));
+  for (const auto& e : std::filesystem::directory_iterator(test::repo_path("docs")))
+    if (e.path().extension() == ".md") docs += slurp(e.path().string());
+  const std::regex option("(^|\\s)(--[a-z][a-z0-9-]*)"), command("^  ([a-z]+) {2,}");
+  const auto options_of = [&](const std::string& help) {
+    std::set<std::string> out;
+    for (auto it = std::sregex_iterator(help.begin(), help.end(), option); it != std::sregex_iterator(); ++it)
+      out.insert((*it)[2]);
+    return out;
+  };
+  const auto subcommands_of = [&](const std::string& help) {
+    std::vector<std::string> out;
+    const size_t at = help.find("Subcommands:");
+    if (at == std::string::npos) return out;
+    std::istringstream lines(help.substr(at));
+    std::smatch m;
+    for (std::string line; std::getline(lines, line);)
+      if (std::regex_search(line, m, command)) out.push_back(m[1]);
+    return out;
+  };
+  std::vector<std::string> todo = subcommands_of(run("--help").out);
+  ASSERT_GE(todo.size(), 6u);
+  for (size_t i = 0; i < todo.size(); ++i) {
+    const std::string help = run(todo[i] + " --help").out;
+    EXPECT_NE(docs.find("wire " + todo[i]), std::string::npos) << "wire " << todo[i] << " is in no doc";
+    for (const std::string& o : options_of(help))
+      EXPECT_NE(docs.find(o), std::string::npos) << "wire " << todo[i] << " " << o << " is in no doc";
+    for (const std::string& sub : subcommands_of(help)) todo.push_back(todo[i] + " " + sub);
+  }
 }
 
 TEST(Cli, ValidatePrintsSizes) {
