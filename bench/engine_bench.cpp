@@ -1,6 +1,7 @@
 // The engine beside bare Bullet holding the same bodies (layout A 3x6): the
-// world's step, the whole simulation with the greedy policy, memory, and AGV
-// traffic at saturated demand beside AGVs that never meet.
+// world's step, the whole simulation with the greedy policy, memory, AGV
+// traffic at saturated demand beside AGVs that never meet, and a 3,200-shelf
+// hall with and without its 51,200 stored goods.
 //
 //   build/bench/engine_bench
 #include <benchmark/benchmark.h>
@@ -13,6 +14,7 @@
 #include "bench/bare_world.hpp"
 #include "engine/policy/policy.hpp"
 #include "engine/scenario/scenario.hpp"
+#include "engine/scenario/synthetic_layout.hpp"
 #include "engine/sim/simulation.hpp"
 
 namespace {
@@ -103,6 +105,59 @@ void BM_TrafficThroughput(benchmark::State& state) { traffic_throughput(state, f
 void BM_TrafficGhosts(benchmark::State& state) { traffic_throughput(state, true); }
 BENCHMARK(BM_TrafficThroughput)->Unit(benchmark::kMillisecond)->Iterations(4);
 BENCHMARK(BM_TrafficGhosts)->Unit(benchmark::kMillisecond)->Iterations(4);
+
+// The 150 x 100 m hall of 3,200 shelves (4 levels) of issue 15: 51,200
+// stored goods must cost nothing while nothing falls. Idle responders, one
+// episode per iteration: with the goods beside the same hall without
+// them (300 s episodes, as the issue measured), and the hall at work (30 AGVs,
+// 6 responders, 120 operations; 60 s episodes).
+ModelPtr hall(int goods_per_level, int fleet, int responders, int operations, double duration) {
+  SyntheticWarehouseDef d;
+  d.size_x = 150;
+  d.size_y = 100;
+  d.cols_per_block = 20;
+  d.row_pairs = 20;
+  d.levels = 4;
+  d.goods_per_level = goods_per_level;
+  d.fleet = fleet;
+  d.responders = responders;
+  d.operations = operations;
+  d.incidents = 0;
+  Scenario s = parse_scenario(synthetic_warehouse_yaml(d), "hall.yaml");
+  s.episode.duration = duration;
+  s.operations.release = {0, 0.8 * duration};
+  return Model::make(std::move(s));
+}
+
+void hall_episodes(benchmark::State& state, const ModelPtr& model) {
+  Simulation sim(model);
+  HeuristicPolicy idle(PolicyKind::idle);
+  uint64_t seed = 0;
+  double seconds = 0;
+  for (auto _ : state) {
+    sim.reset(++seed);
+    while (!sim.done()) sim.step(idle.act(sim));
+    seconds += sim.state().time;
+  }
+  state.counters["sim_s/s"] = benchmark::Counter(seconds, benchmark::Counter::kIsRate);
+  state.counters["bodies"] = static_cast<double>(sim.physics_for_testing().body_count());
+  state.counters["stepped"] = static_cast<double>(sim.physics_for_testing().stepped_count());
+}
+void BM_HallStoredGoods(benchmark::State& state) {
+  static const ModelPtr m = hall(4, 0, 1, 0, 300);
+  hall_episodes(state, m);
+}
+void BM_HallNoGoods(benchmark::State& state) {
+  static const ModelPtr m = hall(0, 0, 1, 0, 300);
+  hall_episodes(state, m);
+}
+void BM_HallBusy(benchmark::State& state) {
+  static const ModelPtr m = hall(4, 30, 6, 120, 60);
+  hall_episodes(state, m);
+}
+BENCHMARK(BM_HallStoredGoods)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_HallNoGoods)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_HallBusy)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 long resident_kib() {
   std::ifstream in("/proc/self/statm");

@@ -37,6 +37,9 @@ const std::map<std::string, std::vector<Spec>>& specs() {
            {"engine.episode_memory", {"BM_EpisodeMemory", "MiB/episode"}, "MiB"},
            {"traffic.throughput", {"BM_TrafficThroughput", "ops/min"}, "operations/min", {"BM_TrafficGhosts", "ops/min"}, "the same episodes, AGVs as ghosts that never meet"},
            {"traffic.contacts", {"BM_TrafficThroughput", "contacts"}, "AGV contacts"},
+           {"engine.hall_stored_goods", {"BM_HallStoredGoods", "sim_s/s"}, "x real time", {"BM_HallNoGoods", "sim_s/s"},
+            "the same 3,200-shelf hall without its 51,200 goods"},
+           {"engine.hall_30_agvs_real_time", {"BM_HallBusy", "sim_s/s"}, "x real time"},
        }},
       {"env",
        {

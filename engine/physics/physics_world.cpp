@@ -37,6 +37,10 @@ struct PhysicsWorld::Impl {
     std::unique_ptr<btRigidBody> body;
     std::unique_ptr<btMotionState> motion;
     double dormant_mass = 0;  // > 0: a dynamic body held static until woken
+    // A stored body (added asleep) is only data until woken: no Bullet object.
+    bool stored = false;
+    btBoxShape* stored_shape = nullptr;
+    btTransform stored_pose = btTransform::getIdentity();
   };
   IdVec<BodyId, Body> bodies;  // removed ones are empty
   std::map<std::array<float, 3>, std::unique_ptr<btBoxShape>> boxes;
@@ -58,6 +62,14 @@ struct PhysicsWorld::Impl {
   }
 
   BodyId add(btCollisionShape* shape, double mass, const btTransform& tr, int flags = 0) {
+    bodies.push_back({make(shape, mass, tr, flags)});
+    bodies.back().body->setUserIndex(static_cast<int>(bodies.size() - 1));
+    return BodyId(bodies.size() - 1);
+  }
+
+  // A rigid body in the world (its motion state beside it).
+  std::pair<std::unique_ptr<btRigidBody>, std::unique_ptr<btMotionState>> make_body(btCollisionShape* shape, double mass,
+                                                                                       const btTransform& tr, int flags) {
     btVector3 inertia(0, 0, 0);
     if (mass > 0) shape->calculateLocalInertia(static_cast<btScalar>(mass), inertia);
     auto motion = std::make_unique<btDefaultMotionState>(tr);
@@ -67,18 +79,41 @@ struct PhysicsWorld::Impl {
     auto body = std::make_unique<btRigidBody>(info);
     body->setCollisionFlags(body->getCollisionFlags() | flags);
     world.addRigidBody(body.get());
-    bodies.push_back({std::move(body), std::move(motion)});
-    return BodyId(bodies.size() - 1);
+    return {std::move(body), std::move(motion)};
+  }
+  Body make(btCollisionShape* shape, double mass, const btTransform& tr, int flags) {
+    auto [body, motion] = make_body(shape, mass, tr, flags);
+    Body b;
+    b.body = std::move(body);
+    b.motion = std::move(motion);
+    return b;
   }
 
-  btRigidBody& get(BodyId id) const {
-    if (!id.valid() || id.index() >= bodies.size() || !bodies[id].body)
+  Body& at(BodyId id) {
+    if (!id.valid() || id.index() >= bodies.size() || (!bodies[id].body && !bodies[id].stored))
       throw std::logic_error("PhysicsWorld: no body " + std::to_string(id.value()));
-    return *bodies[id].body;
+    return bodies[id];
+  }
+  const Body& at(BodyId id) const { return const_cast<Impl*>(this)->at(id); }
+  // A body in Bullet's world (a stored one is woken by wake() first).
+  btRigidBody& get(BodyId id) const {
+    const Body& b = at(id);
+    if (!b.body) throw std::logic_error("PhysicsWorld: body " + std::to_string(id.value()) + " is stored, not woken");
+    return *b.body;
   }
 };
 
 namespace {
+
+// Continuous collision for small fast boxes (falling cargo).
+void set_ccd(btRigidBody& b) {
+  btVector3 lo, hi;
+  b.getCollisionShape()->getAabb(btTransform::getIdentity(), lo, hi);
+  const btVector3 e = hi - lo;
+  const double m = std::min({e.x(), e.y(), e.z()});
+  b.setCcdMotionThreshold(static_cast<btScalar>(0.25 * m));
+  b.setCcdSweptSphereRadius(static_cast<btScalar>(0.2 * m));
+}
 
 btTransform pose(Vec3 c, double yaw_rad) {
   btTransform t;
@@ -145,19 +180,43 @@ BodyId PhysicsWorld::add_kinematic_box(Vec3 size, Vec3 centre, double yaw_rad) {
 }
 
 BodyId PhysicsWorld::add_dynamic_box(Vec3 size, double mass, Vec3 centre, double yaw_rad, bool asleep) {
-  // Bullet integrates every non-static body each step, sleeping or not; a
-  // body that is asleep is therefore kept static (costing nothing) until woken.
-  const BodyId id = impl_->add(impl_->box(size), asleep ? 0.0 : mass, pose(centre, yaw_rad));
-  btRigidBody& b = impl_->get(id);
-  b.setCcdMotionThreshold(static_cast<btScalar>(0.25 * std::min({size.x, size.y, size.z})));
-  b.setCcdSweptSphereRadius(static_cast<btScalar>(0.2 * std::min({size.x, size.y, size.z})));
-  if (asleep) impl_->bodies[id].dormant_mass = mass;
+  // Bullet walks every body in its world each step, even static ones (island
+  // and activation bookkeeping, kinematic state, bounds): 51,200 stored goods
+  // made a hall 40x slower than the same hall empty (even as static bodies,
+  // and, kept out of the world, still 4x through the cache misses of bodies
+  // interleaved in memory). A body added asleep is therefore only data until
+  // woken. Nothing touches it meanwhile: stored goods sit inside their shelves.
+  if (asleep) {
+    Impl::Body b;
+    b.stored = true;
+    b.dormant_mass = mass;
+    b.stored_shape = impl_->box(size);
+    b.stored_pose = pose(centre, yaw_rad);
+    impl_->bodies.push_back(std::move(b));
+    return BodyId(impl_->bodies.size() - 1);
+  }
+  const BodyId id = impl_->add(impl_->box(size), mass, pose(centre, yaw_rad));
+  set_ccd(impl_->get(id));
   return id;
 }
 
+void PhysicsWorld::materialise(BodyId id) {
+  Impl::Body& body = impl_->at(id);
+  if (!body.stored) return;
+  // Static until woken, as settled cargo is: something may now hit it.
+  auto [rb, motion] = impl_->make_body(body.stored_shape, 0, body.stored_pose, 0);
+  body.body = std::move(rb);
+  body.motion = std::move(motion);
+  body.stored = false;
+  body.body->setUserIndex(id.value());
+  set_ccd(*body.body);
+}
+
 void PhysicsWorld::wake(BodyId id) {
-  btRigidBody& b = impl_->get(id);
-  double& m = impl_->bodies[id].dormant_mass;
+  materialise(id);
+  Impl::Body& body = impl_->at(id);
+  btRigidBody& b = *body.body;
+  double& m = body.dormant_mass;
   if (m > 0) {
     impl_->world.removeRigidBody(&b);
     btVector3 inertia(0, 0, 0);
@@ -182,13 +241,13 @@ void PhysicsWorld::settle(BodyId id) {
 }
 
 void PhysicsWorld::remove(BodyId id) {
-  btRigidBody& b = impl_->get(id);
-  impl_->world.removeRigidBody(&b);
-  impl_->bodies[id] = {};
+  Impl::Body& body = impl_->at(id);
+  if (body.body) impl_->world.removeRigidBody(body.body.get());
+  body = {};
 }
 
 bool PhysicsWorld::exists(BodyId id) const {
-  return id.valid() && id.index() < impl_->bodies.size() && impl_->bodies[id].body != nullptr;
+  return id.valid() && id.index() < impl_->bodies.size() && (impl_->bodies[id].body != nullptr || impl_->bodies[id].stored);
 }
 
 void PhysicsWorld::set_kinematic_pose(BodyId id, Vec3 centre, double yaw_rad) {
@@ -210,7 +269,17 @@ void PhysicsWorld::step() {
 }
 
 BodyState PhysicsWorld::state(BodyId id) const {
-  const btRigidBody& b = impl_->get(id);
+  const Impl::Body& body = impl_->at(id);
+  if (body.stored) {
+    BodyState s;
+    const btVector3& o = body.stored_pose.getOrigin();
+    const btQuaternion q = body.stored_pose.getRotation();
+    s.pos = {o.x(), o.y(), o.z()};
+    s.rot = {q.x(), q.y(), q.z(), q.w()};
+    s.asleep = true;
+    return s;
+  }
+  const btRigidBody& b = *body.body;
   btTransform t;
   if (b.isKinematicObject()) b.getMotionState()->getWorldTransform(t);
   else t = b.getWorldTransform();
@@ -228,19 +297,31 @@ BodyState PhysicsWorld::state(BodyId id) const {
 }
 
 BodyId PhysicsWorld::first_non_finite() const {
-  for (size_t i = 0; i < impl_->bodies.size(); ++i) {
-    const auto& b = impl_->bodies[i].body;
-    if (!b || b->isStaticObject()) continue;
+  // Only what moves can blow up: Bullet's own list of non-static bodies, not
+  // every stored good. The lowest id first, whatever Bullet's order.
+  BodyId worst = kNoBody;
+  const auto& moving = impl_->world.getNonStaticRigidBodies();
+  for (int i = 0; i < moving.size(); ++i) {
+    const btRigidBody* b = moving[i];
+    if (b->isKinematicObject()) continue;
     const btVector3& o = b->getWorldTransform().getOrigin();
     const btVector3& v = b->getLinearVelocity();
     if (!std::isfinite(o.x()) || !std::isfinite(o.y()) || !std::isfinite(o.z()) || !std::isfinite(v.x()) ||
-        !std::isfinite(v.y()) || !std::isfinite(v.z()) || std::abs(o.z()) > 1e4)
-      return static_cast<BodyId>(i);
+        !std::isfinite(v.y()) || !std::isfinite(v.z()) || std::abs(o.z()) > 1e4) {
+      const BodyId id(b->getUserIndex());
+      if (!worst.valid() || id < worst) worst = id;
+    }
   }
-  return kNoBody;
+  return worst;
 }
 
-size_t PhysicsWorld::body_count() const { return static_cast<size_t>(impl_->world.getNumCollisionObjects()); }
+size_t PhysicsWorld::body_count() const {
+  size_t n = 0;
+  for (const auto& b : impl_->bodies) n += b.body != nullptr || b.stored;
+  return n;
+}
+
+size_t PhysicsWorld::stepped_count() const { return static_cast<size_t>(impl_->world.getNumCollisionObjects()); }
 
 size_t PhysicsWorld::active_count() const {
   size_t n = 0;

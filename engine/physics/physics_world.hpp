@@ -51,13 +51,18 @@ class PhysicsWorld {
   BodyId add_static_mesh(std::shared_ptr<const TriMesh> mesh, Vec2 pos, double yaw_deg);
   // A body moved by a controller (AGVs, responders): pushes, is never pushed.
   BodyId add_kinematic_box(Vec3 size, Vec3 centre, double yaw_rad);
-  // A dynamic box; `asleep` ones cost nothing until something wakes them.
+  // A dynamic box; `asleep` ones cost nothing until something wakes them
+  // (they stay out of Bullet's world, and nothing collides with them).
   BodyId add_dynamic_box(Vec3 size, double mass, Vec3 centre, double yaw_rad, bool asleep);
   void remove(BodyId id);
   bool exists(BodyId id) const;
 
   // Moves a kinematic body to its pose for the end of the next step.
   void set_kinematic_pose(BodyId id, Vec3 centre, double yaw_rad);
+  // Makes a body added asleep a static one in Bullet's world (costing a
+  // little per step), so that moving bodies collide with it: a disturbed
+  // shelf's goods, beside those it throws.
+  void materialise(BodyId id);
   // Turns a body added asleep (or settled) into a moving one.
   void wake(BodyId id);
   // A dynamic body Bullet has put to sleep is made static until woken again.
@@ -71,7 +76,8 @@ class PhysicsWorld {
   BodyState state(BodyId id) const;
   // The first body whose pose or velocity is not finite, or kNoBody.
   BodyId first_non_finite() const;
-  size_t body_count() const;
+  size_t body_count() const;     // every body, stored ones included
+  size_t stepped_count() const;  // those in Bullet's world (what a step costs)
   size_t active_count() const;
 
  private:

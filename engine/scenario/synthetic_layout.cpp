@@ -18,8 +18,9 @@ std::string synthetic_warehouse_yaml(const SyntheticWarehouseDef& d) {
     for (int half = 0; half < 2; ++half) {
       std::snprintf(buf, sizeof buf,
                     "  - {id: B%d%c, origin: [%.3f, %.3f], rows: %d, cols: %d, spacing: [1.0, %.1f], "
-                    "shelf: {size: [1.0, 1.0, 2.0], levels: 3, goods_per_level: 2}}\n",
-                    b, half ? 'N' : 'S', x, y0 + half * 1.0, d.row_pairs, d.cols_per_block, pitch_y);
+                    "shelf: {size: [1.0, 1.0, 2.0], levels: %d, goods_per_level: %d}}\n",
+                    b, half ? 'N' : 'S', x, y0 + half * 1.0, d.row_pairs, d.cols_per_block, pitch_y, d.levels,
+                    d.goods_per_level);
       out += buf;
     }
   }
@@ -32,9 +33,14 @@ std::string synthetic_warehouse_yaml(const SyntheticWarehouseDef& d) {
                 "  - {id: out-2, kind: outbound, pos: [%.2f, %.2f]}\n"
                 "  - {id: depot, kind: depot, pos: [1.5, 1.5]}\n"
                 "  - {id: drop, kind: drop_zone, pos: [%.2f, %.2f]}\n"
-                "fleet: {count: 40}\nresponders: {count: 4}\nincidents: {count: 8}\n",
-                mid + 10, mid - 10, east, mid + 10, east, mid - 10, east, d.size_y - 1.5);
+                "fleet: {count: %d}\nresponders: {count: %d}\nincidents: {count: %d}\n",
+                mid + 10, mid - 10, east, mid + 10, east, mid - 10, east, d.size_y - 1.5, d.fleet, d.responders,
+                d.incidents);
   out += buf;
+  if (d.operations >= 0) {
+    std::snprintf(buf, sizeof buf, "operations: {count: %d}\n", d.operations);
+    out += buf;
+  }
   return out;
 }
 

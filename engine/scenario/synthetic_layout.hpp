@@ -14,6 +14,9 @@ struct SyntheticWarehouseDef {
   int row_pairs = 15;                // double rows along y (4.4 m pitch)
   double cross_aisle = 3.0;          // m
   double raster = 0.25;
+  int levels = 3, goods_per_level = 2;  // per shelf
+  int fleet = 40, responders = 4, incidents = 8;
+  int operations = -1;                  // -1: the format's default
 };
 
 // A valid SCENARIO_FORMAT v1 document; blocks x pairs x 2 x cols shelves

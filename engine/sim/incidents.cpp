@@ -310,6 +310,8 @@ void start_due_incidents(const SimContext& c, SimState& st, PhysicsWorld& world,
         // Cargo really falls: a part of the shelf's goods is thrown off toward
         // the aisle its access point is in, and Bullet does the rest.
         auto& slots = st.shelf_cargo[inc.shelf];
+        // The shelf's goods become bodies, so those thrown knock against the rest.
+        for (const auto& slot : slots) world.materialise(slot.body);
         const int k = falling;
         Vec2 normal;
         shelf_front(c, inc.shelf, &normal);

@@ -69,6 +69,36 @@ TEST(PhysicsWorld, BodiesAddedAsleepStayPutUntilWoken) {
   EXPECT_GT(w.state(b).pos.x, 5.2);
 }
 
+TEST(PhysicsWorld, StoredBodiesCostNothingUntilMaterialised) {
+  PhysicsWorld w(PhysicsSettings{60, 10, 9.81});
+  w.add_floor({10, 10});
+  // A thousand stored goods: bodies, but none in Bullet's world.
+  BodyId under;
+  for (int i = 0; i < 1000; ++i) under = w.add_dynamic_box({0.3, 0.3, 0.25}, 8.0, {1 + 0.008 * i, 5, 0.125}, 0, true);
+  EXPECT_EQ(w.body_count(), 1001u);
+  EXPECT_EQ(w.stepped_count(), 1u);
+  // Nothing collides with a stored body: a box dropped on it lands on the floor.
+  const BodyId a = w.add_dynamic_box({0.3, 0.3, 0.25}, 8.0, {w.state(under).pos.x, 5, 1.0}, 0, false);
+  for (int i = 0; i < 120; ++i) w.step();
+  EXPECT_NEAR(w.state(a).pos.z, 0.125, 0.01);
+  // Materialised, it is static in the world: the next box stops on top of it.
+  w.remove(a);
+  w.materialise(under);
+  EXPECT_EQ(w.stepped_count(), 2u);
+  const BodyId b = w.add_dynamic_box({0.3, 0.3, 0.25}, 8.0, {w.state(under).pos.x, 5, 1.0}, 0, false);
+  for (int i = 0; i < 120; ++i) w.step();
+  EXPECT_NEAR(w.state(b).pos.z, 0.375, 0.01);
+  EXPECT_NEAR(w.state(under).pos.z, 0.125, 1e-6);
+  EXPECT_TRUE(w.state(under).asleep);
+  // Woken, it moves; removed, it is gone.
+  w.set_velocity(under, {0, 1, 0}, {0, 0, 0});
+  for (int i = 0; i < 30; ++i) w.step();
+  EXPECT_GT(w.state(under).pos.y, 5.02);  // friction under the box on top stops it soon
+  w.remove(under);
+  EXPECT_FALSE(w.exists(under));
+  EXPECT_EQ(w.body_count(), 1001u);  // the floor, 999 stored, b
+}
+
 TEST(PhysicsWorld, KinematicBodiesGoWhereTheyAreSent) {
   PhysicsWorld w(PhysicsSettings{60, 10, 9.81});
   w.add_floor({10, 10});
