@@ -547,11 +547,7 @@ Scenario load_scenario(const std::string& path) {
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError({path, 0, 0}, "", "is not a regular file");
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) throw InputError({path, 0, 0}, "", "cannot read: " + ec.message());
-  const YamlLimits limits;
-  if (size > limits.max_bytes)
-    throw InputError({path, 0, 0}, "",
-                     "file is " + std::to_string(size >> 10) + " KiB, more than the " +
-                         std::to_string(limits.max_bytes >> 10) + " KiB a scenario may have");
+  check_scenario_size(size, path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({path, 0, 0}, "", "cannot open for reading");
   std::ostringstream buf;

@@ -182,11 +182,16 @@ class Guard : public YAML::EventHandler {
 
 }  // namespace
 
+void check_scenario_size(uint64_t bytes, const std::string& file, const YamlLimits& limits) {
+  if (bytes <= limits.max_bytes) return;
+  // Bytes, not KiB: 4 MiB and one byte is over the limit too.
+  throw InputError({file, 0, 0}, "",
+                   "file is " + std::to_string(bytes) + " bytes, more than the " + std::to_string(limits.max_bytes) +
+                       " (" + std::to_string(limits.max_bytes >> 20) + " MiB) a scenario may have");
+}
+
 void guard_yaml(const std::string& text, const std::string& file, const YamlLimits& limits) {
-  if (text.size() > limits.max_bytes)
-    throw InputError({file, 0, 0}, "",
-                     "file is " + std::to_string(text.size() >> 10) + " KiB, more than the " +
-                         std::to_string(limits.max_bytes >> 10) + " KiB a scenario may have");
+  check_scenario_size(text.size(), file, limits);
   int line = 0, col = 0;
   std::string why;
   if (!valid_text(text, line, col, why)) throw InputError({file, line, col}, "", why);

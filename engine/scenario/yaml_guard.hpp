@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 namespace wire::engine {
@@ -17,5 +18,9 @@ struct YamlLimits {
 // Throws InputError (file:line:col) when `text` is not a single, sane YAML
 // document within `limits`.
 void guard_yaml(const std::string& text, const std::string& file, const YamlLimits& limits = {});
+
+// Throws the located error for a scenario file of `bytes` over the limit
+// (checked on the file before it is read, and on text given directly).
+void check_scenario_size(uint64_t bytes, const std::string& file, const YamlLimits& limits = {});
 
 }  // namespace wire::engine

@@ -109,7 +109,11 @@ TEST(YamlGuard, AcceptsUtf8TextAndBom) {
 TEST(YamlGuard, RefusesOversizedFiles) {
   const std::string big = "description: \"" + std::string(5u << 20, 'x') + "\"\n";
   const InputError e = expect_input_error([&] { guard_yaml(big, "big.yaml"); });
-  EXPECT_NE(e.message().find("KiB"), std::string::npos) << e.what();
+  EXPECT_NE(e.message().find("more than the 4194304 (4 MiB)"), std::string::npos) << e.what();
+  // One byte over is said so, not "4096 KiB, more than 4096 KiB".
+  const InputError one = expect_input_error([&] { guard_yaml(std::string((4u << 20) + 1, '#'), "one.yaml"); });
+  EXPECT_NE(one.message().find("file is 4194305 bytes, more than the 4194304"), std::string::npos) << one.what();
+  EXPECT_NO_THROW(check_scenario_size(4u << 20, "exact.yaml"));
 }
 
 TEST(YamlGuard, ReportsSyntaxErrorsWithLineAndColumn) {
