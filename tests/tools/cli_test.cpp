@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "engine/sim/metrics.hpp"
 #include "support/test_files.hpp"
 
 namespace wire {
@@ -96,6 +97,15 @@ TEST(Cli, EveryOptionInHelpIsDocumented) {
       EXPECT_NE(docs.find(o), std::string::npos) << "wire " << todo[i] << " " << o << " is in no doc";
     for (const std::string& sub : subcommands_of(help)) todo.push_back(todo[i] + " " + sub);
   }
+}
+
+// Every metric metrics.json and episodes.csv carry has its row in docs/simulate.md.
+TEST(Cli, EveryMetricIsDocumented) {
+  const std::string doc = slurp(test::repo_path("docs/simulate.md"));
+  for (const auto& [name, value] : engine::metric_list(engine::EpisodeMetrics{}))
+    EXPECT_NE(doc.find("`" + name + "`"), std::string::npos) << name << " is not in docs/simulate.md";
+  for (const char* key : {"`scenario`", "`scenario_file`", "`policy`", "`seed`", "`episodes`", "`episode`"})
+    EXPECT_NE(doc.find(key), std::string::npos) << key;
 }
 
 TEST(Cli, ValidatePrintsSizes) {
