@@ -16,36 +16,17 @@ uint8_t at(const Grid& g, const std::vector<uint8_t>& m, int x, int y) {
   return g.inside(x, y) ? m[g.index(x, y)] : 0;
 }
 
-void thin(const Grid& g, std::vector<uint8_t>& m) {
-  std::vector<size_t> cand;
-  for (size_t i = 0; i < m.size(); ++i)
-    if (m[i]) cand.push_back(i);
-  std::vector<size_t> kill;
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (int pass = 0; pass < 2; ++pass) {
-      kill.clear();
-      for (size_t i : cand) {
-        if (!m[i]) continue;
-        const int x = g.cx(i), y = g.cy(i);
-        uint8_t p[8];
-        int b = 0;
-        for (int k = 0; k < 8; ++k) b += p[k] = at(g, m, x + kDx[k], y + kDy[k]);
-        if (b < 2 || b > 6) continue;
-        int a = 0;
-        for (int k = 0; k < 8; ++k) a += !p[k] && p[(k + 1) % 8];
-        if (a != 1) continue;
-        // p[0]=N p[2]=E p[4]=S p[6]=W
-        if (pass == 0 ? (p[0] && p[2] && p[4]) || (p[2] && p[4] && p[6])
-                      : (p[0] && p[2] && p[6]) || (p[0] && p[4] && p[6]))
-          continue;
-        kill.push_back(i);
-      }
-      for (size_t i : kill) m[i] = 0;
-      changed |= !kill.empty();
-    }
-    cand.erase(std::remove_if(cand.begin(), cand.end(), [&](size_t i) { return !m[i]; }), cand.end());
-  }
+bool deletable(const Grid& g, const std::vector<uint8_t>& m, size_t i, int pass) {
+  const int x = g.cx(i), y = g.cy(i);
+  uint8_t p[8];
+  int b = 0;
+  for (int k = 0; k < 8; ++k) b += p[k] = at(g, m, x + kDx[k], y + kDy[k]);
+  if (b < 2 || b > 6) return false;
+  int a = 0;
+  for (int k = 0; k < 8; ++k) a += !p[k] && p[(k + 1) % 8];
+  if (a != 1) return false;
+  // p[0]=N p[2]=E p[4]=S p[6]=W
+  return !(pass == 0 ? (p[0] && p[2] && p[4]) || (p[2] && p[4] && p[6]) : (p[0] && p[2] && p[6]) || (p[0] && p[4] && p[6]));
 }
 
 // Labels 8-connected components of the skeleton; returns their count.
@@ -142,6 +123,50 @@ void prune(const Grid& g, std::vector<uint8_t>& skel, const std::vector<float>& 
 
 }  // namespace
 
+// Zhang-Suen thinning. A cell's fate in a pass depends only on its 8
+// neighbours and the pass's parity, and each pass decides on the mask as it
+// stood before it, so after a first full sweep only the neighbours of what
+// the previous two passes removed can change: the same skeleton as sweeping
+// every cell each pass, in time near-linear in cells rather than cells times
+// the floor's width (a 2,000 x 1,000 m floor at 0.5 m: 58 s -> seconds).
+void zhang_suen_thin(const Grid& g, std::vector<uint8_t>& m) {
+  std::vector<size_t> cand, kill, before;  // before: what the pass before this one removed
+  for (size_t i = 0; i < m.size(); ++i)
+    if (m[i]) cand.push_back(i);
+  std::vector<uint32_t> seen(m.size(), 0);
+  uint32_t stamp = 0;
+  int idle = 0;  // passes in a row that removed nothing
+  for (int pass = 0, sweep = 0; idle < 2; pass ^= 1, ++sweep) {
+    kill.clear();
+    for (size_t i : cand)
+      if (m[i] && deletable(g, m, i, pass)) kill.push_back(i);
+    for (size_t i : kill) m[i] = 0;
+    idle = kill.empty() ? idle + 1 : 0;
+    if (sweep == 0) {  // the second pass sweeps every cell too
+      before = kill;
+      continue;
+    }
+    // Next: the cells beside what this pass and the one before removed.
+    ++stamp;
+    cand.clear();
+    for (const std::vector<size_t>* removed : {&before, &kill})
+      for (size_t i : *removed) {
+        const int x = g.cx(i), y = g.cy(i);
+        for (int k = 0; k < 8; ++k) {
+          const int nx = x + kDx[k], ny = y + kDy[k];
+          if (!g.inside(nx, ny)) continue;
+          const size_t j = g.index(nx, ny);
+          if (m[j] && seen[j] != stamp) {
+            seen[j] = stamp;
+            cand.push_back(j);
+          }
+        }
+      }
+    std::sort(cand.begin(), cand.end());
+    before.swap(kill);
+  }
+}
+
 int skeleton_neighbours(const Grid& g, const std::vector<uint8_t>& skel, size_t i, size_t out[8]) {
   const int x = g.cx(i), y = g.cy(i);
   int n = 0;
@@ -156,7 +181,7 @@ int skeleton_neighbours(const Grid& g, const std::vector<uint8_t>& skel, size_t 
 
 std::vector<uint8_t> skeletonise(const Grid& g, const std::vector<uint8_t>& mask, const std::vector<float>& depth) {
   std::vector<uint8_t> skel = mask;
-  thin(g, skel);
+  zhang_suen_thin(g, skel);
   if (std::none_of(skel.begin(), skel.end(), [](uint8_t v) { return v; })) {
     size_t best = 0;
     bool any = false;

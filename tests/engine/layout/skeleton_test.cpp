@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
+#include "engine/base/rng.hpp"
+
 namespace wire::engine {
 namespace {
 
@@ -57,6 +61,62 @@ TEST(Skeleton, StaircaseHasNoFalseJunctions) {
   EXPECT_EQ(skeleton_neighbours(g, s, g.index(1, 0), nb), 2);
   EXPECT_EQ(skeleton_neighbours(g, s, g.index(1, 1), nb), 2);
   EXPECT_EQ(skeleton_neighbours(g, s, g.index(0, 0), nb), 1);
+}
+
+}  // namespace
+}  // namespace wire::engine
+
+namespace wire::engine {
+namespace {
+
+// Zhang-Suen as the textbook writes it: every set cell examined in every
+// pass. The thinning wire uses looks only where the last passes changed
+// something; it must give the same cells.
+void thin_by_full_sweeps(const Grid& g, std::vector<uint8_t>& m) {
+  const int dx[8] = {0, 1, 1, 1, 0, -1, -1, -1}, dy[8] = {1, 1, 0, -1, -1, -1, 0, 1};
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int pass = 0; pass < 2; ++pass) {
+      std::vector<size_t> kill;
+      for (size_t i = 0; i < m.size(); ++i) {
+        if (!m[i]) continue;
+        uint8_t p[8];
+        int b = 0, a = 0;
+        for (int k = 0; k < 8; ++k) {
+          const int x = g.cx(i) + dx[k], y = g.cy(i) + dy[k];
+          b += p[k] = g.inside(x, y) ? m[g.index(x, y)] : 0;
+        }
+        for (int k = 0; k < 8; ++k) a += !p[k] && p[(k + 1) % 8];
+        const bool keep = pass == 0 ? (p[0] && p[2] && p[4]) || (p[2] && p[4] && p[6])
+                                    : (p[0] && p[2] && p[6]) || (p[0] && p[4] && p[6]);
+        if (b >= 2 && b <= 6 && a == 1 && !keep) kill.push_back(i);
+      }
+      for (size_t i : kill) m[i] = 0;
+      changed |= !kill.empty();
+    }
+  }
+}
+
+TEST(Skeleton, ThinningOnlyWhereThingsChangedIsTheFullSweep) {
+  Rng rng(7);
+  for (int trial = 0; trial < 40; ++trial) {
+    Grid g;
+    g.nx = static_cast<int>(rng.uniform_int(5, 90));
+    g.ny = static_cast<int>(rng.uniform_int(5, 90));
+    // Rooms, corridors and pillars: random rectangles carved out and put back.
+    std::vector<uint8_t> m(g.size(), 0);
+    for (int r = 0; r < 12; ++r) {
+      const int x0 = static_cast<int>(rng.uniform_int(0, g.nx - 1)), y0 = static_cast<int>(rng.uniform_int(0, g.ny - 1));
+      const int w = static_cast<int>(rng.uniform_int(1, 40)), h = static_cast<int>(rng.uniform_int(1, 40));
+      const uint8_t v = r % 4 == 3 ? 0 : 1;
+      for (int y = y0; y < std::min(g.ny, y0 + h); ++y)
+        for (int x = x0; x < std::min(g.nx, x0 + w); ++x) m[g.index(x, y)] = v;
+    }
+    std::vector<uint8_t> fast = m, reference = m;
+    zhang_suen_thin(g, fast);
+    thin_by_full_sweeps(g, reference);
+    ASSERT_EQ(fast, reference) << "trial " << trial << " (" << g.nx << " x " << g.ny << ")";
+  }
 }
 
 }  // namespace
