@@ -112,7 +112,6 @@ int run_render(const RenderArgs& a) {
                 a.camera.c_str(), a.still.c_str(), r.wall_s);
     if (a.out.empty() && a.frames.empty()) return kOk;
   }
-  if (frames) frames->keep();  // frames, even of an interrupted render, stay
   job.video = a.out;
   job.frames_dir = a.frames;
   install_interrupt_handler();
@@ -123,6 +122,7 @@ int run_render(const RenderArgs& a) {
     return interrupted();
   });
   progress.finish();
+  if (frames) frames->keep();  // (a failed render's folder goes only if it holds nothing)
   print_warnings(r);
   const double fps = r.wall_s > 0 ? r.frames / r.wall_s : 0;
   std::printf("%s: %d frames %dx%d, %.1f s simulated, %.1f s wall (%.1f frames/s, %.1fx real time) on %s%s%s\n",

@@ -319,7 +319,8 @@ bool is_supported_mesh_extension(const std::string& path) { return accepted(lowe
 
 TriMesh load_mesh_in_process(const std::string& path) {
   check_file(path);
-  RestrictedImporter imp(lower_extension(path), new SandboxIO(std::filesystem::path(path).parent_path().empty() ? "." : std::filesystem::path(path).parent_path().string()));
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  RestrictedImporter imp(lower_extension(path), new SandboxIO(dir.empty() ? "." : dir.string()));
   const aiScene* scene = imp.get().ReadFile(path, kImportFlags);
   imp.check_io();
   if (!scene) {
@@ -327,7 +328,7 @@ TriMesh load_mesh_in_process(const std::string& path) {
     if (why.find("No suitable reader") != std::string::npos) why = "not a valid ." + lower_extension(path) + " file";
     throw MeshError("cannot be read" + (why.empty() ? std::string() : ": " + why));
   }
-  return convert_scene(scene, lower_extension(path), std::filesystem::path(path).parent_path().string());
+  return convert_scene(scene, lower_extension(path), dir.string());
 }
 
 TriMesh load_mesh_from_memory(const void* data, size_t size, const std::string& extension) {
