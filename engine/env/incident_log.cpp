@@ -56,6 +56,19 @@ std::string decimal(double v) {
 
 }  // namespace
 
+void check_log_vocabulary(const Scenario& s) {
+  // Version 1's text has the integers 0..255 and the decimals 0.0..9.9: an
+  // AGV id or a distance past them would be written as another (ambiguous text).
+  if (s.fleet.count > 256)
+    throw InputError(s.fleet.loc.line ? s.fleet.loc : SourceLoc{s.file, 0, 0}, "fleet.count",
+                     std::to_string(s.fleet.count) + " AGVs: incident logs (version 1) name AGVs 0..255 in their "
+                     "constraint text; log a fleet of at most 256");
+  if (s.responders.safe_distance > 9.9 + 1e-9)
+    throw InputError(s.responders.loc.line ? s.responders.loc : SourceLoc{s.file, 0, 0}, "responders.safe_distance",
+                     format_number(s.responders.safe_distance) + " m: incident logs (version 1) write distances "
+                     "0.0..9.9 m in their constraint text");
+}
+
 const std::vector<std::string>& log_vocabulary() {
   static const std::vector<std::string> v = [] {
     std::vector<std::string> out(std::begin(kWords), std::end(kWords));
@@ -402,6 +415,7 @@ LogSummary check_logs(const std::string& dir) {
 LogManifest generate_logs(const ModelPtr& model, const std::string& policy, int episodes, uint64_t seed,
                           const std::string& dir, const std::function<void(int)>& progress) {
   if (policy != "random" && policy != "greedy") throw std::invalid_argument("unknown log policy '" + policy + "' (random, greedy)");
+  check_log_vocabulary(model->scenario);
   make_output_dir(dir);
   Env env(model);
   LogManifest m;

@@ -65,6 +65,11 @@ class EpisodeLogWriter {
   uint32_t steps_ = 0, crc_of_crcs_ = 0;
 };
 
+// Throws InputError (at the key) when a scenario's logs could not say what
+// they see in version 1's vocabulary: more than 256 AGVs, or a
+// safe_distance past 9.9 m. generate_logs checks it before writing anything.
+void check_log_vocabulary(const Scenario& s);
+
 // Generates logs: `episodes` episodes of the scenario with a policy ("random":
 // uniformly among allowed actions; "greedy") into dir (manifest.json and one
 // file per episode). Returns the manifest written.

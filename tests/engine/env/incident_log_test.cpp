@@ -46,6 +46,25 @@ TEST(IncidentLog, RoundTrip) {
             test::slurp((std::filesystem::path(again) / m.files[2]).string()));
 }
 
+// What version 1's words cannot say is refused, not written as something else
+// (issue 15, defect 7): AGV ids past 255, distances past 9.9 m.
+TEST(IncidentLog, ScenariosItsVocabularyCannotDescribeAreRefused) {
+  EXPECT_NO_THROW(check_log_vocabulary(test::parse(test::minimal_scenario())));
+  const std::string wide = test::minimal_scenario("responders: {safe_distance: 12}\n");
+  const InputError far = test::expect_input_error([&] { check_log_vocabulary(test::parse(wide)); });
+  EXPECT_EQ(far.key(), "responders.safe_distance");
+  EXPECT_EQ(far.loc().line, test::line_of(wide, "responders:"));
+  const InputError many = test::expect_input_error(
+      [&] { check_log_vocabulary(test::parse(test::minimal_scenario("fleet: {count: 300}\n"))); });
+  EXPECT_EQ(many.key(), "fleet.count");
+  EXPECT_NE(many.message().find("0..255"), std::string::npos) << many.what();
+  // generate_logs checks before it writes anything.
+  test::ScratchDir dir;
+  const ModelPtr model = Model::make(test::parse(wide));
+  EXPECT_THROW(generate_logs(model, "random", 1, 1, (dir.path() / "logs").string(), [](int) {}), InputError);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "logs"));
+}
+
 TEST(IncidentLog, ConstraintTextFollowsTheGrammar) {
   test::ScratchDir dir;
   const Scenario s = test::parse(short_scenario());
