@@ -99,6 +99,18 @@ TEST(Cli, EveryOptionInHelpIsDocumented) {
   }
 }
 
+// Every figure `wire bench` prints is named in docs/performance.md, where its
+// numbers and baseline are explained (the tables once used only BM_* names).
+TEST(Cli, EveryBenchFigureIsDocumented) {
+  const std::string doc = slurp(test::repo_path("docs/performance.md"));
+  const std::string src = slurp(test::repo_path("tools/bench_figures.cpp"));
+  const std::regex figure("\\{\"([a-z]+\\.[a-z0-9_.]+)\", \\{\"BM_");
+  int n = 0;
+  for (auto it = std::sregex_iterator(src.begin(), src.end(), figure); it != std::sregex_iterator(); ++it, ++n)
+    EXPECT_NE(doc.find("`" + (*it)[1].str() + "`"), std::string::npos) << (*it)[1] << " is not in docs/performance.md";
+  EXPECT_GE(n, 15);
+}
+
 // Every metric metrics.json and episodes.csv carry has its row in docs/simulate.md.
 TEST(Cli, EveryMetricIsDocumented) {
   const std::string doc = slurp(test::repo_path("docs/simulate.md"));
