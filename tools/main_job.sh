@@ -6,6 +6,7 @@
 # into train as the learners land.
 #
 #   tools/main_job.sh [SCENARIO] [OUT_DIR]
+#   EPISODES=10 VIDEO_SPEED=2 WIRE=build/wire tools/main_job.sh ...   (the defaults)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scenario=${1:-scenarios/layout-a-3x6.yaml}
