@@ -101,15 +101,23 @@ double penetration(const ConvexPolygon& a, const ConvexPolygon& b) {
                   min_overlap_on_edges(b.points, a.points, b.points));
 }
 
+namespace {
+// oriented_rect's corners without the heap: these run per pair per step.
+std::array<Vec2, 4> rect_corners(Vec2 c, Vec2 s, double yaw) {
+  const double hx = 0.5 * s.x, hy = 0.5 * s.y;
+  return {c + rotate({-hx, -hy}, yaw), c + rotate({hx, -hy}, yaw), c + rotate({hx, hy}, yaw), c + rotate({-hx, hy}, yaw)};
+}
+}  // namespace
+
 double rect_penetration(Vec2 ca, Vec2 sa, double ya, Vec2 cb, Vec2 sb, double yb) {
-  // oriented_rect's corners without the heap: this runs per pair per step.
-  const auto corners = [](Vec2 c, Vec2 s, double yaw) {
-    const double hx = 0.5 * s.x, hy = 0.5 * s.y;
-    return std::array<Vec2, 4>{c + rotate({-hx, -hy}, yaw), c + rotate({hx, -hy}, yaw), c + rotate({hx, hy}, yaw),
-                               c + rotate({-hx, hy}, yaw)};
-  };
-  const std::array<Vec2, 4> a = corners(ca, sa, ya), b = corners(cb, sb, yb);
+  const std::array<Vec2, 4> a = rect_corners(ca, sa, ya), b = rect_corners(cb, sb, yb);
   return std::min(min_overlap_on_edges(a, a, b), min_overlap_on_edges(b, a, b));
+}
+
+double rect_penetration(Vec2 c, Vec2 s, double yaw, const ConvexPolygon& b) {
+  if (b.points.size() < 3) return -1;
+  const std::array<Vec2, 4> a = rect_corners(c, s, yaw);
+  return std::min(min_overlap_on_edges(a, a, b.points), min_overlap_on_edges(b.points, a, b.points));
 }
 
 double point_segment_distance(Vec2 p, Vec2 a, Vec2 b) {

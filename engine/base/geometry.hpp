@@ -70,6 +70,8 @@ ConvexPolygon convex_hull(std::vector<Vec2> points);
 double penetration(const ConvexPolygon& a, const ConvexPolygon& b);
 // The same for two oriented rectangles (centre, extent, yaw), allocating nothing.
 double rect_penetration(Vec2 ca, Vec2 sa, double ya, Vec2 cb, Vec2 sb, double yb);
+// And of an oriented rectangle and a convex polygon, allocating nothing.
+double rect_penetration(Vec2 c, Vec2 s, double yaw, const ConvexPolygon& b);
 
 // Distance from p to the segment ab.
 double point_segment_distance(Vec2 p, Vec2 a, Vec2 b);

@@ -47,6 +47,7 @@ EpisodeMetrics compute_metrics(const SimContext& c, const SimState& st) {
   m.resource_exhaustions = k.resource_exhaustions;
   m.agv_contacts = k.agv_contacts;
   m.responder_contacts = k.responder_contacts;
+  m.agv_static_contacts = k.agv_static_contacts;
   m.responder_held_seconds = k.responder_held_seconds;
   m.agv_held_seconds = k.agv_held_seconds;
   m.agv_wait_share = k.agv_task_seconds > 0 ? k.agv_wait_seconds / k.agv_task_seconds : 0;
@@ -78,6 +79,7 @@ std::vector<std::pair<std::string, double>> metric_list(const EpisodeMetrics& m)
           {"resource_exhaustions", m.resource_exhaustions},
           {"agv_contacts", m.agv_contacts},
           {"responder_contacts", m.responder_contacts},
+          {"agv_static_contacts", m.agv_static_contacts},
           {"responder_held_seconds", m.responder_held_seconds},
           {"agv_held_seconds", m.agv_held_seconds},
           {"agv_wait_share", m.agv_wait_share},

@@ -28,6 +28,7 @@ struct EpisodeMetrics {
   double resource_exhaustions = 0;
   double agv_contacts = 0;
   double responder_contacts = 0;
+  double agv_static_contacts = 0;  // physics steps x AGVs overlapping a shelf or obstacle
   double responder_held_seconds = 0;
   double agv_held_seconds = 0;
   double agv_wait_share = 0;      // of AGV time on operations, standing waiting for the way

@@ -231,6 +231,7 @@ struct EpisodeCounters {
   int resource_exhaustions = 0;      // extinguishant ran out, or a pickup found the responder full
   int agv_contacts = 0;              // AGV pairs closer than their footprints (should stay 0)
   int responder_contacts = 0;        // responder-AGV pairs overlapping, per physics step (should stay 0)
+  int agv_static_contacts = 0;       // AGV-solid pairs overlapping (a shelf, an obstacle), per physics step
   double responder_held_seconds = 0; // responders stopped short of an AGV's room
   double agv_held_seconds = 0;       // AGVs waiting for a responder to clear their way
   double min_agv_gap = 1e9;          // m between AGV footprints, smallest seen

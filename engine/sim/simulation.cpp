@@ -200,6 +200,27 @@ void Simulation::count_distances(double dt) {
       st_.counters.min_agv_gap = std::min(st_.counters.min_agv_gap, -depth);
       if (depth > 1e-3) ++st_.counters.agv_contacts;
     }
+  // Nor AGVs and solids: each AGV's footprint against the shelves and
+  // obstacles whose raster cells lie under it (exact test on their hulls).
+  const Grid& g = ctx_.L.raster.grid;
+  for (const Agv& a : st_.agvs) {
+    const double r = 0.5 * reach;
+    int x0, y0, x1, y1;
+    g.cell_of({a.pos.x - r, a.pos.y - r}, x0, y0);
+    g.cell_of({a.pos.x + r, a.pos.y + r}, x1, y1);
+    int last = -1;
+    for (int y = std::max(y0, 0); y <= std::min(y1, g.ny - 1); ++y)
+      for (int x = std::max(x0, 0); x <= std::min(x1, g.nx - 1); ++x) {
+        const int32_t o = ctx_.L.raster.owner[g.index(x, y)];
+        if (o < 0 || o == last) continue;
+        last = o;
+        if (rect_penetration(a.pos, fs, a.yaw, ctx_.L.solids[static_cast<size_t>(o)].hull) > 1e-3) {
+          ++st_.counters.agv_static_contacts;
+          y = g.ny;  // one count per AGV and step
+          break;
+        }
+      }
+  }
   // Nor do responders and AGVs (avoidance.hpp).
   const Vec2 rs{ctx_.s.responders.size.x, ctx_.s.responders.size.y};
   const double rreach = 0.5 * (reach + std::hypot(rs.x, rs.y));
