@@ -25,9 +25,8 @@ void check_responders(const Scenario& s, Layout& L) {
       depot = &st;
       break;
     }
-  const auto fail = [&](const std::string& msg) {
-    throw InputError(r.loc.line ? r.loc : SourceLoc{s.file, 0, 0}, "responders.size", msg);
-  };
+  const SourceLoc at = r.loc.line ? r.loc : SourceLoc{s.file, 0, 0};
+  const auto fail = [&](const std::string& msg) { throw InputError(at, "responders.size", msg); };
   const NodeId dn = L.gp.station_node[depot - s.stations.data()];
   int x, y;
   g.cell_of(L.gp.nodes[dn].pos, x, y);
@@ -67,7 +66,7 @@ void check_responders(const Scenario& s, Layout& L) {
   int cut_off = 0;
   for (NodeId n : L.gp.shelf_node) cut_off += !L.responder_reachable[n];
   if (cut_off > 0)
-    L.warnings.push_back({r.loc.line ? r.loc : SourceLoc{s.file, 0, 0}, "responders.size",
+    L.warnings.push_back({at, "responders.size",
                           "responders (" + format_metres(2 * h) + " wide) cannot reach the access nodes of " +
                               std::to_string(cut_off) + " of " + std::to_string(L.gp.shelf_node.size()) +
                               " shelves from depot '" + depot->id +

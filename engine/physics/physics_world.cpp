@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <stdexcept>
+#include <tuple>
 
 namespace wire::engine {
 
@@ -62,8 +63,10 @@ struct PhysicsWorld::Impl {
   }
 
   BodyId add(btCollisionShape* shape, double mass, const btTransform& tr, int flags = 0) {
-    bodies.push_back({make(shape, mass, tr, flags)});
-    bodies.back().body->setUserIndex(static_cast<int>(bodies.size() - 1));
+    Body b;
+    std::tie(b.body, b.motion) = make_body(shape, mass, tr, flags);
+    b.body->setUserIndex(static_cast<int>(bodies.size()));
+    bodies.push_back(std::move(b));
     return BodyId(bodies.size() - 1);
   }
 
@@ -80,13 +83,6 @@ struct PhysicsWorld::Impl {
     body->setCollisionFlags(body->getCollisionFlags() | flags);
     world.addRigidBody(body.get());
     return {std::move(body), std::move(motion)};
-  }
-  Body make(btCollisionShape* shape, double mass, const btTransform& tr, int flags) {
-    auto [body, motion] = make_body(shape, mass, tr, flags);
-    Body b;
-    b.body = std::move(body);
-    b.motion = std::move(motion);
-    return b;
   }
 
   Body& at(BodyId id) {

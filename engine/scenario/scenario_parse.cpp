@@ -475,24 +475,23 @@ class Parser {
       if (w[0] >= end) return 1.0;
       return w[1] > end ? (w[1] - end) / (w[1] - w[0]) : 0.0;
     };
+    // Draws from a window reaching past the end: what is lost, at the window's key
+    // (at episode.duration when the window is left at its default).
+    const auto past_end = [&](int count, const std::array<double, 2>& w, const At& given, const std::string& what,
+                              const std::string& all_lost, const std::string& some_lost) {
+      const double p = late_share(w);
+      if (count == 0 || p <= 0) return;
+      warn(given.loc.line ? given : duration,
+           what + " [" + format_number(w[0]) + ", " + format_number(w[1]) + "] s but episodes end at " +
+               format_number(end) + " s: " +
+               (p >= 1 ? all_lost : "about " + format_number(std::round(100 * p)) + " % of them " + some_lost));
+    };
     const IncidentsDef& inc = s_.incidents;
-    if (inc.count > 0 && late_share(inc.onset) > 0) {
-      const double p = late_share(inc.onset);
-      warn(onset_at_.loc.line ? onset_at_ : duration,
-           "incident onsets are drawn from [" + format_number(inc.onset[0]) + ", " + format_number(inc.onset[1]) +
-               "] s but episodes end at " + format_number(end) + " s: " +
-               (p >= 1 ? "none of the " + std::to_string(inc.count) + " incidents can happen"
-                       : "about " + format_number(std::round(100 * p)) + " % of them never happen"));
-    }
+    past_end(inc.count, inc.onset, onset_at_, "incident onsets are drawn from",
+             "none of the " + std::to_string(inc.count) + " incidents can happen", "never happen");
     const OperationsDef& op = s_.operations;
-    if (op.count > 0 && late_share(op.release) > 0) {
-      const double p = late_share(op.release);
-      warn(release_at_.loc.line ? release_at_ : duration,
-           "operations are released from [" + format_number(op.release[0]) + ", " + format_number(op.release[1]) +
-               "] s but episodes end at " + format_number(end) + " s: " +
-               (p >= 1 ? "none of the " + std::to_string(op.count) + " can be done"
-                       : "about " + format_number(std::round(100 * p)) + " % of them can never be done"));
-    }
+    past_end(op.count, op.release, release_at_, "operations are released from",
+             "none of the " + std::to_string(op.count) + " can be done", "can never be done");
     if (inc.count == 0) return;
     // Incident types that find nothing to strike: device failures strike AGVs,
     // shelf anomalies stocked shelves, fires an AGV or else a stocked shelf.

@@ -88,14 +88,14 @@ TEST(Cli, EveryOptionInHelpIsDocumented) {
       if (std::regex_search(line, m, command)) out.push_back(m[1]);
     return out;
   };
-  std::vector<std::string> todo = subcommands_of(run("--help").out);
-  ASSERT_GE(todo.size(), 6u);
-  for (size_t i = 0; i < todo.size(); ++i) {
-    const std::string help = run(todo[i] + " --help").out;
-    EXPECT_NE(docs.find("wire " + todo[i]), std::string::npos) << "wire " << todo[i] << " is in no doc";
+  std::vector<std::string> commands = subcommands_of(run("--help").out);
+  ASSERT_GE(commands.size(), 6u);
+  for (size_t i = 0; i < commands.size(); ++i) {
+    const std::string help = run(commands[i] + " --help").out;
+    EXPECT_NE(docs.find("wire " + commands[i]), std::string::npos) << "wire " << commands[i] << " is in no doc";
     for (const std::string& o : options_of(help))
-      EXPECT_NE(docs.find(o), std::string::npos) << "wire " << todo[i] << " " << o << " is in no doc";
-    for (const std::string& sub : subcommands_of(help)) todo.push_back(todo[i] + " " + sub);
+      EXPECT_NE(docs.find(o), std::string::npos) << "wire " << commands[i] << " " << o << " is in no doc";
+    for (const std::string& sub : subcommands_of(help)) commands.push_back(commands[i] + " " + sub);
   }
 }
 
