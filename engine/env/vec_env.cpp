@@ -33,6 +33,7 @@ VecEnv::VecEnv(ModelPtr model, int n_envs, int threads, const EnvConfig& cfg)
   if (n_envs < 1) throw ShapeError("VecEnv: needs at least one environment, got " + std::to_string(n_envs));
   episode_.assign(n_envs, 0);
   info_.assign(n_envs, StepInfo{});
+  finished_metrics_.resize(n_envs);
   ws_.resize(n_envs);
   errors_.resize(n_envs);
   for (int e = 0; e < n_envs; ++e) envs_.push_back(std::make_unique<Env>(model_, cfg));
@@ -127,12 +128,17 @@ void VecEnv::check(const VecBuffers& b, const char* what) const {
   if (!b.final_state.empty()) check_span(b.final_state, ne * sh.state_size, what, "final_state");
 }
 
-void VecEnv::reset(uint64_t seed, const ObsBuffers& obs) {
+void VecEnv::reset(uint64_t seed, const ObsBuffers& obs) { reset(seed, obs, std::vector<int>(n_envs(), 0)); }
+
+void VecEnv::reset(uint64_t seed, const ObsBuffers& obs, std::span<const int> first) {
   check(obs, "VecEnv::reset");
+  check_span(first, n_envs(), "VecEnv::reset", "first");
   seed_ = seed;
-  std::fill(episode_.begin(), episode_.end(), 0);
+  std::copy(first.begin(), first.end(), episode_.begin());
   std::fill(info_.begin(), info_.end(), StepInfo{});
-  const std::function<void(int)> job = [&](int e) { envs_[e]->reset(episode_seed(seed_, e, 0), slice(obs, e, shapes())); };
+  const std::function<void(int)> job = [&](int e) {
+    envs_[e]->reset(episode_seed(seed_, e, episode_[e]), slice(obs, e, shapes()));
+  };
   run(job);
 }
 
@@ -156,6 +162,7 @@ const std::vector<StepInfo>& VecEnv::step_all(const VecBuffers& b, const Step& s
     std::copy(o.vector.begin(), o.vector.end(), f.vector.begin());
     std::copy(o.mask.begin(), o.mask.end(), f.mask.begin());
     if (!b.final_state.empty()) env.state(slice(b.final_state, e, sh.state_size), ws_[e]);
+    finished_metrics_[e] = env.sim().metrics();
     env.reset(episode_seed(seed_, e, ++episode_[e]), o);
   };
   run(job);

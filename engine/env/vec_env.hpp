@@ -54,6 +54,9 @@ class VecEnv {
   // environment (on any thread) reaches the caller once every environment of
   // the call is done; the pool stays usable.
   void reset(uint64_t seed, const ObsBuffers& obs);
+  // Reset with environment e starting its episode first[e] (a resumed run
+  // continues the seed sequence where it stopped).
+  void reset(uint64_t seed, const ObsBuffers& obs, std::span<const int> first);
   const std::vector<StepInfo>& step(std::span<const int32_t> actions, const VecBuffers& b);
   const std::vector<StepInfo>& step_relaxed(std::span<const float> probs, const VecBuffers& b);
 
@@ -67,6 +70,9 @@ class VecEnv {
   const std::vector<int>& episodes() const { return episode_; }
   // The step info of the last step, per environment.
   const std::vector<StepInfo>& last_info() const { return info_; }
+  // The metrics of the episode environment e finished in the last step
+  // (valid only when that step ended it).
+  const EpisodeMetrics& finished_metrics(int e) const { return finished_metrics_[e]; }
 
  private:
   void check(const ObsBuffers& obs, const char* what) const;
@@ -82,6 +88,7 @@ class VecEnv {
   std::vector<EnvWorkspace> ws_;  // one per environment, for the batched views
   std::vector<int> episode_;
   std::vector<StepInfo> info_;
+  std::vector<EpisodeMetrics> finished_metrics_;
   uint64_t seed_ = 0;
   int threads_ = 1;
   // Pool: workers wait for a new generation, then take environments off a

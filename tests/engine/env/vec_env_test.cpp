@@ -147,6 +147,25 @@ TEST(VecEnv, EnvironmentZeroIsWireSimulate) {
   }
 }
 
+TEST(VecEnv, KeepsTheFinishedEpisodesMetricsAndResetsFromGivenEpisodes) {
+  const ModelPtr model = Model::make(test::parse(test::minimal_scenario("episode: {duration: 15}\nincidents: {onset: [2, 10]}\n")));
+  VecEnv v(model, 2, 1);
+  EnvStorage b(v.shapes(), 2);
+  // Environment 1 starts at its episode 3: what a resumed run does.
+  const std::vector<int> first = {0, 3};
+  v.reset(9, b.obs(), first);
+  EXPECT_EQ(v.episodes(), first);
+  Simulation sim(model);
+  sim.reset(episode_seed(9, 1, 3));
+  while (!v.step(b.actions, b.vec())[1].done()) sim.step(std::vector<ResponderAction>(v.n_agents()));
+  sim.step(std::vector<ResponderAction>(v.n_agents()));
+  ASSERT_TRUE(sim.done());
+  // Stay (action 0) is what both ran; the env has reset, the metrics kept.
+  EXPECT_EQ(metric_list(v.finished_metrics(1)), metric_list(sim.metrics()));
+  EXPECT_EQ(v.episodes()[1], 4);
+  EXPECT_THROW(v.reset(9, b.obs(), std::vector<int>{0}), ShapeError);
+}
+
 TEST(VecEnv, AWorkersExceptionReachesTheCallerAndThePoolGoesOn) {
   const ModelPtr model = Model::make(test::parse(test::minimal_scenario("episode: {duration: 30}\n")));
   for (int threads : {1, 2}) {
