@@ -1,8 +1,19 @@
-# wire_learning: LibTorch learners over the env (MADDPG family, baselines).
+# wire_learning: LibTorch learners over the env (MADDPG family, baselines),
+# and the MPE tasks that prove them. LibTorch is included only by maddpg.cpp,
+# torch_ops.cpp and torch_info.cpp (each such file compiles in ~20 s).
 add_library(wire_learning STATIC
+  checkpoint.cpp
+  evaluate.cpp
+  maddpg.cpp
+  mpe_spread.cpp
+  replay.cpp
   torch_info.cpp
+  torch_ops.cpp
+  train_config.cpp
+  trainer.cpp
+  warehouse_env.cpp
 )
 target_link_libraries(wire_learning
   PUBLIC wire_options wire_env
-  PRIVATE ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS})
+  PRIVATE ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS} yaml-cpp nlohmann_json::nlohmann_json)
 target_include_directories(wire_learning SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})

@@ -38,4 +38,10 @@ TorchInfo torch_info() {
   return info;
 }
 
+void configure_threads(int threads) {
+  at::set_num_threads(threads);
+  using SetFn = void (*)(int);
+  if (auto set = reinterpret_cast<SetFn>(::dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) set(threads);
+}
+
 }  // namespace wire::learning

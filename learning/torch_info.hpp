@@ -15,4 +15,9 @@ struct TorchInfo {
 
 TorchInfo torch_info();
 
+// Sets LibTorch's intra-op threads and, when the BLAS is OpenBLAS, its
+// threads to `threads` (on 2 cores one BLAS thread beat two by 3-4x for
+// these small networks: set both, never leave them to the defaults).
+void configure_threads(int threads);
+
 }  // namespace wire::learning

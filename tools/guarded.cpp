@@ -3,6 +3,7 @@
 
 #include "engine/base/error.hpp"
 #include "engine/base/output_file.hpp"
+#include "learning/checkpoint.hpp"
 #include "render/gl_context.hpp"
 #include "tools/commands.hpp"
 #include "tools/progress.hpp"
@@ -20,6 +21,9 @@ int run_guarded(const Action& action) {
   } catch (const engine::OutputError& e) {
     std::fprintf(stderr, "wire: error: %s\n", engine::printable(e.what()).c_str());
     return kOutputFailed;
+  } catch (const learning::CheckpointError& e) {
+    std::fprintf(stderr, "wire: error: %s\n", engine::printable(e.what()).c_str());
+    return kBadInput;
   } catch (const render::RenderError& e) {
     std::fprintf(stderr, "wire: error: %s\n", e.what());
     return kBadInput;

@@ -1,10 +1,16 @@
 // wire — Warehouse Incident Response Engine: the command line.
+#include <malloc.h>
+
 #include <cstdio>
 
 #include "tools/commands.hpp"
 
 int main(int argc, char** argv) {
   using namespace wire::tools;
+  // LibTorch's pattern of large short-lived buffers page-faults under glibc's
+  // default thresholds (33 ms vs 15 ms per MADDPG update here): keep them.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   CLI::App app{"wire — Warehouse Incident Response Engine: simulate unmanned-warehouse operations and\n"
                "incidents under Bullet physics, derive operation graphs, and train response agents.\n"
                "Scenario format: docs/scenario-format.md.",
@@ -19,6 +25,8 @@ int main(int argc, char** argv) {
   add_logs(app, action);
   add_render(app, action);
   add_bench(app, action);
+  add_train(app, action);
+  add_eval(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -27,7 +27,7 @@ packages=(
   build-essential cmake ninja-build ccache pkg-config git python3
   libbullet-dev libeigen3-dev libyaml-cpp-dev libassimp-dev
   libosmesa6-dev libpng-dev libstb-dev fonts-dejavu-core
-  libtorch-dev libopenblas0-pthread
+  libtorch-dev libopenblas0-pthread python3-matplotlib
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   ffmpeg libavcodec-dev libavformat-dev libavutil-dev libswscale-dev

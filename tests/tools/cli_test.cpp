@@ -224,6 +224,7 @@ TEST(Cli, GraphWritesJsonDotAndPng) {
   EXPECT_NE(bad.out.find("cannot create output folder"), std::string::npos) << bad.out;
 }
 
+
 }  // namespace
 }  // namespace wire
 
@@ -588,6 +589,103 @@ TEST(Cli, FullDiskIsAClearErrorAndLeavesNothing) {
     for (const char* name : {"graph.json", "metrics.json", "episodes.csv", "manifest.json", "ep.mp4", "still.png"})
       EXPECT_EQ(f.left.find(name), std::string::npos) << args << " left " << f.left;
   }
+}
+
+
+// A small training config: runs of a few episodes update a few times.
+std::string small_config(const test::ScratchDir& dir) {
+  return dir.write("small.yaml", "hidden: 8\nbatch: 16\nwarmup: 64\nupdate_every: 20\nreplay_capacity: 2000\n"
+                                 "checkpoint_every: 4\neval_window: 4\n");
+}
+
+TEST(Cli, TrainWritesARunThatEvalComparesWithRandomAndResumeContinues) {
+  test::ScratchDir dir;
+  const std::string cfg = small_config(dir), run_dir = (dir.path() / "run").string();
+  CmdResult r = run("train mpe:spread --episodes 16 --envs 4 --seed 3 --config " + cfg + " --out " + run_dir);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("replay: 2000 transitions x 532 bytes"), std::string::npos) << r.out;
+  for (const char* f : {"config.yaml", "run.json", "metrics.csv", "best", "last"})
+    EXPECT_TRUE(std::filesystem::exists(run_dir + "/" + f)) << f;
+  const std::string csv = slurp(run_dir + "/metrics.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 17);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "episode,env_steps,updates,return,landmark_distance,collisions,cost,critic_loss,actor_loss,entropy,"
+            "env_steps_per_s");
+  r = run("eval " + run_dir + " --episodes 8");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("random"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(slurp(run_dir + "/eval.json"));
+  EXPECT_TRUE(j["policies"].contains("maddpg") && j["policies"].contains("random"));
+  EXPECT_LT(j["policies"]["random"]["return"]["mean"].get<double>(), -300.0);
+  // A new run refuses the folder; --resume continues it to 24 episodes.
+  r = run("train mpe:spread --episodes 24 --envs 4 --seed 3 --config " + cfg + " --out " + run_dir);
+  EXPECT_EQ(r.status, 3) << r.out;
+  EXPECT_NE(r.out.find("not empty"), std::string::npos) << r.out;
+  r = run("train mpe:spread --episodes 24 --envs 4 --seed 3 --config " + cfg + " --out " + run_dir + " --resume");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string resumed = slurp(run_dir + "/metrics.csv");
+  EXPECT_EQ(std::count(resumed.begin(), resumed.end(), '\n'), 25);
+  // Resuming with other settings is refused, naming what differs.
+  r = run("train mpe:spread --episodes 30 --envs 2 --seed 3 --config " + cfg + " --out " + run_dir + " --resume");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("--envs must match"), std::string::npos) << r.out;
+  r = run("train mpe:spread --episodes 30 --envs 4 --seed 4 --config " + cfg + " --out " + run_dir + " --resume");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("seed 3"), std::string::npos) << r.out;
+}
+
+TEST(Cli, BadCheckpointsAndConfigsAreOneLineErrors) {
+  test::ScratchDir dir;
+  const std::string cfg = small_config(dir), run_dir = (dir.path() / "run").string();
+  ASSERT_EQ(run("train mpe:spread --episodes 4 --envs 4 --config " + cfg + " --out " + run_dir).status, 0);
+  auto one_line_error = [](const CmdResult& r, const std::string& needle) {
+    EXPECT_EQ(r.status, 1) << r.out;
+    EXPECT_NE(r.out.find(needle), std::string::npos) << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  };
+  one_line_error(run("eval " + (dir.path() / "nothing").string()), "no such checkpoint");
+  std::string best = slurp(run_dir + "/best");
+  std::ofstream(run_dir + "/best", std::ios::binary) << best.substr(0, best.size() / 3);
+  one_line_error(run("eval " + run_dir), "truncated");
+  best[best.size() / 2] ^= 1;
+  std::ofstream(run_dir + "/best", std::ios::binary) << best;
+  one_line_error(run("eval " + run_dir), "checksum");
+  std::ofstream(run_dir + "/best", std::ios::binary) << "PK\3\4 a PyTorch file";
+  one_line_error(run("eval " + run_dir), "not a wire checkpoint");
+  const std::string bad = dir.write("bad.yaml", "gamma: 0.9\nbatch_size: 3\n");
+  const CmdResult r = run("train mpe:spread --episodes 4 --config " + bad + " --out " + (dir.path() / "r2").string());
+  one_line_error(r, "bad.yaml:2:1");
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "r2"));
+  one_line_error(run("train mpe:nothing --out " + (dir.path() / "r3").string()), "unknown MPE task");
+}
+
+TEST(Cli, WarehouseRunsRefuseAnotherScenariosCheckpoint) {
+  test::ScratchDir dir;
+  const std::string cfg = small_config(dir), run_dir = (dir.path() / "run").string();
+  // The scenario and its meshes (../assets) inside the scratch folder.
+  const std::string scen = dir.write("scenarios/a.yaml", slurp(test::repo_path("scenarios/layout-a-2x4.yaml")));
+  std::filesystem::copy(test::repo_path("assets"), dir.path() / "assets", std::filesystem::copy_options::recursive);
+  CmdResult r = run("train " + scen + " --episodes 1 --envs 1 --config " + cfg + " --out " + run_dir);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const std::string csv = slurp(run_dir + "/metrics.csv");
+  EXPECT_NE(csv.find("reward,rate_s,rate_f,rate_sf"), std::string::npos) << csv;
+  r = run("eval " + run_dir + " --episodes 1");
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const char* p : {"idle", "greedy", "assign", "random"}) EXPECT_NE(r.out.find(p), std::string::npos) << r.out;
+  std::ofstream(scen, std::ios::app) << "# edited after training\n";
+  r = run("eval " + run_dir + " --episodes 1");
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("digest"), std::string::npos) << r.out;
+}
+
+TEST(Cli, TrainCtrlCWritesLastAndExits130) {
+  test::ScratchDir dir;
+  const std::string cfg = small_config(dir), run_dir = (dir.path() / "run").string();
+  const int st = signal_when_started("train mpe:spread --episodes 10000000 --envs 4 --config " + cfg + " --out " + run_dir,
+                                     run_dir + "/run.json", "INT");
+  EXPECT_EQ(st, 130);
+  EXPECT_TRUE(std::filesystem::exists(run_dir + "/last"));
+  EXPECT_TRUE(std::filesystem::exists(run_dir + "/metrics.csv"));
 }
 
 }  // namespace

@@ -1,0 +1,368 @@
+#include "learning/maddpg.hpp"
+
+#include <ATen/CPUGeneratorImpl.h>
+
+#include <cstring>
+#include <sstream>
+#include <stdexcept>
+
+#include "learning/torch_ops.hpp"
+
+namespace wire::learning {
+namespace {
+
+namespace nn = torch::nn;
+
+// Actor: [grid CNN ->] MLP -> logits.
+struct ActorImpl : nn::Module {
+  ActorImpl(int channels, int grid, int vec_in, int hidden, int actions) : channels(channels), grid(grid) {
+    int in = vec_in;
+    if (grid > 0) {
+      conv1 = register_module("conv1", nn::Conv2d(nn::Conv2dOptions(channels, 16, 3).padding(1)));
+      conv2 = register_module("conv2", nn::Conv2d(nn::Conv2dOptions(16, 32, 3).stride(2).padding(1)));
+      const int half = (grid + 1) / 2;
+      grid_fc = register_module("grid_fc", nn::Linear(32 * half * half, hidden));
+      in += hidden;
+    }
+    fc1 = register_module("fc1", nn::Linear(in, hidden));
+    fc2 = register_module("fc2", nn::Linear(hidden, hidden));
+    out = register_module("out", nn::Linear(hidden, actions));
+  }
+  // grid: [B, C, n, n] (undefined when the env has none); vec: [B, V].
+  torch::Tensor forward(const torch::Tensor& g, const torch::Tensor& vec) {
+    torch::Tensor x = vec;
+    if (grid > 0) {
+      auto h = torch::relu(conv2(torch::relu(conv1(g))));
+      x = torch::cat({torch::relu(grid_fc(h.flatten(1))), vec}, 1);
+    }
+    return out(torch::relu(fc2(torch::relu(fc1(x)))));
+  }
+  int channels, grid;
+  nn::Conv2d conv1{nullptr}, conv2{nullptr};
+  nn::Linear grid_fc{nullptr}, fc1{nullptr}, fc2{nullptr}, out{nullptr};
+};
+TORCH_MODULE(Actor);
+
+struct CriticImpl : nn::Module {
+  CriticImpl(int in, int hidden) {
+    fc1 = register_module("fc1", nn::Linear(in, hidden));
+    fc2 = register_module("fc2", nn::Linear(hidden, hidden));
+    out = register_module("out", nn::Linear(hidden, 1));
+  }
+  torch::Tensor forward(const torch::Tensor& x) { return out(torch::relu(fc2(torch::relu(fc1(x))))).squeeze(-1); }
+  nn::Linear fc1{nullptr}, fc2{nullptr}, out{nullptr};
+};
+TORCH_MODULE(Critic);
+
+void hard_copy(nn::Module& from, nn::Module& to) {
+  torch::NoGradGuard no_grad;
+  auto src = from.parameters();
+  auto dst = to.parameters();
+  for (size_t k = 0; k < src.size(); ++k) dst[k].copy_(src[k]);
+}
+
+void soft_update(nn::Module& from, nn::Module& to, double tau) {
+  torch::NoGradGuard no_grad;
+  auto src = from.parameters();
+  auto dst = to.parameters();
+  for (size_t k = 0; k < src.size(); ++k) dst[k].mul_(1 - tau).add_(src[k], tau);
+}
+
+torch::Tensor view(const float* p, std::initializer_list<int64_t> sizes) {
+  return torch::from_blob(const_cast<float*>(p), sizes, torch::kFloat32);
+}
+torch::Tensor view_mask(const uint8_t* p, std::initializer_list<int64_t> sizes) {
+  return torch::from_blob(const_cast<uint8_t*>(p), sizes, torch::kUInt8).to(torch::kBool);
+}
+
+}  // namespace
+
+struct Maddpg::Impl {
+  MultiEnvShapes sh;
+  TrainConfig cfg;
+  int nets = 0;  // 1 when shared, else one per agent
+  int64_t N, A, V, S, C, G;
+  std::vector<Actor> actor, target_actor;
+  std::vector<Critic> critic, target_critic;
+  std::vector<std::unique_ptr<torch::optim::Adam>> actor_opt, critic_opt;
+  at::Generator gen;
+
+  Impl(const MultiEnvShapes& s, const TrainConfig& c, uint64_t seed)
+      : sh(s), cfg(c), gen(at::detail::createCPUGenerator(seed)) {
+    torch::manual_seed(seed);  // initial weights
+    N = s.agents, A = s.actions, V = int64_t(s.vector_size), S = int64_t(s.state_size), C = s.channels, G = s.grid;
+    const bool shared = c.share_parameters;
+    nets = shared ? 1 : int(N);
+    const int vec_in = int(V + (shared ? N : 0));
+    const int critic_in = int(S + N * A + (shared ? N : 0));
+    for (int k = 0; k < nets; ++k) {
+      actor.emplace_back(int(C), int(G), vec_in, c.hidden, int(A));
+      target_actor.emplace_back(int(C), int(G), vec_in, c.hidden, int(A));
+      critic.emplace_back(critic_in, c.hidden);
+      target_critic.emplace_back(critic_in, c.hidden);
+      hard_copy(*actor[k], *target_actor[k]);
+      hard_copy(*critic[k], *target_critic[k]);
+      actor_opt.push_back(std::make_unique<torch::optim::Adam>(actor[k]->parameters(),
+                                                               torch::optim::AdamOptions(c.lr_actor)));
+      critic_opt.push_back(std::make_unique<torch::optim::Adam>(critic[k]->parameters(),
+                                                                torch::optim::AdamOptions(c.lr_critic)));
+    }
+  }
+
+  // Agent i's observation parts out of [B, N, ...] tensors, as its network
+  // takes them ([B*N, ...] with ids appended when shared).
+  torch::Tensor ids(int64_t B) const {
+    return torch::eye(N).unsqueeze(0).expand({B, N, N}).reshape({B * N, N});
+  }
+  torch::Tensor logits_of(int k, const torch::Tensor& grid, const torch::Tensor& vec, const torch::Tensor& mask,
+                          bool target) {
+    // grid [B, N, C, n, n] or undefined; vec [B, N, V]; mask [B, N, A]. Returns [B, N, A] when shared, [B, A] else.
+    Actor& net = target ? target_actor[k] : actor[k];
+    const int64_t B = vec.size(0);
+    if (nets == 1 && cfg.share_parameters) {
+      auto g = G > 0 ? grid.reshape({B * N, C, G, G}) : torch::Tensor();
+      auto v = torch::cat({vec.reshape({B * N, V}), ids(B)}, 1);
+      return masked_logits(net->forward(g, v).reshape({B, N, A}), mask);
+    }
+    auto g = G > 0 ? grid.select(1, k) : torch::Tensor();
+    return masked_logits(net->forward(g, vec.select(1, k)), mask.select(1, k));
+  }
+  // Logits of every agent, [B, N, A].
+  torch::Tensor all_logits(const torch::Tensor& grid, const torch::Tensor& vec, const torch::Tensor& mask,
+                           bool target) {
+    if (cfg.share_parameters) return logits_of(0, grid, vec, mask, target);
+    std::vector<torch::Tensor> out;
+    for (int i = 0; i < N; ++i) out.push_back(logits_of(i, grid, vec, mask, target));
+    return torch::stack(out, 1);
+  }
+  torch::Tensor q(int k, bool target, const torch::Tensor& state, const torch::Tensor& actions, int agent) {
+    // state [B, S]; actions [B, N*A]; agent: whose Q (for the id when shared).
+    Critic& net = target ? target_critic[k] : critic[k];
+    if (!cfg.share_parameters) return net->forward(torch::cat({state, actions}, 1));
+    const int64_t B = state.size(0);
+    auto id = torch::zeros({B, N});
+    id.select(1, agent).fill_(1.0f);
+    return net->forward(torch::cat({state, actions, id}, 1));
+  }
+  void step(torch::optim::Adam& opt, nn::Module& net, const torch::Tensor& loss) {
+    opt.zero_grad();
+    loss.backward();
+    // Each tensor's gradient on its own, as openai/maddpg's clip_by_norm (a
+    // global norm of 0.5 slows the critics to a crawl).
+    for (auto& p : net.parameters()) nn::utils::clip_grad_norm_(p, cfg.grad_clip);
+    opt.step();
+  }
+};
+
+Maddpg::Maddpg(const MultiEnvShapes& shapes, const TrainConfig& cfg, uint64_t seed)
+    : impl_(std::make_unique<Impl>(shapes, cfg, seed)) {}
+Maddpg::~Maddpg() = default;
+
+void Maddpg::act(const engine::ObsBuffers& obs, bool explore, std::span<float> probs) {
+  Impl& m = *impl_;
+  torch::NoGradGuard no_grad;
+  const int64_t E = m.sh.envs;
+  auto vec = view(obs.vector.data(), {E, m.N, m.V});
+  auto mask = view_mask(obs.mask.data(), {E, m.N, m.A});
+  auto grid = m.G > 0 ? view(obs.grid.data(), {E, m.N, m.C, m.G, m.G}) : torch::Tensor();
+  auto logits = m.all_logits(grid, vec, mask, false);
+  auto a = explore ? gumbel_softmax(logits, m.cfg.temperature, m.gen) : one_hot_argmax(logits);
+  engine::check_size(probs.size(), size_t(E * m.N * m.A), "Maddpg::act", "probs", "envs x agents x actions");
+  std::memcpy(probs.data(), a.contiguous().data_ptr<float>(), probs.size() * sizeof(float));
+}
+
+UpdateStats Maddpg::update(const ReplayBatch& b) {
+  Impl& m = *impl_;
+  const int64_t B = b.size, N = m.N, A = m.A;
+  auto grid = m.G > 0 ? view(b.grid.data(), {B, N, m.C, m.G, m.G}) : torch::Tensor();
+  auto next_grid = m.G > 0 ? view(b.next_grid.data(), {B, N, m.C, m.G, m.G}) : torch::Tensor();
+  auto vec = view(b.vector.data(), {B, N, m.V}), next_vec = view(b.next_vector.data(), {B, N, m.V});
+  auto mask = view_mask(b.mask.data(), {B, N, A}), next_mask = view_mask(b.next_mask.data(), {B, N, A});
+  auto state = view(b.state.data(), {B, m.S}), next_state = view(b.next_state.data(), {B, m.S});
+  auto action = view(b.action.data(), {B, N, A});
+  auto reward = view(b.reward.data(), {B, N});
+  auto not_done = view(b.not_done.data(), {B});
+
+  torch::Tensor next_actions;
+  {
+    torch::NoGradGuard no_grad;
+    next_actions = gumbel_softmax(m.all_logits(next_grid, next_vec, next_mask, true), m.cfg.temperature, m.gen)
+                       .reshape({B, N * A});
+  }
+  const auto flat_action = action.reshape({B, N * A});
+  UpdateStats st;
+  const auto eye = torch::eye(N).reshape({1, N, N, 1});
+  for (int i = 0; i < N; ++i) {
+    const int k = m.cfg.share_parameters ? 0 : i;
+    torch::Tensor y;
+    {
+      torch::NoGradGuard no_grad;
+      y = reward.select(1, i) + m.cfg.gamma * not_done * m.q(k, true, next_state, next_actions, i);
+    }
+    auto critic_loss = torch::mse_loss(m.q(k, false, state, flat_action, i), y);
+    m.step(*m.critic_opt[k], *m.critic[k], critic_loss);
+    st.critic_loss += critic_loss.item<double>() / N;
+    if (m.cfg.share_parameters) continue;
+    auto logits = m.logits_of(k, grid, vec, mask, false);
+    auto own = gumbel_softmax(logits, m.cfg.temperature, m.gen);
+    auto joint = action.clone();
+    joint.select(1, i).zero_();
+    joint = joint + own.unsqueeze(1) * eye.select(1, i).reshape({1, N, 1});
+    const auto allowed = mask.select(1, i);
+    auto reg = logits.masked_fill(allowed.logical_not(), 0).pow(2).sum() / allowed.sum().clamp_min(1);
+    auto actor_loss = -m.q(k, false, state, joint.reshape({B, N * A}), i).mean() + m.cfg.logit_reg * reg;
+    m.step(*m.actor_opt[k], *m.actor[k], actor_loss);
+    st.actor_loss += actor_loss.item<double>() / N;
+    st.entropy += masked_entropy(logits.detach()).item<double>() / N;
+  }
+  if (m.cfg.share_parameters) {
+    // Every agent's own action replaced by its sample, the others' kept.
+    auto logits = m.logits_of(0, grid, vec, mask, false);                  // [B, N, A]
+    auto own = gumbel_softmax(logits, m.cfg.temperature, m.gen);           // [B, N, A]
+    auto joint = action.unsqueeze(1) * (1 - eye) + own.unsqueeze(2) * eye;  // [B, N(whose Q), N, A]
+    auto ids = torch::eye(N).unsqueeze(0).expand({B, N, N}).reshape({B * N, N});
+    auto in = torch::cat({state.unsqueeze(1).expand({B, N, m.S}).reshape({B * N, m.S}),
+                          joint.reshape({B * N, N * A}), ids}, 1);
+    auto reg = logits.masked_fill(mask.logical_not(), 0).pow(2).sum() / mask.sum().clamp_min(1);
+    auto actor_loss = -m.critic[0]->forward(in).mean() + m.cfg.logit_reg * reg;
+    m.step(*m.actor_opt[0], *m.actor[0], actor_loss);
+    st.actor_loss = actor_loss.item<double>();
+    st.entropy = masked_entropy(logits.detach().reshape({B * N, A})).item<double>();
+  }
+  for (int k = 0; k < m.nets; ++k) {
+    soft_update(*m.actor[k], *m.target_actor[k], m.cfg.tau);
+    soft_update(*m.critic[k], *m.target_critic[k], m.cfg.tau);
+  }
+  return st;
+}
+
+// The bytes of save(): every tensor as (rank, sizes, float32 data) in a fixed
+// order, so the same state always gives the same bytes (LibTorch's own
+// archives name modules by a process-wide counter) and a run of another
+// shape is caught at the first tensor that differs.
+namespace {
+
+struct Writer {
+  std::string out;
+  void u64(uint64_t v) { out.append(reinterpret_cast<const char*>(&v), 8); }
+  void tensor(const torch::Tensor& t) {
+    const auto c = t.contiguous();
+    u64(uint64_t(c.dim()));
+    for (int64_t d : c.sizes()) u64(uint64_t(d));
+    out.append(static_cast<const char*>(c.data_ptr()), c.numel() * c.element_size());
+  }
+};
+
+struct Reader {
+  const std::string& in;
+  size_t at = 0;
+  uint64_t u64() {
+    if (in.size() - at < 8) throw std::runtime_error("networks cut short");
+    uint64_t v;
+    std::memcpy(&v, in.data() + at, 8);
+    at += 8;
+    return v;
+  }
+  // Into `t` (same sizes and type), or throws naming what differs.
+  void tensor(torch::Tensor t, const std::string& what) {
+    const uint64_t rank = u64();
+    if (rank > 8) throw std::runtime_error("networks corrupted (" + what + ")");
+    std::vector<int64_t> sizes(rank);
+    for (auto& d : sizes) d = int64_t(u64());
+    if (sizes != t.sizes().vec())
+      throw std::runtime_error("networks do not match this run's shapes: " + what + " is " +
+                               c10::str(c10::IntArrayRef(sizes)) + ", this run's is " + c10::str(t.sizes()));
+    const size_t n = size_t(t.numel()) * t.element_size();
+    if (in.size() - at < n) throw std::runtime_error("networks cut short");
+    torch::NoGradGuard no_grad;
+    std::memcpy(t.data_ptr(), in.data() + at, n);
+    at += n;
+  }
+};
+
+std::string adam_key(const torch::Tensor& p) { return c10::guts::to_string(p.unsafeGetTensorImpl()); }
+
+void save_adam(Writer& w, const torch::optim::Adam& opt, const nn::Module& net) {
+  for (const auto& p : net.parameters()) {
+    auto it = opt.state().find(adam_key(p));
+    w.u64(it != opt.state().end());
+    if (it == opt.state().end()) continue;
+    const auto& st = static_cast<const torch::optim::AdamParamState&>(*it->second);
+    w.u64(uint64_t(st.step()));
+    w.tensor(st.exp_avg());
+    w.tensor(st.exp_avg_sq());
+  }
+}
+
+void load_adam(Reader& r, torch::optim::Adam& opt, const nn::Module& net, const std::string& what) {
+  for (const auto& p : net.parameters()) {
+    const std::string key = adam_key(p);
+    if (!r.u64()) {
+      opt.state().erase(key);
+      continue;
+    }
+    auto st = std::make_unique<torch::optim::AdamParamState>();
+    st->step(int64_t(r.u64()));
+    st->exp_avg(torch::zeros_like(p));
+    st->exp_avg_sq(torch::zeros_like(p));
+    r.tensor(st->exp_avg(), what + " moments");
+    r.tensor(st->exp_avg_sq(), what + " moments");
+    opt.state()[key] = std::move(st);
+  }
+}
+
+constexpr uint64_t kNetsMagic = 0x5749524E45545331ull;  // "WIRNETS1"
+
+}  // namespace
+
+std::string Maddpg::save() const {
+  const Impl& m = *impl_;
+  Writer w;
+  w.u64(kNetsMagic);
+  w.u64(uint64_t(m.nets));
+  for (int k = 0; k < m.nets; ++k) {
+    for (const nn::Module* net : {static_cast<const nn::Module*>(m.actor[k].get()), static_cast<const nn::Module*>(m.target_actor[k].get()),
+                                  static_cast<const nn::Module*>(m.critic[k].get()), static_cast<const nn::Module*>(m.target_critic[k].get())})
+      for (const auto& p : net->parameters()) w.tensor(p);
+    save_adam(w, *m.actor_opt[k], *m.actor[k]);
+    save_adam(w, *m.critic_opt[k], *m.critic[k]);
+  }
+  w.tensor(m.gen.get_state());
+  return std::move(w.out);
+}
+
+void Maddpg::load(const std::string& bytes) {
+  Impl& m = *impl_;
+  Reader r{bytes};
+  if (r.u64() != kNetsMagic) throw std::runtime_error("not wire's networks");
+  if (r.u64() != uint64_t(m.nets))
+    throw std::runtime_error("networks do not match this run's shapes: parameter sharing differs");
+  for (int k = 0; k < m.nets; ++k) {
+    const std::string s = std::to_string(k);
+    const std::pair<nn::Module*, std::string> nets[] = {{m.actor[k].get(), "actor " + s},
+                                                        {m.target_actor[k].get(), "target actor " + s},
+                                                        {m.critic[k].get(), "critic " + s},
+                                                        {m.target_critic[k].get(), "target critic " + s}};
+    for (const auto& [net, name] : nets) {
+      const auto named = net->named_parameters();
+      for (const auto& p : named) r.tensor(p.value(), name + " " + p.key());
+    }
+    load_adam(r, *m.actor_opt[k], *m.actor[k], "actor " + s);
+    load_adam(r, *m.critic_opt[k], *m.critic[k], "critic " + s);
+  }
+  auto g = m.gen.get_state();
+  r.tensor(g, "noise generator");
+  m.gen.set_state(g);
+  if (r.at != bytes.size()) throw std::runtime_error("networks followed by stray bytes");
+}
+
+int64_t Maddpg::parameter_count() const {
+  int64_t n = 0;
+  for (int k = 0; k < impl_->nets; ++k) {
+    for (const auto& p : impl_->actor[k]->parameters()) n += p.numel();
+    for (const auto& p : impl_->critic[k]->parameters()) n += p.numel();
+  }
+  return n;
+}
+
+}  // namespace wire::learning

@@ -1,0 +1,87 @@
+#include "learning/train_config.hpp"
+
+#include <cctype>
+#include <fstream>
+#include <sstream>
+
+#include "engine/scenario/yaml_guard.hpp"
+#include "engine/scenario/yaml_reader.hpp"
+
+namespace wire::learning {
+
+const char* algo_name(Algo a) { return a == Algo::maddpg ? "maddpg" : "safe-maddpg"; }
+
+std::string to_yaml(const TrainConfig& c) {
+  std::ostringstream o;
+  o.precision(17);
+  o << "lr_actor: " << c.lr_actor << "\nlr_critic: " << c.lr_critic << "\ngamma: " << c.gamma
+    << "\ntau: " << c.tau << "\nbatch: " << c.batch << "\nhidden: " << c.hidden
+    << "\nreplay_capacity: " << c.replay_capacity << "\nwarmup: " << c.warmup
+    << "\nupdate_every: " << c.update_every << "\ngrad_clip: " << c.grad_clip << "\nlogit_reg: " << c.logit_reg
+    << "\ntemperature: " << c.temperature << "\nshare_parameters: " << (c.share_parameters ? "true" : "false")
+    << "\ncheckpoint_every: " << c.checkpoint_every << "\neval_window: " << c.eval_window << "\n";
+  return o.str();
+}
+
+TrainConfig parse_train_config(const std::string& text, const std::string& file) {
+  namespace y = engine::yaml;
+  TrainConfig c;
+  // Nothing but blanks and comments: every default.
+  bool blank = true;
+  for (size_t i = 0; i < text.size() && blank; ++i) {
+    if (text[i] == '#') i = text.find('\n', i) == std::string::npos ? text.size() : text.find('\n', i);
+    else if (!std::isspace(static_cast<unsigned char>(text[i]))) blank = false;
+  }
+  if (blank) return c;
+  engine::guard_yaml(text, file);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw engine::InputError({file, e.mark.line + 1, e.mark.column + 1}, "", "YAML syntax error: " + e.msg);
+  }
+  if (!root || root.IsNull()) return c;
+  const y::Field top{root, "", file};
+  if (!root.IsMap()) top.fail("a training config is a mapping of keys to values");
+  const y::Map m(top, {"lr_actor", "lr_critic", "gamma", "tau", "batch", "hidden", "replay_capacity", "warmup",
+                       "update_every", "grad_clip", "logit_reg", "temperature", "share_parameters",
+                       "checkpoint_every", "eval_window"});
+  auto num = [&](const char* key, double& v, y::Range r) {
+    if (auto f = m.get(key)) v = y::number(*f, r);
+  };
+  auto whole = [&](const char* key, auto& v, int64_t lo, int64_t hi) {
+    if (auto f = m.get(key)) v = static_cast<std::remove_reference_t<decltype(v)>>(y::integer(*f, lo, hi));
+  };
+  num("lr_actor", c.lr_actor, y::above(0, 1));
+  num("lr_critic", c.lr_critic, y::above(0, 1));
+  num("gamma", c.gamma, y::between(0, 1));
+  num("tau", c.tau, y::above(0, 1));
+  whole("batch", c.batch, 1, 1 << 16);
+  whole("hidden", c.hidden, 1, 4096);
+  whole("replay_capacity", c.replay_capacity, 64, int64_t(1) << 32);
+  whole("warmup", c.warmup, 1, int64_t(1) << 32);
+  whole("update_every", c.update_every, 1, 1 << 20);
+  num("grad_clip", c.grad_clip, y::above(0));
+  num("logit_reg", c.logit_reg, y::at_least(0));
+  num("temperature", c.temperature, y::above(0, 100));
+  whole("checkpoint_every", c.checkpoint_every, 1, 1 << 30);
+  whole("eval_window", c.eval_window, 1, 1 << 30);
+  if (auto f = m.get("share_parameters")) {
+    try {
+      c.share_parameters = f->node.as<bool>();
+    } catch (const YAML::Exception&) {
+      f->fail("must be true or false");
+    }
+  }
+  return c;
+}
+
+TrainConfig load_train_config(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw engine::InputError({path, 0, 0}, "", "cannot open for reading");
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  return parse_train_config(buf.str(), path);
+}
+
+}  // namespace wire::learning

@@ -1,0 +1,39 @@
+// A training run's hyperparameters: defaults here, overridden by a strict
+// YAML file (`wire train --config F`, every key in docs/train.md; an unknown
+// key or a value out of range is a located error).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace wire::learning {
+
+enum class Algo { maddpg, safe_maddpg };
+const char* algo_name(Algo a);
+
+struct TrainConfig {
+  // Defaults of openai/maddpg (Lowe et al. 2017) for the MPE tasks.
+  double lr_actor = 1e-2;
+  double lr_critic = 1e-2;
+  double gamma = 0.95;
+  double tau = 0.01;              // soft target update: target += tau (online - target)
+  int batch = 1024;
+  int hidden = 64;                // units of each of the two hidden layers
+  int64_t replay_capacity = 1'000'000;
+  int64_t warmup = 25'600;        // transitions stored before the first update
+  int update_every = 100;         // transitions (over all environments) per update
+  double grad_clip = 0.5;         // norm of each parameter tensor's gradient (openai/maddpg's clip_by_norm)
+  double logit_reg = 1e-3;        // actor penalty on the mean squared logit
+  double temperature = 1.0;       // Gumbel-softmax
+  bool share_parameters = false;  // one actor and one critic for all agents, agent id one-hot
+  int checkpoint_every = 1000;    // episodes between `last` checkpoints
+  int eval_window = 1000;         // episodes in the running mean that picks `best`
+};
+
+// The YAML text of a config, every key (written into a run directory).
+std::string to_yaml(const TrainConfig& c);
+// Throws engine::InputError (file:line:col, key) for a bad file.
+TrainConfig parse_train_config(const std::string& text, const std::string& file);
+TrainConfig load_train_config(const std::string& path);
+
+}  // namespace wire::learning

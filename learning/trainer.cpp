@@ -1,0 +1,249 @@
+#include "learning/trainer.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <sstream>
+
+#include "engine/base/error.hpp"
+#include "engine/base/output_file.hpp"
+#include "learning/maddpg.hpp"
+#include "learning/replay.hpp"
+
+namespace wire::learning {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The env's buffers of one step, the states and the joint relaxed actions.
+struct Buffers : engine::EnvStorage {
+  std::vector<float> state, probs;
+  explicit Buffers(const MultiEnvShapes& s)
+      : engine::EnvStorage(env_shapes(s), s.envs), state(size_t(s.envs) * s.state_size),
+        probs(size_t(s.envs) * s.agents * s.actions) {}
+};
+
+template <class T>
+void put(std::string& out, const T& v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+template <class T>
+void get(std::istream& in, T& v) {
+  in.read(reinterpret_cast<char*>(&v), sizeof v);
+}
+
+}  // namespace
+
+struct Trainer::State {
+  Buffers buf;
+  Replay replay;
+  Maddpg agent;
+  engine::Rng rng;  // replay sampling
+  ReplayBatch batch;
+  int episodes_done = 0;
+  int64_t env_steps = 0, transitions = 0, updates = 0, next_update = 0;
+  double best = -1e300;
+  std::string csv;  // metrics.csv rows
+  std::deque<std::vector<double>> window;  // the last episodes' metrics (for best and progress)
+  UpdateStats since{};
+  int since_n = 0;
+
+  State(const MultiEnvShapes& s, const TrainSpec& spec)
+      : buf(s), replay(s, size_t(spec.cfg.replay_capacity)), agent(s, spec.cfg, spec.seed),
+        rng(spec.seed ^ 0x5EED5EED5EED5EEDull) {}
+
+  std::string save() const {
+    std::string out;
+    put(out, episodes_done), put(out, env_steps), put(out, transitions), put(out, updates), put(out, next_update);
+    put(out, best), put(out, rng);
+    put(out, uint64_t(window.size()));
+    for (const auto& w : window) {
+      put(out, uint64_t(w.size()));
+      out.append(reinterpret_cast<const char*>(w.data()), w.size() * sizeof(double));
+    }
+    put(out, uint64_t(csv.size()));
+    out += csv;
+    return out;
+  }
+  void load(const std::string& bytes) {
+    std::istringstream in(bytes);
+    get(in, episodes_done), get(in, env_steps), get(in, transitions), get(in, updates), get(in, next_update);
+    get(in, best), get(in, rng);
+    uint64_t n = 0;
+    get(in, n);
+    if (!in || n > bytes.size()) throw CheckpointError("trainer state cut short");
+    window.clear();
+    for (uint64_t k = 0; k < n; ++k) {
+      uint64_t m = 0;
+      get(in, m);
+      if (!in || m > 1024) throw CheckpointError("trainer state cut short");
+      std::vector<double> w(m);
+      in.read(reinterpret_cast<char*>(w.data()), std::streamsize(m * sizeof(double)));
+      window.push_back(std::move(w));
+    }
+    get(in, n);
+    if (!in || n > bytes.size()) throw CheckpointError("trainer state cut short");
+    csv.resize(n);
+    in.read(csv.data(), std::streamsize(n));
+  }
+};
+
+Trainer::Trainer(MultiEnv& env, TrainSpec spec) : env_(env), spec_(std::move(spec)) {
+  const auto& sh = env.shapes();
+  columns_ = {"episode", "env_steps", "updates"};
+  for (const auto& m : env.episode_metric_names()) columns_.push_back(m);
+  for (const char* c : {"critic_loss", "actor_loss", "entropy", "env_steps_per_s"}) columns_.push_back(c);
+  // The replay is allocated whole: refuse one this machine cannot hold.
+  const double bytes = double(spec_.cfg.replay_capacity) * Replay::row_bytes(sh);
+  const double ram = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
+  if (ram > 0 && bytes > 0.5 * ram)
+    throw engine::InputError({spec_.config_file.empty() ? "the default training config" : spec_.config_file, 0, 0},
+                             "replay_capacity",
+                             std::to_string(spec_.cfg.replay_capacity) + " transitions of " +
+                                 std::to_string(Replay::row_bytes(sh)) + " bytes need " +
+                                 std::to_string(int64_t(bytes / (1 << 20))) + " MiB, more than half of this machine's " +
+                                 std::to_string(int64_t(ram / (1 << 20))) + " MiB: lower it");
+  st_ = std::make_unique<State>(sh, spec_);
+  if (spec_.resume) {
+    const std::string path = spec_.out_dir + "/last";
+    const Checkpoint c = read_checkpoint(path);
+    check_meta(parse_meta(c.meta, path), meta("last"), path);
+    try {
+      st_->agent.load(c.section("agent", path));
+      std::istringstream r(c.section("replay", path));
+      st_->replay.load(r);
+      st_->load(c.section("trainer", path));
+      const std::string& ep = c.section("env_episodes", path);
+      std::vector<int> counts(sh.envs);
+      if (ep.size() != counts.size() * sizeof(int)) throw CheckpointError("another number of environments");
+      std::memcpy(counts.data(), ep.data(), ep.size());
+      env_.set_episodes(counts);
+    } catch (const std::runtime_error& e) {
+      throw CheckpointError(path + ": " + e.what());
+    }
+  }
+}
+
+Trainer::~Trainer() = default;
+
+int Trainer::episodes_done() const { return st_->episodes_done; }
+size_t Trainer::replay_row_bytes() const { return st_->replay.bytes_per_row(); }
+size_t Trainer::replay_capacity() const { return st_->replay.capacity(); }
+
+CheckpointMeta Trainer::meta(const char* kind) const {
+  CheckpointMeta m;
+  m.kind = kind;
+  m.env_id = spec_.env_id, m.env_digest = spec_.env_digest, m.algo = algo_name(spec_.algo);
+  m.version = spec_.version, m.config = to_yaml(spec_.cfg), m.seed = spec_.seed;
+  m.episodes_done = st_ ? st_->episodes_done : 0;
+  m.shapes = env_.shapes();
+  return m;
+}
+
+void Trainer::write_metrics() const {
+  std::string text;
+  for (size_t k = 0; k < columns_.size(); ++k) text += (k ? "," : "") + columns_[k];
+  engine::write_file_atomic(spec_.out_dir + "/metrics.csv", text + "\n" + st_->csv);
+}
+
+void Trainer::write_checkpoint_files(bool best) {
+  Checkpoint c;
+  c.meta = meta_json(meta(best ? "best" : "last"));
+  c.sections["agent"] = st_->agent.save();
+  if (!best) {
+    std::ostringstream r;
+    st_->replay.save(r);
+    c.sections["replay"] = r.str();
+    c.sections["trainer"] = st_->save();
+    const auto& ep = env_.episodes();
+    c.sections["env_episodes"] = std::string(reinterpret_cast<const char*>(ep.data()), ep.size() * sizeof(int));
+  }
+  write_checkpoint(spec_.out_dir + (best ? "/best" : "/last"), c);
+}
+
+bool Trainer::run(const std::function<bool()>& stop, const std::function<void(const TrainStatus&)>& progress) {
+  State& s = *st_;
+  const auto& sh = env_.shapes();
+  const TrainConfig& cfg = spec_.cfg;
+  const size_t n_metrics = env_.episode_metric_names().size();
+  // Episode k of environment e always starts from the same seed, resumed or not.
+  env_.reset(spec_.seed, s.buf.obs());
+  env_.state(s.buf.state);
+  if (!spec_.resume) s.replay.start(s.buf.obs(), s.buf.state);
+  write_metrics();
+  const auto t0 = Clock::now();
+  const int64_t steps0 = s.env_steps, updates0 = s.updates;
+  auto vb = s.buf.vec();
+  bool stopping = false;
+  while (s.episodes_done < spec_.episodes) {
+    s.agent.act(s.buf.obs(), true, s.buf.probs);
+    const auto& infos = env_.step_relaxed(s.buf.probs, vb);
+    env_.state(s.buf.state);
+    s.replay.add(s.buf.probs, vb, s.buf.state);
+    s.env_steps += sh.envs;
+    s.transitions += sh.envs;
+    while (int64_t(s.replay.size()) >= cfg.warmup && s.transitions >= s.next_update) {
+      s.replay.sample(s.rng, cfg.batch, s.batch);
+      const UpdateStats u = s.agent.update(s.batch);
+      s.since.critic_loss += u.critic_loss, s.since.actor_loss += u.actor_loss, s.since.entropy += u.entropy;
+      ++s.since_n;
+      ++s.updates;
+      s.next_update = s.transitions + cfg.update_every;
+    }
+    const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double sps = secs > 0 ? double(s.env_steps - steps0) / secs : 0;
+    int ended = 0;
+    for (int e = 0; e < sh.envs; ++e) {
+      if (!infos[e].done()) continue;
+      ++ended;
+      const auto m = env_.finished_metrics(e);
+      std::ostringstream row;
+      row.precision(9);
+      row << s.episodes_done << "," << s.env_steps << "," << s.updates;
+      for (double v : m) row << "," << v;
+      const double n = std::max(1, s.since_n);
+      row << "," << s.since.critic_loss / n << "," << s.since.actor_loss / n << "," << s.since.entropy / n << ","
+          << std::lround(sps) << "\n";
+      s.csv += row.str();
+      s.window.emplace_back(m.begin(), m.end());
+      if (int(s.window.size()) > cfg.eval_window) s.window.pop_front();
+      ++s.episodes_done;
+    }
+    if (ended) s.since = {}, s.since_n = 0;
+    if (progress) {
+      TrainStatus ts;
+      ts.episodes_done = s.episodes_done, ts.episodes_total = spec_.episodes;
+      ts.env_steps = s.env_steps, ts.updates = s.updates, ts.env_steps_per_s = sps;
+      ts.updates_per_s = secs > 0 ? double(s.updates - updates0) / secs : 0;
+      ts.recent.assign(n_metrics, 0.0);
+      const size_t k0 = s.window.size() > 100 ? s.window.size() - 100 : 0;
+      for (size_t k = k0; k < s.window.size(); ++k)
+        for (size_t j = 0; j < n_metrics; ++j) ts.recent[j] += s.window[k][j] / double(s.window.size() - k0);
+      progress(ts);
+    }
+    if (ended != sh.envs) continue;  // checkpoints only where every environment starts afresh
+    stopping = stopping || (stop && stop());
+    const bool due = s.episodes_done / cfg.checkpoint_every != (s.episodes_done - ended) / cfg.checkpoint_every;
+    if (due || stopping || s.episodes_done >= spec_.episodes) {
+      // `best`: the highest running mean of the first metric over a full window.
+      if (int(s.window.size()) >= std::min(cfg.eval_window, spec_.episodes)) {
+        double mean = 0;
+        for (const auto& w : s.window) mean += w[0] / double(s.window.size());
+        if (mean > s.best) {
+          s.best = mean;
+          write_checkpoint_files(true);
+        }
+      }
+      write_checkpoint_files(false);
+      write_metrics();
+      if (stopping) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace wire::learning

@@ -1,0 +1,128 @@
+#include "learning/maddpg.hpp"
+
+#include <gtest/gtest.h>
+
+#include "learning/torch_ops.hpp"
+
+namespace wire::learning {
+namespace {
+
+TEST(TorchOps, GumbelSoftmaxNeverPicksAMaskedActionAndPassesGradients) {
+  auto gen = at::detail::createCPUGenerator(3);
+  auto logits = torch::zeros({4000, 5}, torch::requires_grad());
+  auto mask = torch::ones({4000, 5}, torch::kBool);
+  mask.select(1, 1).fill_(false);
+  mask.select(1, 4).fill_(false);
+  auto y = gumbel_softmax(masked_logits(logits, mask), 1.0, gen);
+  EXPECT_EQ(y.select(1, 1).abs().max().item<float>(), 0.0f);
+  EXPECT_EQ(y.select(1, 4).abs().max().item<float>(), 0.0f);
+  EXPECT_NEAR(y.sum(1).mean().item<float>(), 1.0f, 1e-5);
+  // The argmax of a Gumbel sample is a sample of softmax(logits): uniform over the 3 allowed.
+  auto picks = y.argmax(1);
+  for (int a : {0, 2, 3}) EXPECT_NEAR((picks == a).to(torch::kFloat).mean().item<float>(), 1.0 / 3, 0.03);
+  (y.select(1, 0) * 2.0).sum().backward();
+  EXPECT_TRUE(logits.grad().defined());
+  EXPECT_GT(logits.grad().select(1, 0).abs().sum().item<float>(), 0.0f);
+  EXPECT_TRUE(torch::isfinite(logits.grad()).all().item<bool>());
+  EXPECT_EQ(logits.grad().select(1, 1).abs().max().item<float>(), 0.0f);
+}
+
+TEST(TorchOps, OneHotArgmaxAndEntropy) {
+  auto l = masked_logits(torch::tensor({{0.f, 3.f, 1.f}, {5.f, 0.f, 0.f}}),
+                         torch::tensor({{1, 0, 1}, {1, 1, 1}}).to(torch::kBool));
+  auto h = one_hot_argmax(l);
+  EXPECT_TRUE(torch::equal(h, torch::tensor({{0.f, 0.f, 1.f}, {1.f, 0.f, 0.f}})));
+  auto u = masked_logits(torch::zeros({1, 4}), torch::tensor({{1, 1, 0, 0}}).to(torch::kBool));
+  EXPECT_NEAR(masked_entropy(u).item<float>(), std::log(2.0f), 1e-6);
+}
+
+MultiEnvShapes small_shapes(int grid) {
+  MultiEnvShapes s;
+  s.envs = 2, s.agents = 2, s.actions = 4, s.vector_size = 3, s.state_size = 5, s.cost_kinds = 1;
+  s.channels = grid ? 2 : 0, s.grid = grid, s.grid_size = size_t(s.channels) * grid * grid;
+  return s;
+}
+
+void fill_batch(const MultiEnvShapes& s, int B, ReplayBatch& b) {
+  engine::Rng rng(4);
+  const size_t na = s.agents;
+  auto rnd = [&](std::vector<float>& v, size_t n) {
+    v.resize(n);
+    for (auto& x : v) x = float(rng.uniform(-1, 1));
+  };
+  b.size = B;
+  rnd(b.grid, B * na * s.grid_size), rnd(b.next_grid, B * na * s.grid_size);
+  rnd(b.vector, B * na * s.vector_size), rnd(b.next_vector, B * na * s.vector_size);
+  rnd(b.state, B * s.state_size), rnd(b.next_state, B * s.state_size);
+  rnd(b.reward, B * na), rnd(b.cost, B * na);
+  b.action.assign(B * na * s.actions, 0.0f);
+  for (int k = 0; k < B * int(na); ++k) b.action[k * s.actions + k % s.actions] = 1;
+  b.mask.assign(B * na * s.actions, 1), b.next_mask = b.mask;
+  b.not_done.assign(B, 1.0f);
+}
+
+TEST(Maddpg, ActsOnlyOnAllowedActionsExploringOrNot) {
+  for (int grid : {0, 5})
+    for (bool shared : {false, true}) {
+      const auto s = small_shapes(grid);
+      TrainConfig cfg;
+      cfg.share_parameters = shared;
+      Maddpg m(s, cfg, 1);
+      std::vector<float> g(s.envs * s.agents * s.grid_size, 0.5f), v(s.envs * s.agents * s.vector_size, 0.1f);
+      std::vector<uint8_t> mask = {1, 0, 0, 1, 0, 1, 1, 0, 1, 1, 1, 1, 0, 0, 1, 0};
+      std::vector<float> probs(s.envs * s.agents * s.actions);
+      for (bool explore : {true, false})
+        for (int rep = 0; rep < 20; ++rep) {
+          m.act({g, v, mask}, explore, probs);
+          for (size_t k = 0; k < probs.size(); ++k)
+            if (!mask[k]) EXPECT_EQ(probs[k], 0.0f) << "grid " << grid << " shared " << shared;
+          if (!explore)
+            for (int r = 0; r < s.envs * s.agents; ++r) {
+              float sum = 0;
+              for (int a = 0; a < s.actions; ++a) sum += probs[r * s.actions + a];
+              EXPECT_EQ(sum, 1.0f);
+            }
+        }
+    }
+}
+
+TEST(Maddpg, UpdatesAreFiniteAndMoveTheCritic) {
+  for (bool shared : {false, true}) {
+    const auto s = small_shapes(5);
+    TrainConfig cfg;
+    cfg.share_parameters = shared;
+    Maddpg m(s, cfg, 2);
+    ReplayBatch b;
+    fill_batch(s, 64, b);
+    const UpdateStats first = m.update(b);
+    UpdateStats last;
+    for (int k = 0; k < 60; ++k) last = m.update(b);
+    EXPECT_TRUE(std::isfinite(first.critic_loss) && std::isfinite(last.actor_loss));
+    EXPECT_LT(last.critic_loss, first.critic_loss) << "shared " << shared;  // a fixed batch is fitted
+    EXPECT_GT(last.entropy, 0.0);
+  }
+}
+
+TEST(Maddpg, SavedBytesRestoreTheSameActionsAndOtherShapesAreRefused) {
+  const auto s = small_shapes(0);
+  TrainConfig cfg;
+  Maddpg a(s, cfg, 5), b(s, cfg, 6);
+  ReplayBatch batch;
+  fill_batch(s, 32, batch);
+  a.update(batch);
+  b.load(a.save());
+  EXPECT_TRUE(a.save() == b.save());
+  std::vector<float> g, v(s.envs * s.agents * s.vector_size, 0.3f), pa(16), pb(16);
+  std::vector<uint8_t> mask(16, 1);
+  a.act({g, v, mask}, true, pa);
+  b.act({g, v, mask}, true, pb);
+  EXPECT_EQ(pa, pb);  // the noise generator travels too
+  auto other = s;
+  other.vector_size = 4;
+  Maddpg c(other, cfg, 5);
+  EXPECT_THROW(c.load(a.save()), std::runtime_error);
+  EXPECT_THROW(c.load("not an archive"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace wire::learning

@@ -1,0 +1,37 @@
+#include "learning/train_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include "support/test_files.hpp"
+
+namespace wire::learning {
+namespace {
+
+TEST(TrainConfig, ParsesKeysAndRoundTripsThroughYaml) {
+  const TrainConfig c = parse_train_config("lr_actor: 0.001\nbatch: 256\nshare_parameters: true\n", "c.yaml");
+  EXPECT_EQ(c.lr_actor, 0.001);
+  EXPECT_EQ(c.batch, 256);
+  EXPECT_TRUE(c.share_parameters);
+  EXPECT_EQ(c.gamma, TrainConfig{}.gamma);
+  const TrainConfig back = parse_train_config(to_yaml(c), "back.yaml");
+  EXPECT_EQ(to_yaml(back), to_yaml(c));
+  EXPECT_EQ(parse_train_config("", "empty.yaml").batch, TrainConfig{}.batch);
+}
+
+TEST(TrainConfig, BadKeysAndValuesAreLocatedErrors) {
+  auto err = test::expect_input_error([] { parse_train_config("gamma: 0.9\nbatchsize: 3\n", "c.yaml"); });
+  EXPECT_EQ(err.loc().line, 2);
+  EXPECT_NE(err.message().find("batchsize"), std::string::npos) << err.message();
+  err = test::expect_input_error([] { parse_train_config("tau: 2\n", "c.yaml"); });
+  EXPECT_EQ(err.key(), "tau");
+  EXPECT_EQ(err.loc().line, 1);
+  err = test::expect_input_error([] { parse_train_config("share_parameters: maybe\n", "c.yaml"); });
+  EXPECT_EQ(err.key(), "share_parameters");
+  err = test::expect_input_error([] { parse_train_config("- a list\n", "c.yaml"); });
+  err = test::expect_input_error([] { parse_train_config("batch: [1\n", "c.yaml"); });
+  EXPECT_EQ(err.loc().file, "c.yaml");
+  err = test::expect_input_error([] { load_train_config("/nonexistent/c.yaml"); });
+}
+
+}  // namespace
+}  // namespace wire::learning
