@@ -108,6 +108,10 @@ void Replay::add(std::span<const float> actions, const engine::VecBuffers& b, st
   }
 }
 
+void Replay::cut_episodes() {
+  for (size_t e = 0; e < envs_; ++e) advance(int(e));
+}
+
 void Replay::sample(engine::Rng& rng, int batch, ReplayBatch& out) const {
   if (stored_ == 0) throw std::logic_error("Replay::sample: nothing stored yet");
   const size_t na = sh_.agents, ss = sh_.state_size;

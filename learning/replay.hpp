@@ -44,6 +44,11 @@ class Replay {
   // new observations (and b.final_state, required, for ended episodes).
   void add(std::span<const float> actions, const engine::VecBuffers& b, std::span<const float> state);
 
+  // Ends every environment's episode at its pending observation (it becomes
+  // a final row): a resumed run restarts the episodes it stopped in, and
+  // start() then writes their first observations.
+  void cut_episodes();
+
   // `batch` transitions drawn uniformly (with replacement) into `out`.
   void sample(engine::Rng& rng, int batch, ReplayBatch& out) const;
 

@@ -47,6 +47,7 @@ struct Trainer::State {
   int episodes_done = 0;
   int64_t env_steps = 0, transitions = 0, updates = 0, next_update = 0;
   double best = -1e300;
+  bool boundary = true;  // the last checkpoint was taken as every episode started
   std::string csv;  // metrics.csv rows
   std::deque<std::vector<double>> window;  // the last episodes' metrics (for best and progress)
   UpdateStats since{};
@@ -59,7 +60,7 @@ struct Trainer::State {
   std::string save() const {
     std::string out;
     put(out, episodes_done), put(out, env_steps), put(out, transitions), put(out, updates), put(out, next_update);
-    put(out, best), put(out, rng);
+    put(out, best), put(out, rng), put(out, boundary);
     put(out, uint64_t(window.size()));
     for (const auto& w : window) {
       put(out, uint64_t(w.size()));
@@ -72,7 +73,7 @@ struct Trainer::State {
   void load(const std::string& bytes) {
     std::istringstream in(bytes);
     get(in, episodes_done), get(in, env_steps), get(in, transitions), get(in, updates), get(in, next_update);
-    get(in, best), get(in, rng);
+    get(in, best), get(in, rng), get(in, boundary);
     uint64_t n = 0;
     get(in, n);
     if (!in || n > bytes.size()) throw CheckpointError("trainer state cut short");
@@ -173,12 +174,20 @@ bool Trainer::run(const std::function<bool()>& stop, const std::function<void(co
   // Episode k of environment e always starts from the same seed, resumed or not.
   env_.reset(spec_.seed, s.buf.obs());
   env_.state(s.buf.state);
-  if (!spec_.resume) s.replay.start(s.buf.obs(), s.buf.state);
+  if (!spec_.resume) {
+    s.replay.start(s.buf.obs(), s.buf.state);
+  } else if (!s.boundary) {
+    // `last` was taken mid-episode: the running episodes restart from their
+    // seeds, and the observation each stopped on becomes its final one.
+    s.replay.cut_episodes();
+    s.replay.start(s.buf.obs(), s.buf.state);
+  }
   write_metrics();
   const auto t0 = Clock::now();
   const int64_t steps0 = s.env_steps, updates0 = s.updates;
   auto vb = s.buf.vec();
-  bool stopping = false;
+  int64_t stop_at = 0;  // env steps by which a requested stop happens, at the latest
+  bool aligned = true;
   while (s.episodes_done < spec_.episodes) {
     s.agent.act(s.buf.obs(), true, s.buf.probs);
     const auto& infos = env_.step_relaxed(s.buf.probs, vb);
@@ -225,10 +234,17 @@ bool Trainer::run(const std::function<bool()>& stop, const std::function<void(co
         for (size_t j = 0; j < n_metrics; ++j) ts.recent[j] += s.window[k][j] / double(s.window.size() - k0);
       progress(ts);
     }
-    if (ended != sh.envs) continue;  // checkpoints only where every environment starts afresh
-    stopping = stopping || (stop && stop());
-    const bool due = s.episodes_done / cfg.checkpoint_every != (s.episodes_done - ended) / cfg.checkpoint_every;
-    if (due || stopping || s.episodes_done >= spec_.episodes) {
+    // Checkpoints go where every environment has just started afresh, so a
+    // resumed run equals an uninterrupted one; environments out of step (a
+    // physics blow-up ends an episode early) give no such step, and then the
+    // checkpoint is taken anyway and resuming restarts the running episodes.
+    const bool boundary = ended == sh.envs;
+    if (!stop_at && stop && stop()) stop_at = s.env_steps + int64_t(sh.episode_steps) * sh.envs;
+    const bool stop_now = stop_at && (boundary || s.env_steps >= stop_at);
+    const bool finished = s.episodes_done >= spec_.episodes;
+    const bool due = ended && s.episodes_done / cfg.checkpoint_every != (s.episodes_done - ended) / cfg.checkpoint_every;
+    if ((due && (boundary || !aligned)) || finished || stop_now) {
+      s.boundary = boundary;
       // `best`: the highest running mean of the first metric over a full window.
       if (int(s.window.size()) >= std::min(cfg.eval_window, spec_.episodes)) {
         double mean = 0;
@@ -240,8 +256,11 @@ bool Trainer::run(const std::function<bool()>& stop, const std::function<void(co
       }
       write_checkpoint_files(false);
       write_metrics();
-      if (stopping) return false;
+      if (stop_now && !finished) return false;
     }
+    // Whether every episode has ended together so far (then checkpoints wait
+    // for the next such step).
+    if (ended && !boundary) aligned = false;
   }
   return true;
 }

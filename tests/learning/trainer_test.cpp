@@ -43,8 +43,9 @@ TEST(Trainer, ResumeEqualsAnUninterruptedRun) {
     MpeSpread env(4);
     Trainer t(env, small_spec(b.path().string(), 48));
     int calls = 0;
-    // Stops at the first episode boundary after 20 episodes (24: all 4 envs end together).
-    EXPECT_FALSE(t.run([&] { return ++calls > 5; }, nullptr));
+    // Asked to stop at step 131, it stops where the episodes end together
+    // next: step 150, 6 x 4 episodes.
+    EXPECT_FALSE(t.run([&] { return ++calls > 130; }, nullptr));
     EXPECT_EQ(t.episodes_done(), 24);
   }
   {
@@ -62,6 +63,88 @@ TEST(Trainer, ResumeEqualsAnUninterruptedRun) {
             without_speed(test::slurp(b.path().string() + "/metrics.csv")));
   EXPECT_EQ(read_checkpoint(a.path().string() + "/best").section("agent", "a"),
             read_checkpoint(b.path().string() + "/best").section("agent", "b"));
+}
+
+// Two environments whose episodes end at different steps (25 and 20): as
+// when a physics blow-up cuts a warehouse episode short.
+class UnevenSpread : public MultiEnv {
+ public:
+  UnevenSpread() : a_(1), b_(1, short_cfg()) {
+    sh_ = a_.shapes();
+    sh_.envs = 2;
+    info_.resize(2);
+    episodes_.resize(2);
+  }
+  const MultiEnvShapes& shapes() const override { return sh_; }
+  std::vector<std::string> cost_names() const override { return a_.cost_names(); }
+  std::vector<std::string> episode_metric_names() const override { return a_.episode_metric_names(); }
+  void reset(uint64_t seed, const engine::ObsBuffers& obs) override {
+    a_.reset(seed, half(obs, 0));
+    b_.reset(seed + 1, half(obs, 1));
+  }
+  const std::vector<engine::StepInfo>& step_relaxed(std::span<const float> p, const engine::VecBuffers& v) override {
+    const size_t n = p.size() / 2;
+    info_[0] = a_.step_relaxed(p.subspan(0, n), half(v, 0))[0];
+    info_[1] = b_.step_relaxed(p.subspan(n, n), half(v, 1))[0];
+    episodes_ = {a_.episodes()[0], b_.episodes()[0]};
+    return info_;
+  }
+  void state(std::span<float> out) override {
+    a_.state(out.subspan(0, out.size() / 2));
+    b_.state(out.subspan(out.size() / 2));
+  }
+  std::span<const double> finished_metrics(int e) const override {
+    return e ? b_.finished_metrics(0) : a_.finished_metrics(0);
+  }
+  const std::vector<int>& episodes() const override { return episodes_; }
+  void set_episodes(const std::vector<int>& d) override {
+    a_.set_episodes({d[0]});
+    b_.set_episodes({d[1]});
+  }
+
+ private:
+  static SpreadConfig short_cfg() {
+    SpreadConfig c;
+    c.steps = 20;
+    return c;
+  }
+  template <class T>
+  static std::span<T> h(std::span<T> s, int k) {
+    return s.subspan(k * s.size() / 2, s.size() / 2);
+  }
+  static engine::ObsBuffers half(const engine::ObsBuffers& o, int k) { return {h(o.grid, k), h(o.vector, k), h(o.mask, k)}; }
+  static engine::VecBuffers half(const engine::VecBuffers& v, int k) {
+    return {half(v.obs, k), {h(v.out.reward, k), h(v.out.cost, k)}, h(v.terminated, k), h(v.truncated, k),
+            half(v.final_obs, k), h(v.final_state, k)};
+  }
+  MpeSpread a_, b_;
+  MultiEnvShapes sh_;
+  std::vector<engine::StepInfo> info_;
+  std::vector<int> episodes_;
+};
+
+TEST(Trainer, EpisodesOutOfStepStillCheckpointAndResume) {
+  test::ScratchDir a;
+  auto spec = small_spec(a.path().string(), 40);
+  {
+    UnevenSpread env;
+    Trainer t(env, spec);
+    int calls = 0;
+    // Never a step where both end together after the first 100: stopped
+    // within one episode length of the request, mid-episode.
+    EXPECT_FALSE(t.run([&] { return ++calls > 150; }, nullptr));
+    EXPECT_GT(t.episodes_done(), 8);
+    EXPECT_LT(t.episodes_done(), 40);
+  }
+  UnevenSpread env;
+  spec.resume = true;
+  Trainer t(env, spec);
+  const int before = t.episodes_done();
+  EXPECT_TRUE(t.run(nullptr, nullptr));
+  EXPECT_GE(t.episodes_done(), 40);
+  const std::string csv = test::slurp(a.path().string() + "/metrics.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), t.episodes_done() + 1);
+  EXPECT_GT(t.episodes_done(), before);
 }
 
 TEST(Trainer, ResumeRefusesAnotherRunsCheckpoint) {
