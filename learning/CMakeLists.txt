@@ -6,7 +6,9 @@ add_library(wire_learning STATIC
   evaluate.cpp
   maddpg.cpp
   mpe_spread.cpp
+  qp.cpp
   replay.cpp
+  safety_layer.cpp
   torch_info.cpp
   torch_ops.cpp
   train_config.cpp
@@ -15,5 +17,5 @@ add_library(wire_learning STATIC
 )
 target_link_libraries(wire_learning
   PUBLIC wire_options wire_env
-  PRIVATE ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS} yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS} yaml-cpp nlohmann_json::nlohmann_json Eigen3::Eigen)
 target_include_directories(wire_learning SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})

@@ -90,13 +90,17 @@ wire_test_suite(learning_tests
     learning/checkpoint_test.cpp
     learning/maddpg_test.cpp
     learning/mpe_spread_test.cpp
+    learning/qp_test.cpp
     learning/replay_test.cpp
+    learning/safety_layer_test.cpp
     learning/torch_info_test.cpp
     learning/train_config_test.cpp
     learning/trainer_test.cpp
   LIBS wire_learning)
 target_include_directories(learning_tests SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
-target_link_libraries(learning_tests PRIVATE ${TORCH_LIBRARIES})
+# NLopt's SLSQP: the independent solver the QP solver is checked against.
+find_package(NLopt REQUIRED)
+target_link_libraries(learning_tests PRIVATE ${TORCH_LIBRARIES} Eigen3::Eigen NLopt::nlopt)
 
 wire_test_suite(tools_tests
   SOURCES tools/cli_test.cpp

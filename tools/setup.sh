@@ -29,7 +29,7 @@ packages=(
   libosmesa6-dev libpng-dev libstb-dev fonts-dejavu-core
   libtorch-dev libopenblas0-pthread python3-matplotlib
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libnlopt-cxx-dev
   ffmpeg libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   clang libclang-rt-14-dev
 )
