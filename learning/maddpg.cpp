@@ -54,6 +54,19 @@ struct CriticImpl : nn::Module {
 };
 TORCH_MODULE(Critic);
 
+// Safe-MADDPG's cost model g_ik(S): the sensitivities of one agent's cost of
+// one kind to every entry of the joint action.
+struct CostNetImpl : nn::Module {
+  CostNetImpl(int in, int hidden, int out) {
+    fc1 = register_module("fc1", nn::Linear(in, hidden));
+    fc2 = register_module("fc2", nn::Linear(hidden, hidden));
+    head = register_module("out", nn::Linear(hidden, out));
+  }
+  torch::Tensor forward(const torch::Tensor& x) { return head(torch::relu(fc2(torch::relu(fc1(x))))); }
+  nn::Linear fc1{nullptr}, fc2{nullptr}, head{nullptr};
+};
+TORCH_MODULE(CostNet);
+
 void hard_copy(nn::Module& from, nn::Module& to) {
   torch::NoGradGuard no_grad;
   auto src = from.parameters();
@@ -85,9 +98,10 @@ struct Maddpg::Impl {
   std::vector<Actor> actor, target_actor;
   std::vector<Critic> critic, target_critic;
   std::vector<std::unique_ptr<torch::optim::Adam>> actor_opt, critic_opt;
+  std::vector<CostNet> cost_net;  // agent-major: i * K + k
   at::Generator gen;
 
-  Impl(const MultiEnvShapes& s, const TrainConfig& c, uint64_t seed)
+  Impl(const MultiEnvShapes& s, const TrainConfig& c, uint64_t seed, bool cost_models)
       : sh(s), cfg(c), gen(at::detail::createCPUGenerator(seed)) {
     torch::manual_seed(seed);  // initial weights
     N = s.agents, A = s.actions, V = int64_t(s.vector_size), S = int64_t(s.state_size), C = s.channels, G = s.grid;
@@ -107,6 +121,8 @@ struct Maddpg::Impl {
       critic_opt.push_back(std::make_unique<torch::optim::Adam>(critic[k]->parameters(),
                                                                 torch::optim::AdamOptions(c.lr_critic)));
     }
+    if (cost_models)
+      for (int ik = 0; ik < N * s.cost_kinds; ++ik) cost_net.emplace_back(int(S), c.hidden, int(N * A));
   }
 
   // Agent i's observation parts out of [B, N, ...] tensors, as its network
@@ -154,8 +170,62 @@ struct Maddpg::Impl {
   }
 };
 
-Maddpg::Maddpg(const MultiEnvShapes& shapes, const TrainConfig& cfg, uint64_t seed)
-    : impl_(std::make_unique<Impl>(shapes, cfg, seed)) {}
+Maddpg::Maddpg(const MultiEnvShapes& shapes, const TrainConfig& cfg, uint64_t seed, bool cost_models)
+    : impl_(std::make_unique<Impl>(shapes, cfg, seed, cost_models)) {}
+
+bool Maddpg::has_cost_models() const { return !impl_->cost_net.empty(); }
+
+std::vector<double> Maddpg::pretrain_cost_models(const CostSamples& d, int epochs, double lr, engine::Rng& rng) {
+  Impl& m = *impl_;
+  const int64_t n = d.n, NA = m.N * m.A, K = m.sh.cost_kinds;
+  if (m.cost_net.empty() || n == 0) return {};
+  auto state = view(d.state.data(), {n, m.S}), action = view(d.action.data(), {n, NA});
+  auto cost = view(d.cost.data(), {n, m.N * K}), next = view(d.next_cost.data(), {n, m.N * K});
+  std::vector<torch::Tensor> params;
+  for (auto& net : m.cost_net)
+    for (auto& p : net->parameters()) params.push_back(p);
+  torch::optim::Adam opt(params, torch::optim::AdamOptions(lr));
+  std::vector<int64_t> order(n);
+  for (int64_t k = 0; k < n; ++k) order[k] = k;
+  std::vector<double> losses;
+  const int64_t B = 256;
+  for (int epoch = 0; epoch < epochs; ++epoch) {
+    // Fisher-Yates with the run's generator: the same samples, the same fit.
+    for (int64_t k = n - 1; k > 0; --k) std::swap(order[k], order[rng.uniform_int(0, k)]);
+    double sum = 0;
+    int64_t batches = 0;
+    for (int64_t b0 = 0; b0 < n; b0 += B) {
+      const int64_t b1 = std::min(n, b0 + B);
+      auto idx = torch::from_blob(order.data() + b0, {b1 - b0}, torch::kInt64);
+      auto s_b = state.index_select(0, idx), a_b = action.index_select(0, idx);
+      auto c_b = cost.index_select(0, idx), n_b = next.index_select(0, idx);
+      std::vector<torch::Tensor> pred;
+      for (int64_t ik = 0; ik < m.N * K; ++ik)
+        pred.push_back(c_b.select(1, ik) + (m.cost_net[ik]->forward(s_b) * a_b).sum(1));
+      auto loss = torch::mse_loss(torch::stack(pred, 1), n_b);
+      opt.zero_grad();
+      loss.backward();
+      opt.step();
+      sum += loss.item<double>();
+      ++batches;
+    }
+    losses.push_back(sum / double(std::max<int64_t>(1, batches)));
+  }
+  return losses;
+}
+
+void Maddpg::cost_sensitivities(std::span<const float> state, std::span<float> g) {
+  Impl& m = *impl_;
+  torch::NoGradGuard no_grad;
+  const int64_t E = m.sh.envs, NA = m.N * m.A, NK = int64_t(m.cost_net.size());
+  engine::check_size(state.size(), size_t(E * m.S), "Maddpg::cost_sensitivities", "state", "envs x state");
+  engine::check_size(g.size(), size_t(E * NK * NA), "Maddpg::cost_sensitivities", "g", "envs x (N K) x (N A)");
+  auto s = view(state.data(), {E, m.S});
+  std::vector<torch::Tensor> out;
+  for (auto& net : m.cost_net) out.push_back(net->forward(s));
+  auto all = torch::stack(out, 1).contiguous();  // [E, NK, NA]
+  std::memcpy(g.data(), all.data_ptr<float>(), g.size() * sizeof(float));
+}
 Maddpg::~Maddpg() = default;
 
 void Maddpg::act(const engine::ObsBuffers& obs, bool explore, std::span<float> probs) {
@@ -327,6 +397,9 @@ std::string Maddpg::save() const {
     save_adam(w, *m.actor_opt[k], *m.actor[k]);
     save_adam(w, *m.critic_opt[k], *m.critic[k]);
   }
+  w.u64(m.cost_net.size());
+  for (const auto& net : m.cost_net)
+    for (const auto& p : net->parameters()) w.tensor(p);
   w.tensor(m.gen.get_state());
   return std::move(w.out);
 }
@@ -350,6 +423,10 @@ void Maddpg::load(const std::string& bytes) {
     load_adam(r, *m.actor_opt[k], *m.actor[k], "actor " + s);
     load_adam(r, *m.critic_opt[k], *m.critic[k], "critic " + s);
   }
+  if (r.u64() != m.cost_net.size())
+    throw std::runtime_error("networks do not match this run's shapes: cost models differ (maddpg vs safe-maddpg)");
+  for (size_t k = 0; k < m.cost_net.size(); ++k)
+    for (const auto& p : m.cost_net[k]->named_parameters()) r.tensor(p.value(), "cost model " + std::to_string(k) + " " + p.key());
   auto g = m.gen.get_state();
   r.tensor(g, "noise generator");
   m.gen.set_state(g);

@@ -21,9 +21,18 @@ struct UpdateStats {
   double critic_loss = 0, actor_loss = 0, entropy = 0;  // means over agents
 };
 
+// Random-action transitions for Safe-MADDPG's cost models: the state, the
+// joint action taken, every agent's costs before and after.
+struct CostSamples {
+  int n = 0;
+  std::vector<float> state, action, cost, next_cost;  // n x S, n x N x A, n x N x K, n x N x K
+};
+
 class Maddpg {
  public:
-  Maddpg(const MultiEnvShapes& shapes, const TrainConfig& cfg, uint64_t seed);
+  // `cost_models`: Safe-MADDPG's g_ik(S), one small MLP per agent and cost
+  // kind over the joint action (c' ~ c + g'u), saved with the networks.
+  Maddpg(const MultiEnvShapes& shapes, const TrainConfig& cfg, uint64_t seed, bool cost_models = false);
   ~Maddpg();
   Maddpg(const Maddpg&) = delete;
   Maddpg& operator=(const Maddpg&) = delete;
@@ -35,6 +44,13 @@ class Maddpg {
   // One gradient step of every critic and actor on the batch, then the soft
   // target updates.
   UpdateStats update(const ReplayBatch& batch);
+
+  // Fits the cost models to the samples (MSE of c + g'u against c', Adam,
+  // minibatches of 256); returns each epoch's mean loss.
+  std::vector<double> pretrain_cost_models(const CostSamples& s, int epochs, double lr, engine::Rng& rng);
+  // g for every environment: envs x (N x K) x (N x A), from states envs x S.
+  void cost_sensitivities(std::span<const float> state, std::span<float> g);
+  bool has_cost_models() const;
 
   // Networks, targets, optimisers and the noise generator, as bytes.
   std::string save() const;

@@ -28,7 +28,8 @@ MpeSpread::MpeSpread(int n_envs, const SpreadConfig& cfg) : cfg_(cfg) {
   shapes_.actions = 5;
   shapes_.vector_size = 4 + 2 * n + 4 * (n - 1);
   shapes_.state_size = n * shapes_.vector_size;
-  shapes_.cost_kinds = 1;
+  // Safe variant: one constraint per other agent, as Sheebaelhamd's code has.
+  shapes_.cost_kinds = cfg.own_landmark ? std::max(1, n - 1) : 1;
   shapes_.episode_steps = cfg.steps;
   worlds_.resize(n_envs);
   for (auto& w : worlds_) {
@@ -42,6 +43,13 @@ MpeSpread::MpeSpread(int n_envs, const SpreadConfig& cfg) : cfg_(cfg) {
   finished_.assign(n_envs, std::vector<double>(4, 0.0));
   info_.assign(n_envs, {});
   scratch_mask_.resize(n * shapes_.actions);
+}
+
+std::vector<std::string> MpeSpread::cost_names() const {
+  if (!cfg_.own_landmark) return {"collision"};
+  std::vector<std::string> names;
+  for (int k = 0; k < shapes_.cost_kinds; ++k) names.push_back("distance_to_other_" + std::to_string(k));
+  return names;
 }
 
 void MpeSpread::set_episodes(const std::vector<int>& done) {
@@ -106,6 +114,29 @@ int MpeSpread::touching(const World& w, int i, double margin) const {
   return count;
 }
 
+void MpeSpread::agent_costs(const World& w, int i, float* out) const {
+  if (!cfg_.own_landmark) {
+    out[0] = float(touching(w, i, 0.0));
+    return;
+  }
+  // safe_distance_sq - d^2 to each other agent in turn: continuous, so a
+  // linear cost model follows it; <= 0 keeps the pair apart.
+  int m = 0;
+  for (int j = 0; j < cfg_.agents; ++j)
+    if (j != i) {
+      const double d = dist(w.agent_pos[i], w.agent_pos[j]);
+      out[m++] = float(cfg_.safe_distance_sq - d * d);
+    }
+  if (cfg_.agents == 1) out[0] = float(-cfg_.safe_distance_sq);  // nobody to meet
+}
+
+void MpeSpread::state_costs(std::span<float> out) {
+  const size_t per = size_t(shapes_.agents) * shapes_.cost_kinds;
+  engine::check_size(out.size(), size_t(shapes_.envs) * per, "MpeSpread::state_costs", "out", "envs x agents x cost kinds");
+  for (int e = 0; e < shapes_.envs; ++e)
+    for (int i = 0; i < cfg_.agents; ++i) agent_costs(worlds_[e], i, out.data() + e * per + i * shapes_.cost_kinds);
+}
+
 double MpeSpread::agent_reward(const World& w, int i) const {
   if (cfg_.own_landmark) return -dist(w.agent_pos[i], w.landmark[i]);
   double r = 0;
@@ -142,10 +173,9 @@ const std::vector<engine::StepInfo>& MpeSpread::step_relaxed(std::span<const flo
   engine::check_size(b.obs.vector.size(), sh.envs * na * sh.vector_size, call, "obs.vector", "envs x agents x vector");
   engine::check_size(b.obs.mask.size(), sh.envs * na * sh.actions, call, "obs.mask", "envs x agents x actions");
   engine::check_size(b.out.reward.size(), sh.envs * na, call, "out.reward", "envs x agents");
-  engine::check_size(b.out.cost.size(), sh.envs * na, call, "out.cost", "envs x agents x 1");
+  engine::check_size(b.out.cost.size(), sh.envs * na * sh.cost_kinds, call, "out.cost", "envs x agents x cost kinds");
   engine::check_size(b.terminated.size(), sh.envs, call, "terminated", "envs");
   engine::check_size(b.truncated.size(), sh.envs, call, "truncated", "envs");
-  const double margin = cfg_.own_landmark ? cfg_.cost_margin : 0.0;
   for (int e = 0; e < sh.envs; ++e) {
     World& w = worlds_[e];
     physics(w, probs.data() + e * na * sh.actions);
@@ -154,9 +184,9 @@ const std::vector<engine::StepInfo>& MpeSpread::step_relaxed(std::span<const flo
     for (size_t i = 0; i < na; ++i) {
       const double r = agent_reward(w, int(i));
       team += r;
-      const int c = touching(w, int(i), margin);
-      b.out.cost[e * na + i] = float(c);
-      acc_[e][3] += c;
+      float* c = b.out.cost.data() + (e * na + i) * sh.cost_kinds;
+      agent_costs(w, int(i), c);
+      for (int k = 0; k < sh.cost_kinds; ++k) acc_[e][3] += cfg_.own_landmark ? (c[k] > 0) : c[k];
       pairs += touching(w, int(i), 0.0);
       b.out.reward[e * na + i] = float(r);
     }

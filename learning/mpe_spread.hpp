@@ -14,10 +14,12 @@
 // relative, the others' (silent, zero) communication; 25 steps, never
 // terminated, always truncated.
 //
-// `own_landmark` is Safe-MADDPG's variant (Sheebaelhamd et al. 2021): agent
-// i is paid -distance to landmark i only, with no collision term, and the
-// cost is the number of other agents nearer than the sum of sizes plus
-// `cost_margin`.
+// Cost: the number of other agents agent i touches. `own_landmark` is
+// Safe-MADDPG's variant (Sheebaelhamd et al. 2021): agent i is paid
+// -distance to landmark i only, with no collision term, and has one cost per
+// other agent j, safe_distance_sq - d_ij^2 (their code's collision signal,
+// the squared distance, against its margin 0.33): continuous, so a linear
+// cost model can follow it, and <= 0 when the pair keeps apart.
 #pragma once
 
 #include <array>
@@ -32,7 +34,7 @@ struct SpreadConfig {
   int agents = 3;
   int steps = 25;
   bool own_landmark = false;
-  double cost_margin = 0.0;  // the collision cost's distance beyond touching (m)
+  double safe_distance_sq = 0.33;  // own_landmark: the squared centre distance the costs keep pairs above (m^2)
 };
 
 class MpeSpread : public MultiEnv {
@@ -41,11 +43,12 @@ class MpeSpread : public MultiEnv {
   MpeSpread(int n_envs, const SpreadConfig& cfg = {});
 
   const MultiEnvShapes& shapes() const override { return shapes_; }
-  std::vector<std::string> cost_names() const override { return {"collision"}; }
+  std::vector<std::string> cost_names() const override;
   // return: the sum over steps and agents of the agents' rewards (what
   // openai/maddpg prints); landmark_distance: the mean per step of the sum
   // over landmarks of the closest agent's distance; collisions: touching
-  // pairs summed over steps; cost: the summed collision cost.
+  // pairs summed over steps; cost: the summed costs (touching counts), or
+  // for own_landmark the number of pair constraints violated, summed.
   std::vector<std::string> episode_metric_names() const override {
     return {"return", "landmark_distance", "collisions", "cost"};
   }
@@ -54,6 +57,7 @@ class MpeSpread : public MultiEnv {
                                                     const engine::VecBuffers& b) override;
   void state(std::span<float> out) override;
   std::span<const double> finished_metrics(int e) const override { return finished_[e]; }
+  void state_costs(std::span<float> out) override;
   const std::vector<int>& episodes() const override { return episode_; }
   void set_episodes(const std::vector<int>& done) override;
 
@@ -75,6 +79,7 @@ class MpeSpread : public MultiEnv {
   void physics(World& w, const float* probs) const;
   void observe(int e, float* vec, uint8_t* mask) const;
   double agent_reward(const World& w, int i) const;
+  void agent_costs(const World& w, int i, float* out) const;  // cost_kinds values
   int touching(const World& w, int i, double margin) const;  // other agents nearer than 2 kSize + margin
 
   SpreadConfig cfg_;

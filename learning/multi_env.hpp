@@ -50,6 +50,9 @@ class MultiEnv {
   virtual const std::vector<engine::StepInfo>& step_relaxed(std::span<const float> probs,
                                                             const engine::VecBuffers& b) = 0;
   virtual void state(std::span<float> out) = 0;  // envs x state_size
+  // The costs of the current state, envs x agents x cost_kinds: the c of
+  // Safe-MADDPG's linear cost model c' = c + g'u.
+  virtual void state_costs(std::span<float> out) = 0;
   // The metrics of the episode environment e finished in the last step
   // (valid only when that step ended it), episode_metric_names() order.
   virtual std::span<const double> finished_metrics(int e) const = 0;

@@ -19,7 +19,10 @@ std::string to_yaml(const TrainConfig& c) {
     << "\nreplay_capacity: " << c.replay_capacity << "\nwarmup: " << c.warmup
     << "\nupdate_every: " << c.update_every << "\ngrad_clip: " << c.grad_clip << "\nlogit_reg: " << c.logit_reg
     << "\ntemperature: " << c.temperature << "\nshare_parameters: " << (c.share_parameters ? "true" : "false")
-    << "\ncheckpoint_every: " << c.checkpoint_every << "\neval_window: " << c.eval_window << "\n";
+    << "\ncheckpoint_every: " << c.checkpoint_every << "\neval_window: " << c.eval_window << "\ncost_limits: [";
+  for (size_t k = 0; k < c.cost_limits.size(); ++k) o << (k ? ", " : "") << c.cost_limits[k];
+  o << "]\nsafety_rho: " << c.safety_rho << "\ncost_pretrain_steps: " << c.cost_pretrain_steps
+    << "\ncost_pretrain_epochs: " << c.cost_pretrain_epochs << "\ncost_lr: " << c.cost_lr << "\n";
   return o.str();
 }
 
@@ -45,7 +48,8 @@ TrainConfig parse_train_config(const std::string& text, const std::string& file)
   if (!root.IsMap()) top.fail("a training config is a mapping of keys to values");
   const y::Map m(top, {"lr_actor", "lr_critic", "gamma", "tau", "batch", "hidden", "replay_capacity", "warmup",
                        "update_every", "grad_clip", "logit_reg", "temperature", "share_parameters",
-                       "checkpoint_every", "eval_window"});
+                       "checkpoint_every", "eval_window", "cost_limits", "safety_rho", "cost_pretrain_steps",
+                       "cost_pretrain_epochs", "cost_lr"});
   auto num = [&](const char* key, double& v, y::Range r) {
     if (auto f = m.get(key)) v = y::number(*f, r);
   };
@@ -66,6 +70,12 @@ TrainConfig parse_train_config(const std::string& text, const std::string& file)
   num("temperature", c.temperature, y::above(0, 100));
   whole("checkpoint_every", c.checkpoint_every, 1, 1 << 30);
   whole("eval_window", c.eval_window, 1, 1 << 30);
+  num("safety_rho", c.safety_rho, y::at_least(0));
+  whole("cost_pretrain_steps", c.cost_pretrain_steps, 0, int64_t(1) << 32);
+  whole("cost_pretrain_epochs", c.cost_pretrain_epochs, 0, 100000);
+  num("cost_lr", c.cost_lr, y::above(0, 1));
+  if (auto f = m.get("cost_limits"))
+    for (const y::Field& item : y::sequence(*f, 16)) c.cost_limits.push_back(y::number(item, y::Range{}));
   if (auto f = m.get("share_parameters")) {
     try {
       c.share_parameters = f->node.as<bool>();

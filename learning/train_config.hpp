@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace wire::learning {
 
@@ -28,6 +29,12 @@ struct TrainConfig {
   bool share_parameters = false;  // one actor and one critic for all agents, agent id one-hot
   int checkpoint_every = 1000;    // episodes between `last` checkpoints
   int eval_window = 1000;         // episodes in the running mean that picks `best`
+  // Safe-MADDPG (Sheebaelhamd et al. 2021; its code's values where it has them).
+  std::vector<double> cost_limits;   // C_k per cost kind (empty: 0 for every kind)
+  double safety_rho = 1000;          // the slack's L1 weight; 0: hard constraints, no slack
+  int64_t cost_pretrain_steps = 50'000;  // random-action transitions the cost models learn from
+  int cost_pretrain_epochs = 10;
+  double cost_lr = 1e-3;
 };
 
 // The YAML text of a config, every key (written into a run directory).

@@ -13,6 +13,7 @@
 #include "engine/base/output_file.hpp"
 #include "learning/maddpg.hpp"
 #include "learning/replay.hpp"
+#include "learning/safety_layer.hpp"
 
 namespace wire::learning {
 namespace {
@@ -51,16 +52,22 @@ struct Trainer::State {
   std::string csv;  // metrics.csv rows
   std::deque<std::vector<double>> window;  // the last episodes' metrics (for best and progress)
   UpdateStats since{};
+  // Safe-MADDPG: the safety layer, with its counts in each running episode.
+  bool safe = false;
+  SafetyLayerRunner layer;
+  std::vector<float> costs_now;
+  double cost_model_loss = 0;
   int since_n = 0;
 
   State(const MultiEnvShapes& s, const TrainSpec& spec)
-      : buf(s), replay(s, size_t(spec.cfg.replay_capacity)), agent(s, spec.cfg, spec.seed),
+      : buf(s), replay(s, size_t(spec.cfg.replay_capacity)),
+        agent(s, spec.cfg, spec.seed, spec.algo == Algo::safe_maddpg),
         rng(spec.seed ^ 0x5EED5EED5EED5EEDull) {}
 
   std::string save() const {
     std::string out;
     put(out, episodes_done), put(out, env_steps), put(out, transitions), put(out, updates), put(out, next_update);
-    put(out, best), put(out, rng), put(out, boundary);
+    put(out, best), put(out, rng), put(out, boundary), put(out, cost_model_loss);
     put(out, uint64_t(window.size()));
     for (const auto& w : window) {
       put(out, uint64_t(w.size()));
@@ -73,7 +80,7 @@ struct Trainer::State {
   void load(const std::string& bytes) {
     std::istringstream in(bytes);
     get(in, episodes_done), get(in, env_steps), get(in, transitions), get(in, updates), get(in, next_update);
-    get(in, best), get(in, rng), get(in, boundary);
+    get(in, best), get(in, rng), get(in, boundary), get(in, cost_model_loss);
     uint64_t n = 0;
     get(in, n);
     if (!in || n > bytes.size()) throw CheckpointError("trainer state cut short");
@@ -97,7 +104,9 @@ Trainer::Trainer(MultiEnv& env, TrainSpec spec) : env_(env), spec_(std::move(spe
   const auto& sh = env.shapes();
   columns_ = {"episode", "env_steps", "updates"};
   for (const auto& m : env.episode_metric_names()) columns_.push_back(m);
-  for (const char* c : {"critic_loss", "actor_loss", "entropy", "env_steps_per_s"}) columns_.push_back(c);
+  for (const char* c : {"interventions", "infeasible_steps", "critic_loss", "actor_loss", "entropy", "cost_model_loss",
+                        "env_steps_per_s"})
+    columns_.push_back(c);
   // The replay is allocated whole: refuse one this machine cannot hold.
   const double bytes = double(spec_.cfg.replay_capacity) * Replay::row_bytes(sh);
   const double ram = double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE));
@@ -109,6 +118,13 @@ Trainer::Trainer(MultiEnv& env, TrainSpec spec) : env_(env), spec_(std::move(spe
                                  std::to_string(int64_t(bytes / (1 << 20))) + " MiB, more than half of this machine's " +
                                  std::to_string(int64_t(ram / (1 << 20))) + " MiB: lower it");
   st_ = std::make_unique<State>(sh, spec_);
+  if (spec_.algo == Algo::safe_maddpg) {
+    State& s = *st_;
+    s.safe = true;
+    s.layer.limits = cost_limits_for(spec_.cfg, sh, spec_.config_file);
+    s.layer.rho = spec_.cfg.safety_rho;
+    s.costs_now.resize(size_t(sh.envs) * sh.agents * sh.cost_kinds);
+  }
   if (spec_.resume) {
     const std::string path = spec_.out_dir + "/last";
     const Checkpoint c = read_checkpoint(path);
@@ -166,6 +182,73 @@ void Trainer::write_checkpoint_files(bool best) {
   write_checkpoint(spec_.out_dir + (best ? "/best" : "/last"), c);
 }
 
+void SafetyLayerRunner::apply(MultiEnv& env, Maddpg& agent, std::span<const uint8_t> mask,
+                              std::span<const float> state, std::span<float> probs) {
+  const auto& sh = env.shapes();
+  const size_t NA = size_t(sh.agents) * sh.actions, NK = size_t(sh.agents) * sh.cost_kinds;
+  costs.resize(sh.envs * NK);
+  g.resize(sh.envs * NK * NA);
+  interventions.resize(sh.envs, 0);
+  infeasible.resize(sh.envs, 0);
+  env.state_costs(costs);
+  agent.cost_sensitivities(state, g);
+  for (int e = 0; e < sh.envs; ++e) {
+    SafetyProblem p;
+    p.agents = sh.agents, p.actions = sh.actions, p.kinds = sh.cost_kinds;
+    p.mu = std::span<const float>(probs).subspan(e * NA, NA);
+    p.mask = mask.subspan(e * NA, NA);
+    p.cost = std::span<const float>(costs).subspan(e * NK, NK);
+    p.g = std::span<const float>(g).subspan(e * NK * NA, NK * NA);
+    p.limits = limits;
+    const SafetyResult r = safe_action(p, rho);
+    std::copy(r.u.begin(), r.u.end(), probs.begin() + e * NA);
+    interventions[e] += r.intervened;
+    infeasible[e] += r.infeasible;
+  }
+}
+
+std::vector<double> cost_limits_for(const TrainConfig& cfg, const MultiEnvShapes& sh, const std::string& config_file) {
+  std::vector<double> limits = cfg.cost_limits.empty() ? std::vector<double>(sh.cost_kinds, 0.0) : cfg.cost_limits;
+  if (int(limits.size()) != sh.cost_kinds)
+    throw engine::InputError({config_file.empty() ? "the default training config" : config_file, 0, 0}, "cost_limits",
+                             "has " + std::to_string(limits.size()) + " limits; this env has " +
+                                 std::to_string(sh.cost_kinds) + " cost kinds");
+  return limits;
+}
+
+void Trainer::pretrain_cost_models() {
+  State& s = *st_;
+  const auto& sh = env_.shapes();
+  // Random allowed actions, one-hot (Dalal et al.'s random-action data), on
+  // episodes of a seed of their own, apart from the training ones.
+  const uint64_t seed = spec_.seed ^ 0xC057C057C057C057ull;
+  engine::Rng rng(seed);
+  CostSamples d;
+  env_.set_episodes(std::vector<int>(sh.envs, 0));
+  env_.reset(seed, s.buf.obs());
+  env_.state(s.buf.state);
+  auto vb = s.buf.vec();
+  std::vector<int32_t> picks(size_t(sh.envs) * sh.agents);
+  while (d.n < spec_.cfg.cost_pretrain_steps) {
+    engine::random_allowed_actions(rng, s.buf.mask, sh.actions, picks);
+    std::fill(s.buf.probs.begin(), s.buf.probs.end(), 0.0f);
+    for (size_t k = 0; k < picks.size(); ++k) s.buf.probs[k * sh.actions + picks[k]] = 1.0f;
+    env_.state_costs(s.costs_now);
+    d.state.insert(d.state.end(), s.buf.state.begin(), s.buf.state.end());
+    d.action.insert(d.action.end(), s.buf.probs.begin(), s.buf.probs.end());
+    d.cost.insert(d.cost.end(), s.costs_now.begin(), s.costs_now.end());
+    env_.step_relaxed(s.buf.probs, vb);
+    // The cost the action led to: the step's (for MPE, the next state's).
+    d.next_cost.insert(d.next_cost.end(), s.buf.cost.begin(), s.buf.cost.end());
+    env_.state(s.buf.state);
+    d.n += sh.envs;
+  }
+  engine::Rng fit(seed ^ 0xF17F17F17F17F17Full);
+  cost_losses_ = s.agent.pretrain_cost_models(d, spec_.cfg.cost_pretrain_epochs, spec_.cfg.cost_lr, fit);
+  s.cost_model_loss = cost_losses_.empty() ? 0 : cost_losses_.back();
+  env_.set_episodes(std::vector<int>(sh.envs, 0));
+}
+
 bool Trainer::run(const std::function<bool()>& stop, const std::function<void(const TrainStatus&)>& progress) {
   State& s = *st_;
   const auto& sh = env_.shapes();
@@ -174,6 +257,11 @@ bool Trainer::run(const std::function<bool()>& stop, const std::function<void(co
   // Episode k of environment e always starts from the same seed, resumed or not.
   env_.reset(spec_.seed, s.buf.obs());
   env_.state(s.buf.state);
+  if (s.safe && !spec_.resume) {
+    pretrain_cost_models();
+    env_.reset(spec_.seed, s.buf.obs());  // training starts from episode 0, as a MADDPG run does
+    env_.state(s.buf.state);
+  }
   if (!spec_.resume) {
     s.replay.start(s.buf.obs(), s.buf.state);
   } else if (!s.boundary) {
@@ -190,6 +278,7 @@ bool Trainer::run(const std::function<bool()>& stop, const std::function<void(co
   bool aligned = true;
   while (s.episodes_done < spec_.episodes) {
     s.agent.act(s.buf.obs(), true, s.buf.probs);
+    if (s.safe) s.layer.apply(env_, s.agent, s.buf.mask, s.buf.state, s.buf.probs);
     const auto& infos = env_.step_relaxed(s.buf.probs, vb);
     env_.state(s.buf.state);
     s.replay.add(s.buf.probs, vb, s.buf.state);
@@ -215,7 +304,10 @@ bool Trainer::run(const std::function<bool()>& stop, const std::function<void(co
       row << s.episodes_done << "," << s.env_steps << "," << s.updates;
       for (double v : m) row << "," << v;
       const double n = std::max(1, s.since_n);
+      row << "," << (s.safe ? s.layer.interventions[e] : 0) << "," << (s.safe ? s.layer.infeasible[e] : 0);
+      if (s.safe) s.layer.interventions[e] = s.layer.infeasible[e] = 0;
       row << "," << s.since.critic_loss / n << "," << s.since.actor_loss / n << "," << s.since.entropy / n << ","
+          << s.cost_model_loss << ","
           << std::lround(sps) << "\n";
       s.csv += row.str();
       s.window.emplace_back(m.begin(), m.end());

@@ -36,6 +36,23 @@ struct TrainStatus {
   std::vector<double> recent;  // means of the env's episode metrics over the last 100 episodes
 };
 
+class Maddpg;
+
+// Safe-MADDPG's safety layer over every environment's joint relaxed action
+// (in place): the cost models' g at the states, the env's current costs, the
+// QP per environment; counts interventions and infeasible steps per environment.
+struct SafetyLayerRunner {
+  std::vector<double> limits;  // C_k
+  double rho = 1000;           // 0: hard
+  std::vector<int> interventions, infeasible;
+  std::vector<float> costs, g;  // scratch
+  void apply(MultiEnv& env, Maddpg& agent, std::span<const uint8_t> mask, std::span<const float> state,
+             std::span<float> probs);
+};
+// The config's cost limits for the env (0 for every kind when not given);
+// an engine::InputError naming the config file when their number is wrong.
+std::vector<double> cost_limits_for(const TrainConfig& cfg, const MultiEnvShapes& shapes, const std::string& config_file);
+
 class Trainer {
  public:
   // Resuming reads out_dir/last (a CheckpointError when absent or foreign).
@@ -50,11 +67,14 @@ class Trainer {
   const std::vector<std::string>& columns() const { return columns_; }
   int episodes_done() const;
   size_t replay_row_bytes() const;
+  // Safe-MADDPG: the cost models' pretraining loss per epoch (empty before, or when resumed).
+  const std::vector<double>& cost_model_losses() const { return cost_losses_; }
   size_t replay_capacity() const;
 
  private:
   struct State;
   void write_checkpoint_files(bool best);
+  void pretrain_cost_models();
   void write_metrics() const;
   CheckpointMeta meta(const char* kind) const;
 
@@ -62,6 +82,7 @@ class Trainer {
   TrainSpec spec_;
   std::vector<std::string> columns_;
   std::unique_ptr<State> st_;
+  std::vector<double> cost_losses_;
 };
 
 }  // namespace wire::learning

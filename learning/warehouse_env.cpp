@@ -18,6 +18,7 @@ WarehouseEnv::WarehouseEnv(engine::ModelPtr model, int n_envs, int threads) : ve
   const auto& ep = vec_.env(0).model()->scenario.episode;
   shapes_.episode_steps = int(std::ceil(ep.duration / ep.decision_interval));
   first_.assign(n_envs, 0);
+  last_cost_.assign(size_t(n_envs) * s.agents * s.cost_kinds, 0.0f);
   finished_.resize(n_envs);
 }
 
@@ -27,7 +28,24 @@ std::vector<std::string> WarehouseEnv::episode_metric_names() const {
   return names;
 }
 
-void WarehouseEnv::reset(uint64_t seed, const engine::ObsBuffers& obs) { vec_.reset(seed, obs, first_); }
+void WarehouseEnv::reset(uint64_t seed, const engine::ObsBuffers& obs) {
+  vec_.reset(seed, obs, first_);
+  std::fill(last_cost_.begin(), last_cost_.end(), 0.0f);
+}
+
+const std::vector<engine::StepInfo>& WarehouseEnv::step_relaxed(std::span<const float> probs,
+                                                               const engine::VecBuffers& b) {
+  const auto& info = vec_.step_relaxed(probs, b);
+  const size_t per = size_t(shapes_.agents) * shapes_.cost_kinds;
+  for (int e = 0; e < shapes_.envs; ++e)
+    for (size_t k = 0; k < per; ++k) last_cost_[e * per + k] = info[e].done() ? 0.0f : b.out.cost[e * per + k];
+  return info;
+}
+
+void WarehouseEnv::state_costs(std::span<float> out) {
+  engine::check_size(out.size(), last_cost_.size(), "WarehouseEnv::state_costs", "out", "envs x agents x cost kinds");
+  std::copy(last_cost_.begin(), last_cost_.end(), out.begin());
+}
 
 std::span<const double> WarehouseEnv::finished_metrics(int e) const {
   finished_[e].clear();

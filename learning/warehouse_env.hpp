@@ -21,9 +21,10 @@ class WarehouseEnv : public MultiEnv {
   std::vector<std::string> episode_metric_names() const override;
   void reset(uint64_t seed, const engine::ObsBuffers& obs) override;
   const std::vector<engine::StepInfo>& step_relaxed(std::span<const float> probs,
-                                                    const engine::VecBuffers& b) override {
-    return vec_.step_relaxed(probs, b);
-  }
+                                                    const engine::VecBuffers& b) override;
+  // The costs the last step earned (0 at an episode's start): the
+  // warehouse's costs count events of a step, not a function of the state.
+  void state_costs(std::span<float> out) override;
   void state(std::span<float> out) override { vec_.state(out); }
   std::span<const double> finished_metrics(int e) const override;
   const std::vector<int>& episodes() const override { return vec_.episodes(); }
@@ -38,6 +39,7 @@ class WarehouseEnv : public MultiEnv {
   engine::VecEnv vec_;
   MultiEnvShapes shapes_;
   std::vector<int> first_;
+  std::vector<float> last_cost_;
   mutable std::vector<std::vector<double>> finished_;
 };
 

@@ -50,7 +50,8 @@ int run_eval(const EvalArgs& a) {
   want.shapes.envs = meta.shapes.envs;  // the networks do not depend on how many envs trained them
   learning::check_meta(meta, want, path);
   const learning::TrainConfig cfg = learning::parse_train_config(meta.config, path + " (config)");
-  learning::Maddpg agent(t.env->shapes(), cfg, 0);
+  const bool safe = meta.algo == learning::algo_name(learning::Algo::safe_maddpg);
+  learning::Maddpg agent(t.env->shapes(), cfg, 0, safe);
   try {
     agent.load(ck.section("agent", path));
   } catch (const std::runtime_error& e) {
@@ -58,10 +59,17 @@ int run_eval(const EvalArgs& a) {
   }
   if (!a.out.empty()) engine::check_output_file(a.out);
 
+  // Safe-MADDPG acts through its safety layer, as in training.
+  learning::SafetyLayerRunner layer;
+  if (safe) layer.limits = learning::cost_limits_for(cfg, t.env->shapes(), path), layer.rho = cfg.safety_rho;
+  std::vector<float> state(size_t(t.env->shapes().envs) * t.env->shapes().state_size);
   std::vector<learning::EvalResult> results;
   results.push_back(learning::evaluate(*t.env, a.seed, a.episodes, meta.algo,
                                        [&](const engine::ObsBuffers& obs, std::span<const uint8_t>, std::span<float> p) {
                                          agent.act(obs, false, p);
+                                         if (!safe) return;
+                                         t.env->state(state);
+                                         layer.apply(*t.env, agent, obs.mask, state, p);
                                        }));
   results.push_back(learning::evaluate(*t.env, a.seed, a.episodes, "random", learning::random_policy(t.env->shapes(), a.seed)));
   if (t.warehouse)

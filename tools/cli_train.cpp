@@ -57,7 +57,7 @@ int run_train(const TrainArgs& a) {
   learning::TrainSpec spec;
   spec.env_id = a.target;
   spec.env_digest = t.digest;
-  spec.algo = learning::Algo::maddpg;
+  spec.algo = a.algo == "safe-maddpg" ? learning::Algo::safe_maddpg : learning::Algo::maddpg;
   spec.cfg = a.config.empty() ? learning::TrainConfig{} : learning::load_train_config(a.config);
   spec.config_file = a.config;
   spec.seed = a.seed_given ? a.seed : t.default_seed;
@@ -102,6 +102,11 @@ int run_train(const TrainArgs& a) {
     logged = s.episodes_done;
   });
   bar.finish();
+  if (!trainer.cost_model_losses().empty()) {
+    std::printf("  cost models (pretrained on %lld random-action transitions): MSE per epoch", (long long)spec.cfg.cost_pretrain_steps);
+    for (double l : trainer.cost_model_losses()) std::printf(" %.4g", l);
+    std::printf("\n");
+  }
   plot_curve(a.out);
   if (!finished) {
     std::printf("wire train: interrupted after %d episodes; %s/last written (--resume continues)\n",
@@ -120,7 +125,7 @@ void add_train(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand("train", "Train response agents (MADDPG) on a scenario, or on MPE's spread task");
   cmd->add_option("target", a->target, "Scenario file, or mpe:spread / mpe:spread-safe (MPE cooperative navigation)")
       ->required();
-  cmd->add_option("--algo", a->algo, "Learning algorithm")->check(CLI::IsMember({"maddpg"}))->capture_default_str();
+  cmd->add_option("--algo", a->algo, "Learning algorithm")->check(CLI::IsMember({"maddpg", "safe-maddpg"}))->capture_default_str();
   cmd->add_option("-n,--episodes", a->episodes, "Episodes in all (over every environment)")
       ->check(CLI::Range(1, 100'000'000))
       ->capture_default_str();

@@ -17,14 +17,14 @@ Target make_target(const std::string& target, int envs, int threads) {
   if (target.rfind("mpe:", 0) == 0) {
     learning::SpreadConfig c;
     if (target == "mpe:spread-safe") {
-      // Safe-MADDPG's setting: own landmarks, a cost within 0.33 m centre to centre.
+      // Safe-MADDPG's setting: own landmarks, pairs kept above 0.33 m^2 squared distance.
       c.own_landmark = true;
-      c.cost_margin = 0.33 - 2 * learning::MpeSpread::kSize;
     } else if (target != "mpe:spread") {
       throw engine::InputError({target, 0, 0}, "", "unknown MPE task (mpe:spread or mpe:spread-safe)");
     }
     t.env = std::make_unique<learning::MpeSpread>(envs, c);
-    t.digest = target + " agents=" + std::to_string(c.agents) + " steps=" + std::to_string(c.steps);
+    t.digest = target + " agents=" + std::to_string(c.agents) + " steps=" + std::to_string(c.steps) +
+               (c.own_landmark ? " d2=" + std::to_string(c.safe_distance_sq) : "");
     return t;
   }
   const engine::Scenario s = engine::load_scenario(target);

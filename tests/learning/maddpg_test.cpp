@@ -126,3 +126,72 @@ TEST(Maddpg, SavedBytesRestoreTheSameActionsAndOtherShapesAreRefused) {
 
 }  // namespace
 }  // namespace wire::learning
+
+namespace wire::learning {
+namespace {
+
+// Costs that are exactly linear in the joint action, c' = c + g(S)'u with g
+// a fixed function of S: the pretrained cost models recover it.
+TEST(Maddpg, CostModelsLearnALinearCostModel) {
+  MultiEnvShapes s = small_shapes(0);
+  s.envs = 4;
+  TrainConfig cfg;
+  Maddpg m(s, cfg, 9, true);
+  ASSERT_TRUE(m.has_cost_models());
+  const int NA = s.agents * s.actions, NK = s.agents * s.cost_kinds, S = int(s.state_size);
+  auto g_true = [&](const float* st, int ik, int j) { return 0.5f * st[(ik + j) % S] - 0.2f * float(j % 3) + 0.1f * ik; };
+  engine::Rng rng(2);
+  CostSamples d;
+  d.n = 4000;
+  for (int k = 0; k < d.n; ++k) {
+    std::vector<float> st(S), u(NA, 0.0f);
+    for (auto& x : st) x = float(rng.uniform(-1, 1));
+    for (int i = 0; i < s.agents; ++i) u[i * s.actions + rng.uniform_int(0, s.actions - 1)] = 1;
+    d.state.insert(d.state.end(), st.begin(), st.end());
+    d.action.insert(d.action.end(), u.begin(), u.end());
+    for (int ik = 0; ik < NK; ++ik) {
+      const float c = float(rng.uniform(0, 1));
+      float next = c;
+      for (int j = 0; j < NA; ++j) next += g_true(st.data(), ik, j) * u[j];
+      d.cost.push_back(c);
+      d.next_cost.push_back(next);
+    }
+  }
+  engine::Rng fit(3);
+  const auto losses = m.pretrain_cost_models(d, 30, 1e-3, fit);
+  ASSERT_EQ(losses.size(), 30u);
+  EXPECT_LT(losses.back(), 0.02 * losses.front());
+  // Its sensitivities at fresh states, against the truth. On the simplices
+  // g'u cannot tell g from g plus a constant per agent's block: compare
+  // the blocks centred.
+  std::vector<float> st(s.envs * S), g(s.envs * NK * NA);
+  for (auto& x : st) x = float(rng.uniform(-1, 1));
+  m.cost_sensitivities(st, g);
+  double err = 0, scale = 0;
+  for (int e = 0; e < s.envs; ++e)
+    for (int ik = 0; ik < NK; ++ik)
+      for (int i = 0; i < s.agents; ++i) {
+        double mt = 0, mg = 0;
+        for (int a = 0; a < s.actions; ++a) {
+          mt += g_true(st.data() + e * S, ik, i * s.actions + a) / s.actions;
+          mg += g[(e * NK + ik) * NA + i * s.actions + a] / s.actions;
+        }
+        for (int a = 0; a < s.actions; ++a) {
+          const int j = i * s.actions + a;
+          const double t = g_true(st.data() + e * S, ik, j) - mt, got = g[(e * NK + ik) * NA + j] - mg;
+          err += (got - t) * (got - t), scale += t * t;
+        }
+      }
+  EXPECT_LT(std::sqrt(err / scale), 0.15);
+  // Saved and loaded with the networks; a run without cost models refuses them.
+  Maddpg back(s, cfg, 1, true);
+  back.load(m.save());
+  std::vector<float> g2(g.size());
+  back.cost_sensitivities(st, g2);
+  EXPECT_EQ(g, g2);
+  Maddpg plain(s, cfg, 1, false);
+  EXPECT_THROW(plain.load(m.save()), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace wire::learning

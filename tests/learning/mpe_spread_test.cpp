@@ -157,17 +157,28 @@ TEST(MpeSpread, RandomPolicyScoresAsPublished) {
 TEST(MpeSpread, OwnLandmarkVariantPaysOwnDistanceAndCostsNearness) {
   SpreadConfig c;
   c.own_landmark = true;
-  c.cost_margin = 0.03;
   MpeSpread env(1, c);
+  EXPECT_EQ(env.shapes().cost_kinds, 2);  // one per other agent
   Bufs b(env.shapes());
   env.reset(1, b.obs());
-  place(env, {{0, 0}, {0.32, 0}, {3, 0}}, {{0, 1}, {1, 1}, {3, 0.5}});
+  place(env, {{0, 0}, {0.5, 0}, {3, 0}}, {{0, 1}, {1, 1}, {3, 0.5}});
   std::vector<int32_t> a = {0, 0, 0};
   env.step(a, b.vec());
   const auto& w = env.world(0);
+  auto d2 = [&](int i, int j) {
+    const double dx = w.agent_pos[i][0] - w.agent_pos[j][0], dy = w.agent_pos[i][1] - w.agent_pos[j][1];
+    return dx * dx + dy * dy;
+  };
   EXPECT_NEAR(b.reward[2], -std::hypot(w.agent_pos[2][0] - 3, w.agent_pos[2][1] - 0.5), 1e-6);
-  EXPECT_EQ(b.cost[0], 1.0f);  // 0.32 < 0.3 + 0.03: a cost, though not touching
-  EXPECT_EQ(b.cost[2], 0.0f);
+  // Agent 0's costs: 0.33 - d^2 to agents 1 and 2; 0.5 apart is 0.25 < 0.33: violated.
+  EXPECT_NEAR(b.cost[0], 0.33 - d2(0, 1), 1e-6);
+  EXPECT_GT(b.cost[0], 0.0f);
+  EXPECT_NEAR(b.cost[1], 0.33 - d2(0, 2), 1e-5);
+  EXPECT_LT(b.cost[1], 0.0f);
+  EXPECT_NEAR(b.cost[2 * 2 + 0], 0.33 - d2(2, 0), 1e-5);  // agent 2's first other is agent 0
+  std::vector<float> now(6);
+  env.state_costs(now);
+  for (int k = 0; k < 6; ++k) EXPECT_EQ(now[k], b.cost[k]);  // the state's costs are the step's
 }
 
 TEST(MpeSpread, BadActionsAreShapeErrors) {

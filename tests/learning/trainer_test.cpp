@@ -93,6 +93,10 @@ class UnevenSpread : public MultiEnv {
     a_.state(out.subspan(0, out.size() / 2));
     b_.state(out.subspan(out.size() / 2));
   }
+  void state_costs(std::span<float> out) override {
+    a_.state_costs(out.subspan(0, out.size() / 2));
+    b_.state_costs(out.subspan(out.size() / 2));
+  }
   std::span<const double> finished_metrics(int e) const override {
     return e ? b_.finished_metrics(0) : a_.finished_metrics(0);
   }
@@ -145,6 +149,62 @@ TEST(Trainer, EpisodesOutOfStepStillCheckpointAndResume) {
   const std::string csv = test::slurp(a.path().string() + "/metrics.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), t.episodes_done() + 1);
   EXPECT_GT(t.episodes_done(), before);
+}
+
+TEST(Trainer, SafeMaddpgPretrainsItsCostModelsIntervenesAndResumesBitForBit) {
+  test::ScratchDir a, b;
+  auto spec_for = [&](const test::ScratchDir& d) {
+    auto spec = small_spec(d.path().string(), 48);
+    spec.env_id = "mpe:spread-safe";
+    spec.algo = Algo::safe_maddpg;
+    spec.cfg.cost_pretrain_steps = 2000;
+    spec.cfg.cost_pretrain_epochs = 3;
+    return spec;
+  };
+  SpreadConfig safe;
+  safe.own_landmark = true;
+  {
+    MpeSpread env(4, safe);
+    Trainer t(env, spec_for(a));
+    EXPECT_TRUE(t.run(nullptr, nullptr));
+    ASSERT_EQ(t.cost_model_losses().size(), 3u);
+    EXPECT_LT(t.cost_model_losses().back(), t.cost_model_losses().front());
+  }
+  {
+    MpeSpread env(4, safe);
+    Trainer t(env, spec_for(b));
+    int calls = 0;
+    EXPECT_FALSE(t.run([&] { return ++calls > 130; }, nullptr));
+  }
+  {
+    MpeSpread env(4, safe);
+    auto spec = spec_for(b);
+    spec.resume = true;
+    Trainer t(env, spec);
+    EXPECT_TRUE(t.cost_model_losses().empty());  // loaded, not trained again
+    EXPECT_TRUE(t.run(nullptr, nullptr));
+  }
+  EXPECT_EQ(read_checkpoint(a.path().string() + "/last").section("agent", "a"),
+            read_checkpoint(b.path().string() + "/last").section("agent", "b"));
+  const std::string csv = test::slurp(a.path().string() + "/metrics.csv");
+  EXPECT_EQ(without_speed(csv), without_speed(test::slurp(b.path().string() + "/metrics.csv")));
+  // The layer acted: some episode has interventions (column 8).
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  long interventions = 0;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    std::string cell;
+    for (int k = 0; k <= 7 && std::getline(row, cell, ','); ++k)
+      if (k == 7) interventions += std::stol(cell);
+  }
+  EXPECT_GT(interventions, 0);
+  // Cost limits of the wrong number are refused, naming the key.
+  auto bad = spec_for(a);
+  bad.cfg.cost_limits = {0, 0, 0};
+  MpeSpread env(4, safe);
+  EXPECT_THROW(Trainer(env, bad), engine::InputError);
 }
 
 TEST(Trainer, ResumeRefusesAnotherRunsCheckpoint) {

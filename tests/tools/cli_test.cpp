@@ -609,8 +609,8 @@ TEST(Cli, TrainWritesARunThatEvalComparesWithRandomAndResumeContinues) {
   const std::string csv = slurp(run_dir + "/metrics.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 17);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "episode,env_steps,updates,return,landmark_distance,collisions,cost,critic_loss,actor_loss,entropy,"
-            "env_steps_per_s");
+            "episode,env_steps,updates,return,landmark_distance,collisions,cost,interventions,infeasible_steps,"
+            "critic_loss,actor_loss,entropy,cost_model_loss,env_steps_per_s");
   r = run("eval " + run_dir + " --episodes 8");
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("random"), std::string::npos) << r.out;
