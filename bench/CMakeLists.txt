@@ -14,3 +14,7 @@ add_executable(render_bench render_bench.cpp)
 target_link_libraries(render_bench PRIVATE wire_options wire_render benchmark::benchmark PkgConfig::OSMESA)
 target_include_directories(render_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(render_bench PRIVATE WIRE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(learning_bench learning_bench.cpp)
+target_link_libraries(learning_bench PRIVATE wire_options wire_learning benchmark::benchmark)
+target_compile_definitions(learning_bench PRIVATE WIRE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -48,6 +48,12 @@ const std::map<std::string, std::vector<Spec>>& specs() {
            {"env.vecenv_2_threads", {"BM_VecEnv/2", "decisions/s"}, "decisions/s", {"BM_VecEnv/1", "decisions/s"}, "the same VecEnv on one thread"},
            {"env.vecenv_memory_per_env", {"BM_VecEnvMemory", "MiB each of envs 2..8"}, "MiB", {"BM_VecEnvMemory", "MiB first env"}, "the first environment of the VecEnv"},
        }},
+      {"learning",
+       {
+           {"learning.maddpg_update", {"BM_MaddpgUpdate", "ms/update"}, "ms", {"BM_PyTorchUpdate", "ms/update"},
+            "the same update in PyTorch (bench/maddpg_reference.py, python3-torch), same threads"},
+           {"learning.action_selection", {"BM_ActionSelection", "us/env"}, "us per environment"},
+       }},
       {"render",
        {
            {"render.640x480", {"BM_WireRender/640/480", "fps"}, "fps", {"BM_BareRender/640/480", "fps"}, "bare OSMesa loop, same triangles"},
@@ -98,7 +104,7 @@ std::optional<Reading> read(const nlohmann::json& run, const Source& src) {
 }  // namespace
 
 const std::vector<std::string>& bench_suites() {
-  static const std::vector<std::string> suites = {"scenario", "engine", "env", "render"};
+  static const std::vector<std::string> suites = {"scenario", "engine", "env", "learning", "render"};
   return suites;
 }
 
