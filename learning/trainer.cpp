@@ -185,19 +185,24 @@ void Trainer::write_checkpoint_files(bool best) {
 void SafetyLayerRunner::apply(MultiEnv& env, Maddpg& agent, std::span<const uint8_t> mask,
                               std::span<const float> state, std::span<float> probs) {
   const auto& sh = env.shapes();
+  costs.resize(size_t(sh.envs) * sh.agents * sh.cost_kinds);
+  env.state_costs(costs);
+  apply(sh, agent, mask, state, costs, probs);
+}
+
+void SafetyLayerRunner::apply(const MultiEnvShapes& sh, Maddpg& agent, std::span<const uint8_t> mask,
+                              std::span<const float> state, std::span<const float> costs, std::span<float> probs) {
   const size_t NA = size_t(sh.agents) * sh.actions, NK = size_t(sh.agents) * sh.cost_kinds;
-  costs.resize(sh.envs * NK);
   g.resize(sh.envs * NK * NA);
   interventions.resize(sh.envs, 0);
   infeasible.resize(sh.envs, 0);
-  env.state_costs(costs);
   agent.cost_sensitivities(state, g);
   for (int e = 0; e < sh.envs; ++e) {
     SafetyProblem p;
     p.agents = sh.agents, p.actions = sh.actions, p.kinds = sh.cost_kinds;
     p.mu = std::span<const float>(probs).subspan(e * NA, NA);
     p.mask = mask.subspan(e * NA, NA);
-    p.cost = std::span<const float>(costs).subspan(e * NK, NK);
+    p.cost = costs.subspan(e * NK, NK);
     p.g = std::span<const float>(g).subspan(e * NK * NA, NK * NA);
     p.limits = limits;
     const SafetyResult r = safe_action(p, rho);

@@ -48,6 +48,9 @@ struct SafetyLayerRunner {
   std::vector<float> costs, g;  // scratch
   void apply(MultiEnv& env, Maddpg& agent, std::span<const uint8_t> mask, std::span<const float> state,
              std::span<float> probs);
+  // With the current costs given (envs x agents x cost kinds).
+  void apply(const MultiEnvShapes& shapes, Maddpg& agent, std::span<const uint8_t> mask, std::span<const float> state,
+             std::span<const float> costs, std::span<float> probs);
 };
 // The config's cost limits for the env (0 for every kind when not given);
 // an engine::InputError naming the config file when their number is wrong.

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "engine/base/output_file.hpp"
 #include "engine/sim/simulation.hpp"
@@ -24,13 +25,32 @@ void check_job(const engine::Scenario& s, const RenderJob& job) {
   if (!(job.duration >= 0)) throw RenderError("duration must not be negative");
 }
 
-std::string title(const engine::Scenario& s, const RenderJob& job) {
-  return s.name + "  |  " + engine::to_string(job.policy) + "  |  seed " + std::to_string(job.seed);
+std::string title(const engine::Scenario& s, const std::string& policy, const RenderJob& job) {
+  return s.name + "  |  " + policy + "  |  seed " + std::to_string(job.seed);
 }
+
+// The default driver: a heuristic on a Simulation of its own.
+class HeuristicDriver : public EpisodeDriver {
+ public:
+  HeuristicDriver(const engine::ModelPtr& model, const RenderJob& job)
+      : sim_(model), policy_(job.policy), kind_(job.policy) {
+    sim_.reset(job.seed);
+    policy_.reset();
+  }
+  const engine::Simulation& sim() const override { return sim_; }
+  void step(engine::FnRef<void()> each) override { sim_.step(policy_.act(sim_), each); }
+  std::string name() const override { return engine::to_string(kind_); }
+
+ private:
+  engine::Simulation sim_;
+  engine::HeuristicPolicy policy_;
+  engine::PolicyKind kind_;
+};
 
 }  // namespace
 
-RenderReport render_episode(const engine::ModelPtr& model, const RenderJob& job, RenderProgress progress) {
+RenderReport render_episode(const engine::ModelPtr& model, const RenderJob& job, RenderProgress progress,
+                            EpisodeDriver* driver) {
   const engine::Scenario& s = model->scenario;
   check_job(s, job);
   const auto start = std::chrono::steady_clock::now();
@@ -40,11 +60,13 @@ RenderReport render_episode(const engine::ModelPtr& model, const RenderJob& job,
   if (!job.video.empty())
     video = std::make_unique<VideoWriter>(job.video, VideoOptions{job.width, job.height, job.fps, job.encode_threads, job.crf});
 
-  engine::Simulation sim(model);
-  sim.reset(job.seed);
-  engine::HeuristicPolicy policy(job.policy);
-  policy.reset();
-  SceneRenderer scene(model, {job.graph_overlay, job.hud, title(s, job)});
+  std::optional<HeuristicDriver> heuristic;
+  if (!driver) {
+    heuristic.emplace(model, job);
+    driver = &*heuristic;
+  }
+  const engine::Simulation& sim = driver->sim();
+  SceneRenderer scene(model, {job.graph_overlay, job.hud, title(s, driver->name(), job)});
   Camera cam(job.camera, s.floor.size, static_cast<double>(job.width) / job.height);
 
   const double span = job.duration > 0 ? std::min(job.duration, s.episode.duration) : s.episode.duration;
@@ -71,7 +93,7 @@ RenderReport render_episode(const engine::ModelPtr& model, const RenderJob& job,
     while (rep.frames < total && sim.state().time + 1e-9 >= rep.frames * frame_dt) draw();
   };
   while (rep.frames < total && !sim.done()) {
-    sim.step(policy.act(sim), each_step);
+    driver->step(each_step);
     if (progress && progress(sim.state().time, rep.frames)) {
       rep.stopped = true;
       break;

@@ -48,9 +48,22 @@ struct RenderReport {
 // true stops the render early (Ctrl-C), still writing what was drawn.
 using RenderProgress = engine::FnRef<bool(double, int)>;
 
+// What decides the episode a video shows, one decision at a time; frames are
+// drawn in `each_physics_step`. Without one, job.policy's heuristic runs on a
+// Simulation of the renderer's own; `wire render --policy RUN` passes a
+// trained policy acting through an Env (tools/, which links the learners).
+class EpisodeDriver {
+ public:
+  virtual ~EpisodeDriver() = default;
+  virtual const engine::Simulation& sim() const = 0;
+  virtual void step(engine::FnRef<void()> each_physics_step) = 0;
+  virtual std::string name() const = 0;  // for the title
+};
+
 // Throws RenderError, engine::OutputError (and InputError for a camera naming
 // a responder the scenario does not have).
-RenderReport render_episode(const engine::ModelPtr& model, const RenderJob& job, RenderProgress progress = nullptr);
+RenderReport render_episode(const engine::ModelPtr& model, const RenderJob& job, RenderProgress progress = nullptr,
+                            EpisodeDriver* driver = nullptr);
 
 // The layout at the start of an episode, as a PNG (the pictures in docs/).
 RenderReport render_still(const engine::ModelPtr& model, const RenderJob& job, const std::string& png_path);

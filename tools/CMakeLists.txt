@@ -14,6 +14,7 @@ add_executable(wire
   progress.cpp
   seed_option.cpp
   train_target.cpp
+  trained_policy.cpp
   version.cpp
   warnings.cpp
 )

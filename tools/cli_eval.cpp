@@ -17,6 +17,7 @@
 #include "learning/warehouse_env.hpp"
 #include "tools/commands.hpp"
 #include "tools/train_target.hpp"
+#include "tools/trained_policy.hpp"
 
 namespace wire::tools {
 namespace {
@@ -40,28 +41,15 @@ std::string fmt(double v) {
 int run_eval(const EvalArgs& a) {
   learning::configure_threads(a.threads);
   const std::string path = a.run + "/" + a.checkpoint;
-  const learning::Checkpoint ck = learning::read_checkpoint(path);
-  const learning::CheckpointMeta meta = learning::parse_meta(ck.meta, path);
+  // The target first (from the checkpoint's metadata), then the policy for it.
+  const learning::CheckpointMeta meta = learning::parse_meta(learning::read_checkpoint(path).meta, path);
   const int envs = std::max(1, std::min(8, a.episodes));
   Target t = make_target(meta.env_id, envs, a.threads);
-  learning::CheckpointMeta want = meta;
-  want.env_digest = t.digest;
-  want.shapes = t.env->shapes();
-  want.shapes.envs = meta.shapes.envs;  // the networks do not depend on how many envs trained them
-  learning::check_meta(meta, want, path);
-  const learning::TrainConfig cfg = learning::parse_train_config(meta.config, path + " (config)");
-  const bool safe = meta.algo == learning::algo_name(learning::Algo::safe_maddpg);
-  learning::Maddpg agent(t.env->shapes(), cfg, 0, safe);
-  try {
-    agent.load(ck.section("agent", path));
-  } catch (const std::runtime_error& e) {
-    throw learning::CheckpointError(path + ": " + e.what());
-  }
+  TrainedPolicy policy = load_trained_policy(a.run, a.checkpoint, t.env->shapes(), t.digest);
   if (!a.out.empty()) engine::check_output_file(a.out);
-
-  // Safe-MADDPG acts through its safety layer, as in training.
-  learning::SafetyLayerRunner layer;
-  if (safe) layer.limits = learning::cost_limits_for(cfg, t.env->shapes(), path), layer.rho = cfg.safety_rho;
+  learning::Maddpg& agent = *policy.agent;
+  const bool safe = policy.safe;  // Safe-MADDPG acts through its safety layer, as in training
+  learning::SafetyLayerRunner& layer = policy.layer;
   std::vector<float> state(size_t(t.env->shapes().envs) * t.env->shapes().state_size);
   std::vector<learning::EvalResult> results;
   results.push_back(learning::evaluate(*t.env, a.seed, a.episodes, meta.algo,

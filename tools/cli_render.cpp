@@ -10,6 +10,8 @@
 #include "engine/base/output_file.hpp"
 #include "engine/sim/model.hpp"
 #include "engine/policy/policy.hpp"
+#include "tools/train_target.hpp"
+#include "tools/trained_policy.hpp"
 #include "engine/scenario/scenario.hpp"
 #include "render/episode_render.hpp"
 #include "tools/commands.hpp"
@@ -94,7 +96,12 @@ int run_render(const RenderArgs& a) {
                  a.file.c_str(), s.responders.count, s.responders.count - 1);
     return kUsage;
   }
-  job.policy = engine::parse_policy(a.policy);
+  std::unique_ptr<TrainedDriver> trained;
+  if (is_run_directory(a.policy)) {
+    trained = std::make_unique<TrainedDriver>(model, a.policy, scenario_digest(a.file));
+  } else {
+    job.policy = engine::parse_policy(a.policy);
+  }
   job.seed = a.seed_given ? a.seed : s.seed;
   job.fps = a.fps;
   job.duration = a.duration;
@@ -117,10 +124,14 @@ int run_render(const RenderArgs& a) {
   install_interrupt_handler();
   const double span = job.duration > 0 ? std::min(job.duration, s.episode.duration) : s.episode.duration;
   Progress progress("render " + s.name, static_cast<long>(std::ceil(span)));
-  const render::RenderReport r = render::render_episode(model, job, [&](double t, int frames) {
-    progress.update(static_cast<long>(t), std::to_string(frames) + " frames");
-    return interrupted();
-  });
+  if (trained) trained->reset(job.seed);
+  const render::RenderReport r = render::render_episode(
+      model, job,
+      [&](double t, int frames) {
+        progress.update(static_cast<long>(t), std::to_string(frames) + " frames");
+        return interrupted();
+      },
+      trained.get());
   progress.finish();
   if (frames) frames->keep();  // (a failed render's folder goes only if it holds nothing)
   print_warnings(r);
@@ -151,8 +162,8 @@ void add_render(CLI::App& app, Action& action) {
       "  wire render scenarios/layout-a-3x6.yaml --out episode.mp4 --duration 60 --speed 2\n"
       "  wire render scenarios/layout-a-3x6.yaml --camera top --still layout.png --no-hud");
   cmd->add_option("SCENARIO", a->file, "Scenario YAML file")->required();
-  cmd->add_option("-p,--policy", a->policy, "idle | greedy | assign")
-      ->check(CLI::IsMember({"idle", "greedy", "assign"}))
+  cmd->add_option("-p,--policy", a->policy, "idle | greedy | assign | RUN (a run directory of wire train: its best policy)")
+      ->check(CLI::Validator(check_policy_name, "POLICY"))
       ->capture_default_str();
   cmd->add_option("-c,--camera", a->camera, "top | iso | follow:N (responder N)")->capture_default_str();
   cmd->add_option("--size", a->size, "Frame size WxH (even numbers)")->capture_default_str();

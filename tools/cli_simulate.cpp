@@ -15,6 +15,8 @@
 #include "engine/base/output_file.hpp"
 #include "engine/base/rng.hpp"
 #include "engine/policy/policy.hpp"
+#include "tools/train_target.hpp"
+#include "tools/trained_policy.hpp"
 #include "engine/scenario/scenario.hpp"
 #include "engine/sim/simulation.hpp"
 #include "engine/sim/trace.hpp"
@@ -66,7 +68,14 @@ int run_simulate(const SimulateArgs& a) {
   const engine::Scenario s = engine::load_scenario(a.file);
   const engine::ModelPtr model = engine::Model::make(s);
   print_input_warnings(s, model->layout);
-  const engine::PolicyKind kind = engine::parse_policy(a.policy);
+  const bool trained = is_run_directory(a.policy);
+  const engine::PolicyKind kind = trained ? engine::PolicyKind::idle : engine::parse_policy(a.policy);
+  const std::string digest = trained ? scenario_digest(a.file) : "";
+  if (trained) {
+    if (!a.trace.empty() || a.ghosts)
+      throw engine::InputError({a.policy, 0, 0}, "", "--trace and --ghost-agvs are for the heuristic policies");
+    TrainedDriver check(model, a.policy, digest);  // a foreign or broken run fails here, before any episode
+  }
   const uint64_t base = a.seed_given ? a.seed : s.seed;
   if (!a.out.empty()) engine::make_output_dir(a.out);
   if (!a.trace.empty()) engine::check_output_file(a.trace);  // found out now, not after the episodes have run
@@ -82,20 +91,31 @@ int run_simulate(const SimulateArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   std::string failure;
   auto worker = [&] {
-    engine::Simulation sim(model);
+    engine::Simulation heuristic_sim(model);
     engine::HeuristicPolicy policy(kind);
-    sim.set_trace(!a.trace.empty());
-    sim.set_ghost_agvs(a.ghosts);
+    heuristic_sim.set_trace(!a.trace.empty());
+    heuristic_sim.set_ghost_agvs(a.ghosts);
+    // A trained policy acts through an Env of its own, on the same seeds.
+    std::unique_ptr<TrainedDriver> driver = trained ? std::make_unique<TrainedDriver>(model, a.policy, digest) : nullptr;
+    const engine::Simulation& sim = driver ? driver->sim() : heuristic_sim;
     std::vector<engine::TraceEvent> events;
     for (int e; (e = next.fetch_add(1)) < a.episodes && !interrupted();) {
-      sim.reset(engine::episode_seed(base, 0, e));
-      policy.reset();
+      if (driver) {
+        driver->reset(engine::episode_seed(base, 0, e));
+        while (!sim.done() && !interrupted()) {
+          driver->step(nullptr);
+          steps.fetch_add(1);
+        }
+      } else {
+        heuristic_sim.reset(engine::episode_seed(base, 0, e));
+        policy.reset();
+      }
       while (!sim.done() && !interrupted()) {
-        const double r = sim.step(policy.act(sim));
+        const double r = heuristic_sim.step(policy.act(heuristic_sim));
         steps.fetch_add(1);
         if (a.trace.empty()) continue;
         std::string& t = traces[e];
-        sim.take_trace(events);
+        heuristic_sim.take_trace(events);
         for (const engine::TraceEvent& ev : events) (t += engine::trace_event_json(sim.context(), sim.state(), ev, e)) += '\n';
         (t += engine::trace_step_json(sim.state(), r, e)) += '\n';
       }
@@ -186,8 +206,8 @@ void add_simulate(CLI::App& app, Action& action) {
       "episodes' current step and writes the episodes already finished. --trace FILE.jsonl writes every\n"
       "episode's timeline: one JSON line per decision and per event (docs/model.md, \"Trace\").");
   cmd->add_option("SCENARIO", a->file, "Scenario YAML file")->required();
-  cmd->add_option("-p,--policy", a->policy, "idle | greedy | assign")
-      ->check(CLI::IsMember({"idle", "greedy", "assign"}))
+  cmd->add_option("-p,--policy", a->policy, "idle | greedy | assign | RUN (a run directory of wire train: its best policy)")
+      ->check(CLI::Validator(check_policy_name, "POLICY"))
       ->capture_default_str();
   cmd->add_option("-n,--episodes", a->episodes, "Episodes to run")->check(CLI::Range(1, 1000000))->capture_default_str();
   add_seed_option(cmd, a->seed, a->seed_given, "Base seed");

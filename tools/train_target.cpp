@@ -12,6 +12,16 @@
 
 namespace wire::tools {
 
+std::string scenario_digest(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string bytes = text.str();
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(learning::fnv1a64(bytes.data(), bytes.size())));
+  return hex;
+}
+
 Target make_target(const std::string& target, int envs, int threads) {
   Target t;
   if (target.rfind("mpe:", 0) == 0) {
@@ -30,14 +40,7 @@ Target make_target(const std::string& target, int envs, int threads) {
   const engine::Scenario s = engine::load_scenario(target);
   const engine::ModelPtr model = engine::Model::make(s);
   print_input_warnings(s, model->layout);
-  // The scenario's bytes: a checkpoint trained on another file is refused.
-  std::ifstream in(target, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  const std::string bytes = text.str();
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(learning::fnv1a64(bytes.data(), bytes.size())));
-  t.digest = hex;
+  t.digest = scenario_digest(target);  // a checkpoint trained on another file is refused
   t.default_seed = s.seed;
   auto w = std::make_unique<learning::WarehouseEnv>(model, envs, threads);
   t.warehouse = w.get();

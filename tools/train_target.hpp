@@ -21,6 +21,10 @@ struct Target {
   uint64_t default_seed = 0;                    // the scenario's seed (0 for MPE)
 };
 
+// FNV-1a-64 of a scenario file's bytes, in hex: what a warehouse run's
+// checkpoint is tied to.
+std::string scenario_digest(const std::string& path);
+
 // Throws engine::InputError for an unknown task or a bad scenario.
 Target make_target(const std::string& target, int envs, int threads);
 

@@ -149,6 +149,11 @@ void Env::reset(uint64_t seed, const ObsBuffers& obs) {
 }
 
 StepInfo Env::step(std::span<const int32_t> a, const ObsBuffers& obs, const StepBuffers& out) {
+  return step(a, obs, out, nullptr);
+}
+
+StepInfo Env::step(std::span<const int32_t> a, const ObsBuffers& obs, const StepBuffers& out,
+                   FnRef<void()> each_physics_step) {
   check_span(a, n_agents(), "Env::step", "actions", "agents");
   check(obs, "Env::step");
   check(out, "Env::step");
@@ -163,7 +168,7 @@ StepInfo Env::step(std::span<const int32_t> a, const ObsBuffers& obs, const Step
     tank_before_[i] = sim_.state().responders[i].extinguishant;
   }
   StepInfo info;
-  info.team_reward = sim_.step(actions_);
+  info.team_reward = sim_.step(actions_, each_physics_step);
   for (int i = 0; i < na; ++i) out.reward[i] = static_cast<float>(info.team_reward);
   float* costs = out.cost.data();
   compute_costs(costs);
@@ -186,6 +191,11 @@ StepInfo Env::step(std::span<const int32_t> a, const ObsBuffers& obs, const Step
 }
 
 StepInfo Env::step_relaxed(std::span<const float> probs, const ObsBuffers& obs, const StepBuffers& out) {
+  return step_relaxed(probs, obs, out, nullptr);
+}
+
+StepInfo Env::step_relaxed(std::span<const float> probs, const ObsBuffers& obs, const StepBuffers& out,
+                           FnRef<void()> each_physics_step) {
   check_span(probs, static_cast<size_t>(n_agents()) * n_actions(), "Env::step_relaxed", "probs", "agents x actions");
   // The masks of the current observation are those options_ hold.
   for (int i = 0; i < n_agents(); ++i) {
@@ -199,7 +209,7 @@ StepInfo Env::step_relaxed(std::span<const float> probs, const ObsBuffers& obs, 
       }
     }
   }
-  return step(relaxed_, obs, out);
+  return step(relaxed_, obs, out, each_physics_step);
 }
 
 void Env::observe(const ObsBuffers& obs) {

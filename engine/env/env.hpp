@@ -145,9 +145,15 @@ class Env {
   // Every span is checked against shapes(); a wrong size throws ShapeError.
   void reset(uint64_t seed, const ObsBuffers& obs);
   StepInfo step(std::span<const int32_t> actions, const ObsBuffers& obs, const StepBuffers& out);
+  // The same, calling back after every physics step of the decision (the
+  // renderer draws its frames there).
+  StepInfo step(std::span<const int32_t> actions, const ObsBuffers& obs, const StepBuffers& out,
+                FnRef<void()> each_physics_step);
   // The relaxed form: per agent a probability (or score) per action
   // (agents x actions); the allowed action with the largest one is taken.
   StepInfo step_relaxed(std::span<const float> probs, const ObsBuffers& obs, const StepBuffers& out);
+  StepInfo step_relaxed(std::span<const float> probs, const ObsBuffers& obs, const StepBuffers& out,
+                        FnRef<void()> each_physics_step);
 
   // Read-only views of the current state. Safe to call from several threads
   // at once, each with its own workspace.

@@ -672,8 +672,22 @@ TEST(Cli, WarehouseRunsRefuseAnotherScenariosCheckpoint) {
   r = run("eval " + run_dir + " --episodes 1");
   ASSERT_EQ(r.status, 0) << r.out;
   for (const char* p : {"idle", "greedy", "assign", "random"}) EXPECT_NE(r.out.find(p), std::string::npos) << r.out;
+  // The trained policy in simulate and render, as a heuristic would be.
+  r = run("simulate " + scen + " --policy " + run_dir + " --episodes 2 -j2 --out " + (dir.path() / "sim").string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("rate_s"), std::string::npos) << r.out;
+  const std::string video = (dir.path() / "trained.mp4").string();
+  r = run("render " + scen + " --policy " + run_dir + " --duration 3 --size 160x96 --out " + video);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_GT(std::filesystem::file_size(video), 1000u);
+  r = run("simulate " + scen + " --policy " + (dir.path() / "no-run").string());
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("neither idle, greedy, assign nor a run directory"), std::string::npos) << r.out;
   std::ofstream(scen, std::ios::app) << "# edited after training\n";
   r = run("eval " + run_dir + " --episodes 1");
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("digest"), std::string::npos) << r.out;
+  r = run("render " + scen + " --policy " + run_dir + " --duration 1 --size 160x96 --out " + video + ".2.mp4");
   EXPECT_EQ(r.status, 1) << r.out;
   EXPECT_NE(r.out.find("digest"), std::string::npos) << r.out;
 }
