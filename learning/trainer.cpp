@@ -280,7 +280,7 @@ bool Trainer::run(const std::function<bool()>& stop, const std::function<void(co
   const int64_t steps0 = s.env_steps, updates0 = s.updates;
   auto vb = s.buf.vec();
   int64_t stop_at = 0;  // env steps by which a requested stop happens, at the latest
-  bool aligned = true;
+  bool aligned = true;   // every episode so far ended together: checkpoints wait for such steps
   while (s.episodes_done < spec_.episodes) {
     s.agent.act(s.buf.obs(), true, s.buf.probs);
     if (s.safe) s.layer.apply(env_, s.agent, s.buf.mask, s.buf.state, s.buf.probs);
@@ -336,6 +336,7 @@ bool Trainer::run(const std::function<bool()>& stop, const std::function<void(co
     // physics blow-up ends an episode early) give no such step, and then the
     // checkpoint is taken anyway and resuming restarts the running episodes.
     const bool boundary = ended == sh.envs;
+    if (ended && !boundary) aligned = false;  // from now on no step need see them all end
     if (!stop_at && stop && stop()) stop_at = s.env_steps + int64_t(sh.episode_steps) * sh.envs;
     const bool stop_now = stop_at && (boundary || s.env_steps >= stop_at);
     const bool finished = s.episodes_done >= spec_.episodes;
@@ -355,9 +356,6 @@ bool Trainer::run(const std::function<bool()>& stop, const std::function<void(co
       write_metrics();
       if (stop_now && !finished) return false;
     }
-    // Whether every episode has ended together so far (then checkpoints wait
-    // for the next such step).
-    if (ended && !boundary) aligned = false;
   }
   return true;
 }
