@@ -290,9 +290,8 @@ UpdateStats Maddpg::update(const ReplayBatch& b) {
     auto logits = m.logits_of(0, grid, vec, mask, false);                  // [B, N, A]
     auto own = gumbel_softmax(logits, m.cfg.temperature, m.gen);           // [B, N, A]
     auto joint = action.unsqueeze(1) * (1 - eye) + own.unsqueeze(2) * eye;  // [B, N(whose Q), N, A]
-    auto ids = torch::eye(N).unsqueeze(0).expand({B, N, N}).reshape({B * N, N});
     auto in = torch::cat({state.unsqueeze(1).expand({B, N, m.S}).reshape({B * N, m.S}),
-                          joint.reshape({B * N, N * A}), ids}, 1);
+                          joint.reshape({B * N, N * A}), m.ids(B)}, 1);
     auto reg = logits.masked_fill(mask.logical_not(), 0).pow(2).sum() / mask.sum().clamp_min(1);
     auto actor_loss = -m.critic[0]->forward(in).mean() + m.cfg.logit_reg * reg;
     m.step(*m.actor_opt[0], *m.actor[0], actor_loss);

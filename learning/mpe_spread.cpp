@@ -81,9 +81,10 @@ void MpeSpread::reset(uint64_t seed, const engine::ObsBuffers& obs) {
   }
 }
 
-void MpeSpread::physics(World& w, const float* probs) const {
+void MpeSpread::physics(World& w, const float* probs) {
   const int n = cfg_.agents;
-  std::vector<std::array<double, 2>> force(n);
+  force_.resize(n);
+  auto& force = force_;
   for (int i = 0; i < n; ++i) {
     const float* p = probs + 5 * i;
     force[i] = {kSensitivity * (double(p[1]) - p[2]), kSensitivity * (double(p[3]) - p[4])};

@@ -76,7 +76,7 @@ class MpeSpread : public MultiEnv {
 
  private:
   void start_episode(int e);
-  void physics(World& w, const float* probs) const;
+  void physics(World& w, const float* probs);
   void observe(int e, float* vec, uint8_t* mask) const;
   double agent_reward(const World& w, int i) const;
   void agent_costs(const World& w, int i, float* out) const;  // cost_kinds values
@@ -92,6 +92,7 @@ class MpeSpread : public MultiEnv {
   std::vector<engine::StepInfo> info_;
   std::vector<float> onehot_;
   std::vector<uint8_t> scratch_mask_;  // masks nobody asked for
+  std::vector<std::array<double, 2>> force_;  // physics' scratch, one per agent
 };
 
 }  // namespace wire::learning

@@ -259,14 +259,12 @@ bool Trainer::run(const std::function<bool()>& stop, const std::function<void(co
   const auto& sh = env_.shapes();
   const TrainConfig& cfg = spec_.cfg;
   const size_t n_metrics = env_.episode_metric_names().size();
+  // The cost models learn first, on episodes of their own; it leaves the
+  // episode counters at 0, where a MADDPG run starts.
+  if (s.safe && !spec_.resume) pretrain_cost_models();
   // Episode k of environment e always starts from the same seed, resumed or not.
   env_.reset(spec_.seed, s.buf.obs());
   env_.state(s.buf.state);
-  if (s.safe && !spec_.resume) {
-    pretrain_cost_models();
-    env_.reset(spec_.seed, s.buf.obs());  // training starts from episode 0, as a MADDPG run does
-    env_.state(s.buf.state);
-  }
   if (!spec_.resume) {
     s.replay.start(s.buf.obs(), s.buf.state);
   } else if (!s.boundary) {

@@ -42,10 +42,11 @@ int run_eval(const EvalArgs& a) {
   learning::configure_threads(a.threads);
   const std::string path = a.run + "/" + a.checkpoint;
   // The target first (from the checkpoint's metadata), then the policy for it.
-  const learning::CheckpointMeta meta = learning::parse_meta(learning::read_checkpoint(path).meta, path);
+  const learning::Checkpoint ck = learning::read_checkpoint(path);
+  const learning::CheckpointMeta meta = learning::parse_meta(ck.meta, path);
   const int envs = std::max(1, std::min(8, a.episodes));
   Target t = make_target(meta.env_id, envs, a.threads);
-  TrainedPolicy policy = load_trained_policy(a.run, a.checkpoint, t.env->shapes(), t.digest);
+  TrainedPolicy policy = load_trained_policy(ck, path, t.env->shapes(), t.digest);
   if (!a.out.empty()) engine::check_output_file(a.out);
   learning::Maddpg& agent = *policy.agent;
   const bool safe = policy.safe;  // Safe-MADDPG acts through its safety layer, as in training

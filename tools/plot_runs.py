@@ -15,15 +15,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-
-def running_mean(v, w):
-    out, s = [], 0.0
-    for i, x in enumerate(v):
-        s += x
-        if i >= w:
-            s -= v[i - w]
-        out.append(s / min(i + 1, w))
-    return out
+from plot_curve import running_mean  # noqa: E402  (beside this file)
 
 
 def main():

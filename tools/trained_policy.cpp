@@ -17,7 +17,11 @@ std::string check_policy_name(const std::string& policy) {
 TrainedPolicy load_trained_policy(const std::string& run, const std::string& checkpoint,
                                   const learning::MultiEnvShapes& shapes, const std::string& digest) {
   const std::string path = run + "/" + checkpoint;
-  const learning::Checkpoint ck = learning::read_checkpoint(path);
+  return load_trained_policy(learning::read_checkpoint(path), path, shapes, digest);
+}
+
+TrainedPolicy load_trained_policy(const learning::Checkpoint& ck, const std::string& path,
+                                  const learning::MultiEnvShapes& shapes, const std::string& digest) {
   TrainedPolicy p;
   p.meta = learning::parse_meta(ck.meta, path);
   learning::CheckpointMeta want = p.meta;

@@ -30,6 +30,10 @@ struct TrainedPolicy {
 // digest is `digest`.
 TrainedPolicy load_trained_policy(const std::string& run, const std::string& checkpoint,
                                   const learning::MultiEnvShapes& shapes, const std::string& digest);
+// The same from a checkpoint already read from `path` (a `last` holds the
+// whole replay: read it once).
+TrainedPolicy load_trained_policy(const learning::Checkpoint& ck, const std::string& path,
+                                  const learning::MultiEnvShapes& shapes, const std::string& digest);
 
 // True when `policy` names a run directory rather than a heuristic.
 bool is_run_directory(const std::string& policy);
