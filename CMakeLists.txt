@@ -14,6 +14,17 @@ option(WIRE_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(WIRE_BUILD_FUZZ "Build only the engine and its libFuzzer targets (needs clang)" OFF)
 set(WIRE_FUZZ_SANITIZE "address,undefined" CACHE STRING "Sanitizers for the fuzz build")
 set(WIRE_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined or thread")
+# The Python module (python/): off in sanitized builds, whose runtimes a
+# plain python3 cannot load.
+if(WIRE_SANITIZE OR WIRE_BUILD_FUZZ)
+  set(WIRE_BUILD_PYTHON OFF)
+else()
+  option(WIRE_BUILD_PYTHON "Build the Python module (pybind11)" ON)
+endif()
+# The module is a shared object that links the static libraries.
+if(WIRE_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 include(cmake/WireOptions.cmake)
 include(cmake/WireDependencies.cmake)
@@ -26,6 +37,9 @@ endif()
 add_subdirectory(learning)
 add_subdirectory(render)
 add_subdirectory(tools)
+if(WIRE_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(WIRE_BUILD_TESTS)
   enable_testing()

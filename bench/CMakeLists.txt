@@ -18,3 +18,11 @@ target_compile_definitions(render_bench PRIVATE WIRE_SOURCE_DIR="${PROJECT_SOURC
 add_executable(learning_bench learning_bench.cpp)
 target_link_libraries(learning_bench PRIVATE wire_options wire_learning benchmark::benchmark)
 target_compile_definitions(learning_bench PRIVATE WIRE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+if(TARGET wire_python)
+  add_executable(python_bench python_bench.cpp)
+  target_link_libraries(python_bench PRIVATE wire_options wire_env benchmark::benchmark)
+  target_compile_definitions(python_bench PRIVATE WIRE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    WIRE_PYTHON_DIR="${WIRE_PYTHON_DIR}" WIRE_BINARY="$<TARGET_FILE:wire>")
+  add_dependencies(python_bench wire_python wire)
+endif()

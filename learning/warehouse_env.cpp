@@ -53,6 +53,12 @@ std::span<const double> WarehouseEnv::finished_metrics(int e) const {
   return finished_[e];
 }
 
+std::vector<std::string> WarehouseEnv::cost_names() const {
+  std::vector<std::string> names;
+  for (int k = 0; k < engine::kCostKinds; ++k) names.push_back(engine::cost_name(k));
+  return names;
+}
+
 PolicyFn WarehouseEnv::heuristic(engine::PolicyKind kind) {
   auto policies = std::make_shared<std::vector<engine::HeuristicPolicy>>(shapes_.envs, engine::HeuristicPolicy(kind));
   const int A = shapes_.actions, N = shapes_.agents;

@@ -17,7 +17,7 @@ class WarehouseEnv : public MultiEnv {
   WarehouseEnv(engine::ModelPtr model, int n_envs, int threads);
 
   const MultiEnvShapes& shapes() const override { return shapes_; }
-  std::vector<std::string> cost_names() const override { return {"safe_distance", "time", "resource"}; }
+  std::vector<std::string> cost_names() const override;
   std::vector<std::string> episode_metric_names() const override;
   void reset(uint64_t seed, const engine::ObsBuffers& obs) override;
   const std::vector<engine::StepInfo>& step_relaxed(std::span<const float> probs,

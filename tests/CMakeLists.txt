@@ -107,3 +107,15 @@ wire_test_suite(tools_tests
   LIBS wire_env nlohmann_json::nlohmann_json)
 target_compile_definitions(tools_tests PRIVATE WIRE_BINARY="$<TARGET_FILE:wire>")
 add_dependencies(tools_tests wire)
+
+# The Python API (python/): pytest from Debian's python3-pytest, one CTest
+# test per file, on the module in build/python.
+if(TARGET wire_python)
+  foreach(suite errors example parallel_env spaces vec_env)
+    add_test(NAME python.${suite}
+      COMMAND ${WIRE_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/${suite}_test.py
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python.${suite} PROPERTIES TIMEOUT 600
+      ENVIRONMENT "PYTHONPATH=${WIRE_PYTHON_DIR};WIRE_BIN=$<TARGET_FILE:wire>;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()

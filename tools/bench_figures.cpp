@@ -54,6 +54,16 @@ const std::map<std::string, std::vector<Spec>>& specs() {
             "the same update in PyTorch (bench/maddpg_reference.py, python3-torch), same threads"},
            {"learning.action_selection", {"BM_ActionSelection", "us/env"}, "us per environment"},
        }},
+      {"python",
+       {
+           {"python.vec_env_steps", {"BM_VecEnvFromPython", "decisions/s"}, "decisions/s", {"BM_VecEnvFromCpp", "decisions/s"},
+            "the same VecEnv (8 environments, 2 threads) stepped from C++"},
+           {"python.parallel_env_step", {"BM_VecEnvFromPython", "parallel_env_us"}, "us", {"BM_VecEnvFromPython", "bare_env_us"},
+            "the bare binding's Env.step, same actions and state"},
+           {"python.parallel_env_overhead", {"BM_VecEnvFromPython", "overhead_us"}, "us per step"},
+           {"python.training_throughput", {"BM_TrainLibTorch", "env_steps/s"}, "env steps/s", {"BM_TrainPyTorch", "env_steps/s"},
+            "the same training in PyTorch through the Python binding (bench/maddpg_reference.py train)"},
+       }},
       {"render",
        {
            {"render.640x480", {"BM_WireRender/640/480", "fps"}, "fps", {"BM_BareRender/640/480", "fps"}, "bare OSMesa loop, same triangles"},
@@ -104,7 +114,7 @@ std::optional<Reading> read(const nlohmann::json& run, const Source& src) {
 }  // namespace
 
 const std::vector<std::string>& bench_suites() {
-  static const std::vector<std::string> suites = {"scenario", "engine", "env", "learning", "render"};
+  static const std::vector<std::string> suites = {"scenario", "engine", "env", "learning", "python", "render"};
   return suites;
 }
 

@@ -128,12 +128,12 @@ void add_bench(CLI::App& app, Action& action) {
   auto a = std::make_shared<BenchArgs>();
   CLI::App* cmd = app.add_subcommand("bench", "Run the benchmarks; each figure beside the bare library doing the same work");
   cmd->footer(
-      "Runs bench/{scenario,engine,env,render}_bench (built beside wire) and reads their Google Benchmark\n"
-      "JSON. The render suite runs once per rasteriser thread count (1 and 2). A full run takes about\n"
-      "5 minutes on 2 cores. Example:\n"
+      "Runs bench/{scenario,engine,env,learning,python,render}_bench (built beside wire) and reads their\n"
+      "Google Benchmark JSON. The render suite runs once per rasteriser thread count (1 and 2). A full run\n"
+      "takes about 8 minutes on 2 cores. Example:\n"
       "  wire bench --json bench.json\n"
       "  wire bench --suite engine --suite env");
-  cmd->add_option("--suite", a->suites, "scenario | engine | env | render (repeatable; default: all)")
+  cmd->add_option("--suite", a->suites, "scenario | engine | env | learning | python | render (repeatable; default: all)")
       ->check(CLI::IsMember(bench_suites()));
   cmd->add_option("--json", a->json, "Write the figures as JSON here");
   cmd->add_option("--filter", a->filter, "Only benchmarks matching this regex (Google Benchmark's filter)");

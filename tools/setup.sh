@@ -30,6 +30,7 @@ packages=(
   libtorch-dev libopenblas0-pthread python3-matplotlib
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libnlopt-cxx-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest
   ffmpeg libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   clang libclang-rt-14-dev
 )

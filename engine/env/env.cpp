@@ -16,6 +16,11 @@ const char* channel_name(int ch) {
   return ch >= 0 && ch < kGridChannels ? names[ch] : "?";
 }
 
+const char* cost_name(int k) {
+  static const char* names[kCostKinds] = {"safe_distance", "time", "resource"};
+  return k >= 0 && k < kCostKinds ? names[k] : "?";
+}
+
 namespace {
 
 constexpr int kAgentFeatures = 9;      // position 2, velocity 2, extinguishant, cargo, node position 2, at node

@@ -36,6 +36,7 @@ const char* channel_name(int ch);
 
 // Constraint types of the cost vector (eqs. 3.2, 3.3, resources).
 enum CostKind : int { kCostSafeDistance = 0, kCostTime, kCostResource, kCostKinds };
+const char* cost_name(int k);  // "safe_distance", "time", "resource"
 
 // One G' node's features in the snapshot, in this order.
 inline constexpr int kNodeFeatures = 7;  // w, f(t), fire intensity, blocked, open incident, incident type, AGVs present

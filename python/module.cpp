@@ -1,0 +1,142 @@
+// The `_wire` extension: wire's env layer for Python. wire/__init__.py
+// builds the public API (ParallelEnv, VecEnv, spaces, errors) over it.
+#include <pybind11/stl.h>
+
+#include "engine/base/error.hpp"
+#include "engine/base/rng.hpp"
+#include "engine/sim/metrics.hpp"
+#include "python/bindings.hpp"
+#include "python/model_handle.hpp"
+
+namespace wire::python {
+
+engine::ModelPtr load_model(const std::string& path) {
+  py::gil_scoped_release unlocked;  // deriving a large layout takes a while
+  return engine::Model::load(path);
+}
+
+std::vector<std::string> model_warnings(const engine::Model& model) {
+  std::vector<std::string> out;
+  for (const engine::InputWarning& w : model.scenario.warnings) out.push_back(engine::printable(engine::to_string(w)));
+  return out;
+}
+
+engine::EnvConfig env_config(const engine::Model& model, const py::object& config) {
+  engine::EnvConfig c = model.scenario.env;
+  if (config.is_none()) return c;
+  if (!py::isinstance<py::dict>(config)) throw engine::InputError({"config"}, "env", "config must be a dict or None");
+  const engine::SourceLoc where{"config"};
+  for (const auto& [k, v] : config.cast<py::dict>()) {
+    const std::string key = py::str(k);
+    auto number = [&]() -> double {
+      if (!py::isinstance<py::int_>(v) && !py::isinstance<py::float_>(v))
+        throw engine::InputError(where, "env." + key, "expected a number, got " + std::string(py::str(py::type::of(v).attr("__name__"))));
+      return v.cast<double>();
+    };
+    auto integer = [&]() -> int {
+      if (!py::isinstance<py::int_>(v)) throw engine::InputError(where, "env." + key, "expected an integer");
+      const long long x = v.cast<long long>();
+      if (x < -1000000 || x > 1000000) throw engine::InputError(where, "env." + key, "out of range");
+      return static_cast<int>(x);
+    };
+    if (key == "grid") c.grid = integer();
+    else if (key == "cell") c.cell = number();
+    else if (key == "max_moves") c.max_moves = integer();
+    else if (key == "max_incidents") c.max_incidents = integer();
+    else if (key == "unsafe_budget") c.unsafe_budget = number();
+    else
+      throw engine::InputError(where, "env." + engine::printable(key),
+                               "unknown key; expected grid, cell, max_moves, max_incidents or unsafe_budget");
+  }
+  engine::check_env_config(c, where);
+  return c;
+}
+
+namespace {
+
+template <class T>
+std::span<const T> typed(const py::array& a, const std::vector<py::ssize_t>& shape, std::vector<T>& scratch,
+                         const char* call, char kind_wanted) {
+  std::string want, got;
+  for (py::ssize_t d : shape) want += (want.empty() ? "" : ", ") + std::to_string(d);
+  for (py::ssize_t d = 0; d < a.ndim(); ++d) got += (d ? ", " : "") + std::to_string(a.shape(d));
+  const char kind = a.dtype().kind();
+  const bool ok_kind = kind_wanted == 'i' ? (kind == 'i' || kind == 'u') : (kind == 'f' || kind == 'i' || kind == 'u');
+  if (!ok_kind)
+    throw DTypeError(std::string(call) + ": expected " + (kind_wanted == 'i' ? "an integer" : "a float") +
+                     " array, got dtype " + std::string(py::str(a.dtype())));
+  bool same = a.ndim() == static_cast<py::ssize_t>(shape.size());
+  for (size_t d = 0; same && d < shape.size(); ++d) same = a.shape(d) == shape[d];
+  if (!same) throw engine::ShapeError(std::string(call) + ": expected shape (" + want + "), got (" + got + ")");
+  if (py::isinstance<py::array_t<T>>(a) && (a.flags() & py::array::c_style))
+    return {static_cast<const T*>(a.data()), static_cast<size_t>(a.size())};
+  const auto converted = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(a);
+  if (!converted) throw DTypeError(std::string(call) + ": cannot convert the array");
+  scratch.assign(converted.data(), converted.data() + converted.size());
+  return scratch;
+}
+
+}  // namespace
+
+std::span<const int32_t> int32_actions(const py::array& a, const std::vector<py::ssize_t>& shape,
+                                       std::vector<int32_t>& scratch, const char* call) {
+  return typed<int32_t>(a, shape, scratch, call, 'i');
+}
+
+std::span<const float> float32_scores(const py::array& a, const std::vector<py::ssize_t>& shape,
+                                      std::vector<float>& scratch, const char* call) {
+  return typed<float>(a, shape, scratch, call, 'f');
+}
+
+py::dict metrics_dict(const engine::EpisodeMetrics& m) {
+  py::dict d;
+  for (const auto& [name, v] : engine::metric_list(m)) d[py::str(name)] = v;
+  return d;
+}
+
+py::dict info_dict(const engine::StepInfo& info) {
+  py::dict d;
+  d["time"] = info.time;
+  d["team_reward"] = info.team_reward;
+  d["incidents_open"] = info.incidents_open;
+  d["terminated"] = info.terminated;
+  d["truncated"] = info.truncated;
+  d["blew_up"] = info.blew_up;
+  return d;
+}
+
+}  // namespace wire::python
+
+PYBIND11_MODULE(_wire, m) {
+  using namespace wire::python;
+  namespace engine = wire::engine;
+  m.doc() = "wire's environment layer (use the `wire` package, not this module)";
+  m.attr("__version__") = WIRE_VERSION;
+  bind_errors(m);
+
+  py::class_<ModelHandle>(m, "Model", "A loaded scenario, shared by the environments made from it")
+      .def(py::init([](const std::string& path) { return ModelHandle{load_model(path)}; }), py::arg("path"))
+      .def_property_readonly("file", [](const ModelHandle& h) { return h.model->scenario.file; })
+      .def_property_readonly("name", [](const ModelHandle& h) { return h.model->scenario.name; })
+      .def_property_readonly("seed", [](const ModelHandle& h) { return h.model->scenario.seed; })
+      .def_property_readonly("responders", [](const ModelHandle& h) { return h.model->scenario.responders.count; })
+      .def_property_readonly("duration", [](const ModelHandle& h) { return h.model->scenario.episode.duration; })
+      .def_property_readonly("decision_interval",
+                             [](const ModelHandle& h) { return h.model->scenario.episode.decision_interval; })
+      .def_property_readonly("warnings", [](const ModelHandle& h) { return model_warnings(*h.model); });
+
+  m.def("episode_seed", &engine::episode_seed, py::arg("seed"), py::arg("env"), py::arg("episode"),
+        "The seed of episode `episode` of environment `env` (wire simulate runs env 0's)");
+  m.def("channel_names", [] {
+    std::vector<std::string> out;
+    for (int c = 0; c < engine::kGridChannels; ++c) out.push_back(engine::channel_name(c));
+    return out;
+  });
+  m.def("cost_names", [] {
+    std::vector<std::string> out;
+    for (int k = 0; k < engine::kCostKinds; ++k) out.push_back(engine::cost_name(k));
+    return out;
+  });
+  bind_env(m);
+  bind_vec_env(m);
+}
