@@ -42,6 +42,7 @@ wire_test_suite(engine_layout_tests
     engine/layout/raster_test.cpp
     engine/layout/scenario_files_test.cpp
     engine/layout/skeleton_test.cpp
+    engine/layout/sweep_test.cpp
   LIBS wire_layout nlohmann_json::nlohmann_json)
 
 wire_test_suite(engine_physics_tests

@@ -7,5 +7,6 @@ add_library(wire_layout STATIC
   op_graph_build.cpp
   raster.cpp
   skeleton.cpp
+  sweep.cpp
 )
 target_link_libraries(wire_layout PUBLIC wire_scenario PRIVATE nlohmann_json::nlohmann_json)

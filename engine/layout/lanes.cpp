@@ -58,7 +58,7 @@ EdgeId add_edge(LaneGraph& L, NodeId a, NodeId b, bool one_way) {
 }  // namespace
 
 LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const OccupancyRaster& r,
-                      const std::vector<uint8_t>& agv_free) {
+                      const std::vector<uint8_t>& agv_free, const FootprintSweep& agv) {
   LaneGraph L;
   L.g.nodes = gp.nodes;
   for (size_t n = 0; n < gp.nodes.size(); ++n) {
@@ -116,8 +116,15 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
       const double turn = std::abs(std::atan2((b - a).x * (d - b).y - (b - a).y * (d - b).x, (b - a).x * (d - b).x + (b - a).y * (d - b).y));
       wide = turn < 1.05;  // 60 degrees: lanes offset at a sharper bend would cross
     }
+    // Each lane on the AGVs' floor, and its footprint clear of solids along
+    // it and through its bends (the raster's clearance is a cell coarse: a
+    // lane 0.27 m from a shelf's end passed it, 8 cm too close).
     for (double side : {1.0, -1.0})
-      for (size_t i = 0; i + 1 < k && wide; ++i) wide = segment_on_mask(r.grid, agv_free, lane_point(i, side), lane_point(i + 1, side), 0.1);
+      for (size_t i = 0; i + 1 < k && wide; ++i) {
+        const Vec2 a = lane_point(i, side), b = lane_point(i + 1, side);
+        wide = segment_on_mask(r.grid, agv_free, a, b, 0.1) && agv.drive(a, b).clear() &&
+               (i == 0 || agv.turn(a, heading(lane_point(i - 1, side), a), heading(a, b)).clear());
+      }
     if (!wide) {
       ++L.one_lane_corridors;
       continue;
@@ -147,14 +154,33 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
     }
     // Crossings from lane to lane at every node (an AGV turns in place), so
     // a shelf on the far side is a crossing away, not a lap round the block.
-    for (size_t i = 1; i + 1 < k; ++i) add_edge(L, ahead[i], back[i], false);
+    // Where the footprint crossing over would touch a solid, there is none.
+    for (size_t i = 1; i + 1 < k; ++i)
+      if (agv.drive(L.g.nodes[ahead[i]].pos, L.g.nodes[back[i]].pos).clear()) add_edge(L, ahead[i], back[i], false);
   }
-  // What stays of G': its edges outside two-lane corridors, two-way.
-  for (size_t e = 0; e < gp.edges.size(); ++e)
-    if (kept[e]) {
-      L.g.edges.push_back(gp.edges[e]);
-      L.one_way.push_back(0);
+  // What stays of G': its edges outside two-lane corridors, two-way, where
+  // the AGV's footprint, aligned with each piece of the way and turning
+  // between them, stays clear (a spur to a face in a tight corner may fit
+  // a responder's footprint and not an AGV's length).
+  for (size_t e = 0; e < gp.edges.size(); ++e) {
+    if (!kept[e]) continue;
+    const std::vector<Vec2>& path = gp.edges[EdgeId(e)].path;
+    SweepHit worst;
+    for (size_t k = 0; k + 1 < path.size(); ++k) {
+      const SweepHit d = agv.drive(path[k], path[k + 1]);
+      if (d.depth > worst.depth) worst = d;
+      if (k == 0) continue;
+      const SweepHit t = agv.turn(path[k], heading(path[k - 1], path[k]), heading(path[k], path[k + 1]));
+      if (t.depth > worst.depth) worst = t;
     }
+    if (!worst.clear()) {
+      ++L.ways_too_narrow;
+      if (worst.depth > L.narrowest.depth) L.narrowest = worst;
+      continue;
+    }
+    L.g.edges.push_back(gp.edges[EdgeId(e)]);
+    L.one_way.push_back(0);
+  }
   L.g.build_adjacency();
   L.junction.assign(L.g.nodes.size(), 0);
   for (size_t n = 0; n < gp.nodes.size(); ++n) L.junction[n] = gp.degree(NodeId(n)) >= 3;
@@ -165,8 +191,13 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
     if (!a.valid()) return n;
     return distance(L.g.nodes[a].pos, p) <= distance(L.g.nodes[b].pos, p) ? a : b;
   };
+  // A shelf whose primary face AGVs cannot reach is served from another.
   L.shelf_node.resize(gp.shelf_node.size());
   for (size_t i = 0; i < gp.shelf_node.size(); ++i) L.shelf_node[i] = nearer(gp.shelf_node[i], s.shelves[i].pos);
+  for (const ShelfAccess& a : gp.access) {
+    NodeId& n = L.shelf_node[static_cast<size_t>(a.shelf)];
+    if (L.g.degree(n) == 0) n = nearer(a.node, s.shelves[static_cast<size_t>(a.shelf)].pos);
+  }
   L.station_node.resize(gp.station_node.size());
   for (size_t i = 0; i < gp.station_node.size(); ++i) L.station_node[i] = nearer(gp.station_node[i], s.stations[i].pos);
   return L;

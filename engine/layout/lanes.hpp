@@ -11,6 +11,7 @@
 #include "engine/base/ids.hpp"
 #include "engine/layout/op_graph.hpp"
 #include "engine/layout/raster.hpp"
+#include "engine/layout/sweep.hpp"
 #include "engine/scenario/scenario.hpp"
 
 namespace wire::engine {
@@ -18,6 +19,8 @@ namespace wire::engine {
 // Centres of two AGVs closer than this may touch: their footprints' diagonal
 // and a margin.
 double agv_clearance(const Scenario& s);
+// What an AGV's footprint keeps from solids and the floor's edge on the lanes.
+inline constexpr double kAgvSolidMargin = 0.01;
 
 struct LaneGraph {
   // Every G' node under its own id (those inside two-lane corridors are left
@@ -29,6 +32,9 @@ struct LaneGraph {
   std::vector<NodeId> shelf_node;    // per shelf: where AGVs load and unload there
   std::vector<NodeId> station_node;  // per station
   int two_lane_corridors = 0, one_lane_corridors = 0;
+  // Ways of G' an AGV's footprint does not fit (left out), and the worst place.
+  int ways_too_narrow = 0;
+  SweepHit narrowest;
 
   // Per G' node n: a node of the lane graph standing for it (n itself, or its
   // lane toward the corridor's higher end when n is inside a two-lane one).
@@ -37,8 +43,10 @@ struct LaneGraph {
   bool drivable(EdgeId e, NodeId from) const { return !one_way[e.index()] || g.edges[e].a == from; }
 };
 
+// A corridor gets two lanes only where an AGV's footprint (`agv`, an exact
+// sweep) drives each lane and turns at each of its bends clear of solids.
 LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const OccupancyRaster& r,
-                      const std::vector<uint8_t>& agv_free);
+                      const std::vector<uint8_t>& agv_free, const FootprintSweep& agv);
 
 // Shortest driving distances to `to` from every node (one-way lanes
 // respected; infinity where it cannot be reached).

@@ -14,6 +14,67 @@ namespace {
 
 // Responders may be larger than AGVs: they start at the depot and must be able
 // to get from there to the shelves.
+// The fleet fits its layout where its footprint turns at every node of G'
+// it drives through (where corridors meet, bend or end: turning in place;
+// the lanes' own nodes are checked by build_lanes), and reaches every
+// station and shelf both ways over the ways it fits (build_lanes leaves the
+// others out). Otherwise refused, naming the narrowest place.
+void check_fleet_fits(const Scenario& s, const Layout& L, const FootprintSweep& agv) {
+  const LaneGraph& lanes = L.lanes;
+  const OperationGraph& g = lanes.g;
+  const Vec3 sz = s.fleet.size;
+  const SourceLoc at = s.fleet.loc.line ? s.fleet.loc : SourceLoc{s.file, 0, 0};
+  const std::string agvs = "AGVs of " + format_number(sz.x) + " x " + format_number(sz.y) + " m";
+  const auto where = [&](const SweepHit& h) {
+    return "(" + format_number(h.at.x) + ", " + format_number(h.at.y) + ") they would overlap " +
+           (h.solid >= 0 ? describe_solid(s, L.solids[static_cast<size_t>(h.solid)]) : std::string("the floor's edge")) +
+           " by " + format_metres(h.depth);
+  };
+  const auto toward = [&](EdgeId e, NodeId n) {  // the way's point next to n
+    const OpEdge& ed = g.edges[e];
+    return ed.a == n ? ed.path[1] : ed.path[ed.path.size() - 2];
+  };
+  SweepHit worst;
+  int places = 0;
+  for (size_t i = 0; i < L.gp.nodes.size(); ++i) {
+    const NodeId n(i);
+    const Vec2 p = g.nodes[n].pos;
+    for (auto in = g.links_begin(n); in != g.links_end(n); ++in) {
+      if (!lanes.drivable(in->edge, in->node)) continue;  // not a way into n
+      for (auto out = g.links_begin(n); out != g.links_end(n); ++out) {
+        if (out->edge == in->edge || !lanes.drivable(out->edge, n)) continue;  // backing out turns nothing
+        const SweepHit h = agv.turn(p, heading(toward(in->edge, n), p), heading(p, toward(out->edge, n)));
+        if (h.clear()) continue;
+        ++places;
+        if (h.depth > worst.depth) worst = h;
+      }
+    }
+  }
+  if (places > 0)
+    throw InputError(at, "fleet.size", agvs + " cannot turn where their ways meet: at " + where(worst) +
+                                           " (the narrowest of " + std::to_string(places) + " turns)");
+  // Every station and shelf, to and from the first station, over what fits.
+  if (lanes.station_node.empty()) return;
+  const NodeId home = lanes.station_node[0];
+  const NodeDistances back = distances_to(lanes, home);
+  std::vector<NodeId> path;
+  const auto unreachable = [&](NodeId n) {
+    if (!std::isfinite(back[n])) return true;
+    drive_path(lanes, home, n, path);
+    return path.empty();
+  };
+  const auto refuse = [&](const std::string& what) {
+    std::string why = lanes.ways_too_narrow > 0 ? "; the narrowest of the " + std::to_string(lanes.ways_too_narrow) +
+                                                      " ways they do not fit: at " + where(lanes.narrowest)
+                                                : std::string();
+    throw InputError(at, "fleet.size", agvs + " cannot reach " + what + " from station '" + s.stations[0].id + "'" + why);
+  };
+  for (size_t i = 1; i < lanes.station_node.size(); ++i)
+    if (unreachable(lanes.station_node[i])) refuse("station '" + s.stations[i].id + "'");
+  for (size_t i = 0; i < lanes.shelf_node.size(); ++i)
+    if (unreachable(lanes.shelf_node[i])) refuse("shelf '" + s.shelves[i].id + "'");
+}
+
 void check_responders(const Scenario& s, Layout& L) {
   const ResponderDef& r = s.responders;
   const double h = 0.5 * std::min(r.size.x, r.size.y);
@@ -151,7 +212,9 @@ Layout derive_layout(const Scenario& s) {
   L.raster = rasterise(s.floor.size, s.floor.raster, L.solids);
   L.agv_half_width = s.fleet.half_width();
   L.gp = build_operation_graph(s, L.solids, L.raster, L.agv_free);
-  L.lanes = build_lanes(s, L.gp, L.raster, L.agv_free);
+  const FootprintSweep agv(L.solids, L.raster, s.floor.size, {s.fleet.size.x, s.fleet.size.y}, kAgvSolidMargin);
+  L.lanes = build_lanes(s, L.gp, L.raster, L.agv_free, agv);
+  check_fleet_fits(s, L, agv);
   L.g = build_physical_graph(s, L.gp);
   check_responders(s, L);
   return L;

@@ -43,6 +43,14 @@ TEST_P(ShippedLanes, DrivableEverywhereApartAndOnTheFloor) {
       EXPECT_GE(distance(p, lanes.g.nodes[m].pos), clearance) << GetParam() << ": lanes " << n << ", " << m;
     }
   }
+  // Every way an AGV drives keeps its footprint, aligned with the way, off
+  // every solid and on the floor (exactly: the raster is a cell coarse).
+  const FootprintSweep agv(L.solids, L.raster, s.floor.size, {s.fleet.size.x, s.fleet.size.y}, 0.0);
+  for (const OpEdge& ed : lanes.g.edges)
+    for (size_t k = 0; k + 1 < ed.path.size(); ++k) {
+      const SweepHit h = agv.drive(ed.path[k], ed.path[k + 1]);
+      EXPECT_TRUE(h.clear()) << GetParam() << ": " << h.depth << " m into solid " << h.solid << " at " << h.at.x << ", " << h.at.y;
+    }
   // A lane's edges are one-way; what is left of G' is not.
   for (size_t e = 0; e < lanes.g.edges.size(); ++e) {
     const OpEdge& ed = lanes.g.edges[e];

@@ -103,11 +103,24 @@ TEST(Layout, AgvWiderThanTheAislesLeavesShelvesUnreachable) {
   // 2.4 m wide AGVs cannot use 2.5 m aisles on a 0.25 m raster: the inner faces
   // close, but each shelf still has an outer face.
   const Scenario s = test::parse(minimal_scenario("fleet: {size: [2.4, 2.4, 0.5]}\nresponders: {size: [0.5, 0.5, 0.5]}\n"));
-  const Layout L = derive_layout(s);
-  for (const ShelfAccess& a : L.gp.access) {
+  const std::vector<Solid> solids = build_solids(s);
+  const OccupancyRaster r = rasterise(s.floor.size, s.floor.raster, solids);
+  std::vector<uint8_t> agv_free;
+  const OperationGraph gp = build_operation_graph(s, solids, r, agv_free);
+  for (const ShelfAccess& a : gp.access) {
     const Shelf& sh = s.shelves[a.shelf];
     EXPECT_FALSE(sh.row == 0 && a.face == Face::pos_y) << sh.id << " inner face used";
     EXPECT_FALSE(sh.row == 1 && a.face == Face::neg_y) << sh.id << " inner face used";
+  }
+  // Their length does not fit the stations by the floor's edge: the layout
+  // is refused, naming the fleet's size and the narrowest place.
+  try {
+    derive_layout(s);
+    FAIL() << "2.4 m AGVs were accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "fleet.size");
+    EXPECT_NE(e.message().find("AGVs of 2.4 x 2.4 m cannot reach station"), std::string::npos) << e.message();
+    EXPECT_NE(e.message().find("the floor's edge by"), std::string::npos) << e.message();
   }
 }
 

@@ -77,13 +77,9 @@ TEST(Simulation, WithoutIncidentsEveryTaskFinishesAndAgvsNeverTouch) {
       }
       EXPECT_EQ(m.ops_done, 20) << file << " seed " << seed << ":" << stuck;
       EXPECT_EQ(m.agv_contacts, 0) << file << " seed " << seed;
-      // Nor shelves and obstacles. Not yet in layout B: an AGV standing at the
-      // access node of a rack's north end, 0.31 m from its face, overlaps it by
-      // up to 0.19 m with its 0.45 m half-length (issue 15, defect 3: G'
-      // ignores the AGV's length). Counted there, not yet zero.
-      if (std::string(file) != "layout-b-3x6.yaml") {
-        EXPECT_EQ(m.agv_static_contacts, 0) << file << " seed " << seed;
-      }
+      // Nor shelves and obstacles (layout B's lanes along its racks' north
+      // ends once passed 8 cm too close: issue 15, defect 3).
+      EXPECT_EQ(m.agv_static_contacts, 0) << file << " seed " << seed;
       EXPECT_EQ(m.blew_up, 0);
     }
   }
