@@ -27,6 +27,18 @@ class ClosedError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+// Raised as wire.Error: a call that needs an episode before reset().
+class NotStartedError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+// Raised as wire.BusyError: a second thread entering an environment.
+class BusyError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+// (std::invalid_argument from the binding and wire's parsers, e.g. a
+// policy or camera name, n_envs out of range, is wire.ArgumentError.)
 
 void bind_errors(py::module_& m);
 void bind_env(py::module_& m);
@@ -45,12 +57,13 @@ py::array_t<T> view(T* data, std::vector<py::ssize_t> shape, py::handle owner) {
   return py::array_t<T>(shape, data, owner);
 }
 
-// `a` as int32 actions of exactly `shape`: a C-contiguous int32 array is read
-// in place, any other integer array is converted into `scratch`. Throws
-// ShapeError or DTypeError naming `call`.
-std::span<const int32_t> int32_actions(const py::array& a, const std::vector<py::ssize_t>& shape,
+// `a` as int32 actions of exactly `shape`, each in 0..n_actions-1: a
+// C-contiguous int32 array is read in place, any other integer array is
+// converted into `scratch` (a value out of int32's range is out of range,
+// not wrapped). Throws ShapeError or DTypeError naming `call`.
+std::span<const int32_t> int32_actions(const py::array& a, const std::vector<py::ssize_t>& shape, int n_actions,
                                        std::vector<int32_t>& scratch, const char* call);
-// The same for float32 scores (step_relaxed).
+// The same for float32 scores (step_relaxed), each finite (ArgumentError).
 std::span<const float> float32_scores(const py::array& a, const std::vector<py::ssize_t>& shape,
                                       std::vector<float>& scratch, const char* call);
 

@@ -38,6 +38,8 @@ class PyEnv {
 
   Env& live(const char* call) const {
     if (!env_) throw ClosedError(std::string("Env.") + call + ": the environment is closed");
+    if (!started_ && std::string(call) != "reset")
+      throw NotStartedError(std::string("Env.") + call + ": no episode yet; call reset() first");
     return *env_;
   }
 
@@ -48,13 +50,14 @@ class PyEnv {
       py::gil_scoped_release unlocked;
       env.reset(seed, st_->obs());
     }
+    started_ = true;
     for (auto& p : policies_) p.reset();
   }
 
   py::dict step(const py::array& actions) {
     Env& env = live("step");
     BusyGuard busy(busy_, "Env.step");
-    const auto a = int32_actions(actions, {sh_.agents}, scratch_i_, "Env.step: actions");
+    const auto a = int32_actions(actions, {sh_.agents}, sh_.actions, scratch_i_, "Env.step: actions");
     engine::StepInfo info;
     {
       py::gil_scoped_release unlocked;
@@ -139,7 +142,7 @@ class PyEnv {
   }
 
   void close() {
-    BusyGuard busy(busy_, "Env.close");
+    BusyGuard busy(busy_, BusyGuard::Wait{});
     frames_.reset();
     env_.reset();
   }
@@ -147,6 +150,7 @@ class PyEnv {
   const engine::EnvShapes& shapes() const { return sh_; }
   const py::object& buffer(const char* name) const { return views_.at(name); }
   bool closed() const { return !env_; }
+  bool started() const { return started_; }
   double constraint_threshold() const {
     BusyGuard busy(busy_, "Env.constraint_threshold");
     return live("constraint_threshold").constraint_threshold();
@@ -176,6 +180,7 @@ class PyEnv {
   std::vector<float> scratch_f_;
   std::unique_ptr<FrameRenderer> frames_;
   std::string camera_;
+  bool started_ = false;  // reset() called
   mutable std::atomic<bool> busy_{false};  // every call that reads or moves the env
 };
 
@@ -212,6 +217,7 @@ void bind_env(py::module_& m) {
       .def("metrics", &PyEnv::metrics)
       .def("close", &PyEnv::close)
       .def_property_readonly("closed", &PyEnv::closed)
+      .def_property_readonly("started", &PyEnv::started)
       .def_property_readonly("time", &PyEnv::time)
       .def_property_readonly("done", &PyEnv::done)
       .def_property_readonly("shapes", [](const PyEnv& e) { return shapes_dict(e.shapes()); })

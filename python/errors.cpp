@@ -30,6 +30,12 @@ void bind_errors(py::module_&) {
       raise("DTypeError", py::make_tuple(e.what()));
     } catch (const ClosedError& e) {
       raise("ClosedError", py::make_tuple(e.what()));
+    } catch (const NotStartedError& e) {
+      raise("Error", py::make_tuple(e.what()));
+    } catch (const BusyError& e) {
+      raise("BusyError", py::make_tuple(e.what()));
+    } catch (const std::invalid_argument& e) {
+      raise("ArgumentError", py::make_tuple(e.what()));
     } catch (const render::RenderError& e) {
       raise("RenderError", py::make_tuple(e.what()));
     } catch (const engine::OutputError& e) {

@@ -18,12 +18,16 @@ struct FrameRenderer::Impl {
   double last_time = -1;  // simulated time of the last frame; < 0 before the first
 };
 
-FrameRenderer::FrameRenderer(engine::ModelPtr model, int width, int height, const std::string& camera) {
+void check_camera(const engine::Model& model, const std::string& camera) {
   const render::CameraSpec spec = render::parse_camera(camera);
-  if (spec.kind == render::CameraKind::follow && spec.responder >= model->scenario.responders.count)
+  if (spec.kind == render::CameraKind::follow && spec.responder >= model.scenario.responders.count)
     throw std::invalid_argument("camera " + camera + ": the scenario has " +
-                                std::to_string(model->scenario.responders.count) + " responders");
-  impl_ = std::make_unique<Impl>(std::move(model), width, height, spec);
+                                std::to_string(model.scenario.responders.count) + " responders");
+}
+
+FrameRenderer::FrameRenderer(engine::ModelPtr model, int width, int height, const std::string& camera) {
+  check_camera(*model, camera);
+  impl_ = std::make_unique<Impl>(std::move(model), width, height, render::parse_camera(camera));
 }
 
 FrameRenderer::~FrameRenderer() = default;

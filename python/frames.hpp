@@ -11,6 +11,10 @@
 
 namespace wire::python {
 
+// `camera` ("top", "iso" or "follow:N") checked against the scenario;
+// throws std::invalid_argument saying what is accepted.
+void check_camera(const engine::Model& model, const std::string& camera);
+
 class FrameRenderer {
  public:
   // camera: "top", "iso" or "follow:N"; throws std::invalid_argument for a bad

@@ -2,10 +2,13 @@
 // builds the public API (ParallelEnv, VecEnv, spaces, errors) over it.
 #include <pybind11/stl.h>
 
+#include <cmath>
+
 #include "engine/base/error.hpp"
 #include "engine/base/rng.hpp"
 #include "engine/sim/metrics.hpp"
 #include "python/bindings.hpp"
+#include "python/frames.hpp"
 #include "python/model_handle.hpp"
 
 namespace wire::python {
@@ -28,14 +31,20 @@ engine::EnvConfig env_config(const engine::Model& model, const py::object& confi
   const engine::SourceLoc where{"config"};
   for (const auto& [k, v] : config.cast<py::dict>()) {
     const std::string key = py::str(k);
+    // Python and NumPy numbers alike; a bool is not a number here.
+    const bool is_bool = py::isinstance<py::bool_>(v) || py::str(py::type::of(v).attr("__name__")).cast<std::string>() == "bool_";
     auto number = [&]() -> double {
-      if (!py::isinstance<py::int_>(v) && !py::isinstance<py::float_>(v))
+      if (is_bool || py::isinstance<py::str>(v) || !PyNumber_Check(v.ptr()))
         throw engine::InputError(where, "env." + key, "expected a number, got " + std::string(py::str(py::type::of(v).attr("__name__"))));
-      return v.cast<double>();
+      return py::float_(py::reinterpret_borrow<py::object>(v)).cast<double>();
     };
     auto integer = [&]() -> int {
-      if (!py::isinstance<py::int_>(v)) throw engine::InputError(where, "env." + key, "expected an integer");
-      const long long x = v.cast<long long>();
+      PyObject* index = is_bool ? nullptr : PyNumber_Index(v.ptr());
+      if (!index) {
+        PyErr_Clear();
+        throw engine::InputError(where, "env." + key, "expected an integer, got " + std::string(py::str(py::type::of(v).attr("__name__"))));
+      }
+      const long long x = py::reinterpret_steal<py::int_>(index).cast<long long>();
       if (x < -1000000 || x > 1000000) throw engine::InputError(where, "env." + key, "out of range");
       return static_cast<int>(x);
     };
@@ -54,38 +63,83 @@ engine::EnvConfig env_config(const engine::Model& model, const py::object& confi
 
 namespace {
 
-template <class T>
-std::span<const T> typed(const py::array& a, const std::vector<py::ssize_t>& shape, std::vector<T>& scratch,
-                         const char* call, char kind_wanted) {
-  std::string want, got;
-  for (py::ssize_t d : shape) want += (want.empty() ? "" : ", ") + std::to_string(d);
+std::string shape_text(const py::array& a) {
+  std::string got;
   for (py::ssize_t d = 0; d < a.ndim(); ++d) got += (d ? ", " : "") + std::to_string(a.shape(d));
-  const char kind = a.dtype().kind();
-  const bool ok_kind = kind_wanted == 'i' ? (kind == 'i' || kind == 'u') : (kind == 'f' || kind == 'i' || kind == 'u');
-  if (!ok_kind)
-    throw DTypeError(std::string(call) + ": expected " + (kind_wanted == 'i' ? "an integer" : "a float") +
-                     " array, got dtype " + std::string(py::str(a.dtype())));
+  return "(" + got + ")";
+}
+
+void check_shape(const py::array& a, const std::vector<py::ssize_t>& shape, const char* call) {
   bool same = a.ndim() == static_cast<py::ssize_t>(shape.size());
   for (size_t d = 0; same && d < shape.size(); ++d) same = a.shape(d) == shape[d];
-  if (!same) throw engine::ShapeError(std::string(call) + ": expected shape (" + want + "), got (" + got + ")");
-  if (py::isinstance<py::array_t<T>>(a) && (a.flags() & py::array::c_style))
-    return {static_cast<const T*>(a.data()), static_cast<size_t>(a.size())};
-  const auto converted = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(a);
-  if (!converted) throw DTypeError(std::string(call) + ": cannot convert the array");
-  scratch.assign(converted.data(), converted.data() + converted.size());
-  return scratch;
+  if (same) return;
+  std::string want;
+  for (py::ssize_t d : shape) want += (want.empty() ? "" : ", ") + std::to_string(d);
+  throw engine::ShapeError(std::string(call) + ": expected shape (" + want + "), got " + shape_text(a));
+}
+
+// "[e, i]" of flat index k in an array of `shape`.
+std::string index_text(size_t k, const std::vector<py::ssize_t>& shape) {
+  std::string out;
+  for (size_t d = shape.size(); d-- > 0;) {
+    out = std::to_string(k % size_t(shape[d])) + (out.empty() ? "" : ", ") + out;
+    k /= size_t(shape[d]);
+  }
+  return "[" + out + "]";
 }
 
 }  // namespace
 
-std::span<const int32_t> int32_actions(const py::array& a, const std::vector<py::ssize_t>& shape,
+std::span<const int32_t> int32_actions(const py::array& a, const std::vector<py::ssize_t>& shape, int n_actions,
                                        std::vector<int32_t>& scratch, const char* call) {
-  return typed<int32_t>(a, shape, scratch, call, 'i');
+  const char kind = a.dtype().kind();
+  if (kind != 'i' && kind != 'u')
+    throw DTypeError(std::string(call) + ": expected an integer array, got dtype " + std::string(py::str(a.dtype())));
+  check_shape(a, shape, call);
+  std::span<const int32_t> out;
+  if (py::isinstance<py::array_t<int32_t>>(a) && (a.flags() & py::array::c_style)) {
+    out = {static_cast<const int32_t*>(a.data()), static_cast<size_t>(a.size())};
+  } else {
+    // Through int64, so a value int32 cannot hold is seen, not wrapped
+    // (uint64 past int64's range wraps negative: out of range as well).
+    const auto wide = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
+    if (!wide) throw DTypeError(std::string(call) + ": cannot read the array as integers");
+    scratch.resize(size_t(wide.size()));
+    for (size_t k = 0; k < scratch.size(); ++k) {
+      const int64_t v = wide.data()[k];
+      if (v < 0 || v >= n_actions)
+        throw engine::ShapeError(std::string(call) + index_text(k, shape) + " = " + std::to_string(v) +
+                                 " is not an action (0.." + std::to_string(n_actions - 1) + ")");
+      scratch[k] = static_cast<int32_t>(v);
+    }
+    out = scratch;
+  }
+  for (size_t k = 0; k < out.size(); ++k)
+    if (out[k] < 0 || out[k] >= n_actions)
+      throw engine::ShapeError(std::string(call) + index_text(k, shape) + " = " + std::to_string(out[k]) +
+                               " is not an action (0.." + std::to_string(n_actions - 1) + ")");
+  return out;
 }
 
 std::span<const float> float32_scores(const py::array& a, const std::vector<py::ssize_t>& shape,
                                       std::vector<float>& scratch, const char* call) {
-  return typed<float>(a, shape, scratch, call, 'f');
+  const char kind = a.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u')
+    throw DTypeError(std::string(call) + ": expected a float array, got dtype " + std::string(py::str(a.dtype())));
+  check_shape(a, shape, call);
+  std::span<const float> out;
+  if (py::isinstance<py::array_t<float>>(a) && (a.flags() & py::array::c_style)) {
+    out = {static_cast<const float*>(a.data()), static_cast<size_t>(a.size())};
+  } else {
+    const auto f = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
+    if (!f) throw DTypeError(std::string(call) + ": cannot read the array as floats");
+    scratch.assign(f.data(), f.data() + f.size());
+    out = scratch;
+  }
+  for (size_t k = 0; k < out.size(); ++k)
+    if (!std::isfinite(out[k]))
+      throw std::invalid_argument(std::string(call) + index_text(k, shape) + " is not finite");
+  return out;
 }
 
 py::dict metrics_dict(const engine::EpisodeMetrics& m) {
@@ -127,6 +181,8 @@ PYBIND11_MODULE(_wire, m) {
 
   m.def("episode_seed", &engine::episode_seed, py::arg("seed"), py::arg("env"), py::arg("episode"),
         "The seed of episode `episode` of environment `env` (wire simulate runs env 0's)");
+  m.def("check_camera", [](const ModelHandle& h, const std::string& camera) { check_camera(*h.model, camera); },
+        py::arg("model"), py::arg("camera"), "Raises ArgumentError unless camera is top, iso or follow:N of the scenario");
   m.def("channel_names", [] {
     std::vector<std::string> out;
     for (int c = 0; c < engine::kGridChannels; ++c) out.push_back(engine::channel_name(c));

@@ -5,6 +5,8 @@
 
 #include <atomic>
 #include <memory>
+#include <string>
+#include <thread>
 
 #include "engine/env/env_buffers.hpp"
 #include "python/bindings.hpp"
@@ -28,7 +30,13 @@ struct SharedStorage {
 class BusyGuard {
  public:
   BusyGuard(std::atomic<bool>& busy, const char* what) : busy_(busy) {
-    if (busy_.exchange(true)) throw std::runtime_error(std::string(what) + ": called from two threads at once");
+    if (busy_.exchange(true)) throw BusyError(std::string(what) + ": called from two threads at once");
+  }
+  // Waits (the GIL let go) for the call in progress to end: close().
+  struct Wait {};
+  BusyGuard(std::atomic<bool>& busy, Wait) : busy_(busy) {
+    py::gil_scoped_release unlocked;
+    while (busy_.exchange(true)) std::this_thread::yield();
   }
   ~BusyGuard() { busy_.store(false); }
   BusyGuard(const BusyGuard&) = delete;

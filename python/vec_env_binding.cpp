@@ -40,23 +40,33 @@ class PyVecEnv {
 
   VecEnv& live(const char* call) const {
     if (!vec_) throw ClosedError(std::string("VecEnv.") + call + ": the environment is closed");
+    if (!started_ && std::string(call) != "reset")
+      throw NotStartedError(std::string("VecEnv.") + call + ": no episode yet; call reset() first");
     return *vec_;
   }
 
-  py::tuple reset(uint64_t seed) {
+  // Environment e starts its episode first[e] of `seed` (empty: episode 0).
+  py::tuple reset(uint64_t seed, const std::vector<int>& first) {
     VecEnv& v = live("reset");
     BusyGuard busy(busy_, "VecEnv.reset");
+    if (!first.empty() && first.size() != size_t(v.n_envs()))
+      throw engine::ShapeError("VecEnv.reset: first has " + std::to_string(first.size()) + " entries, expected " +
+                               std::to_string(v.n_envs()));
+    for (int f : first)
+      if (f < 0) throw std::invalid_argument("VecEnv.reset: a first episode is negative");
     {
       py::gil_scoped_release unlocked;
-      v.reset(seed, (*st_)->obs());
+      if (first.empty()) v.reset(seed, (*st_)->obs());
+      else v.reset(seed, (*st_)->obs(), first);
     }
+    started_ = true;
     return obs_;
   }
 
   py::tuple step(const py::array& actions) {
     VecEnv& v = live("step");
     BusyGuard busy(busy_, "VecEnv.step");
-    const auto a = int32_actions(actions, {v.n_envs(), sh_.agents}, scratch_i_, "VecEnv.step: actions");
+    const auto a = int32_actions(actions, {v.n_envs(), sh_.agents}, sh_.actions, scratch_i_, "VecEnv.step: actions");
     {
       py::gil_scoped_release unlocked;
       v.step(a, (*st_)->vec());
@@ -79,7 +89,7 @@ class PyVecEnv {
   template <class T, class Fill>
   py::array_t<T> batched(const char* call, std::vector<py::ssize_t> shape, Fill fill) {
     VecEnv& v = live(call);
-    BusyGuard busy(busy_, call);
+    BusyGuard busy(busy_, ("VecEnv." + std::string(call)).c_str());
     py::array_t<T> out(shape);
     const std::span<T> span(out.mutable_data(), size_t(out.size()));
     {
@@ -104,7 +114,7 @@ class PyVecEnv {
   }
 
   void close() {
-    BusyGuard busy(busy_, "VecEnv.close");
+    BusyGuard busy(busy_, BusyGuard::Wait{});
     py::gil_scoped_release unlocked;  // joins the pool
     vec_.reset();
   }
@@ -126,6 +136,7 @@ class PyVecEnv {
   py::tuple obs_, final_obs_, result_;
   std::vector<int32_t> scratch_i_;
   std::vector<float> scratch_f_;
+  bool started_ = false;  // reset() called
   mutable std::atomic<bool> busy_{false};  // every call that reads or moves the environments
 };
 
@@ -135,24 +146,24 @@ void bind_vec_env(py::module_& m) {
   py::class_<PyVecEnv>(m, "VecEnv", "E environments on a thread pool; step returns views valid until the next step")
       .def(py::init<const ModelHandle&, int, int, const py::object&>(), py::arg("model"), py::arg("n_envs"),
            py::arg("threads"), py::arg("config") = py::none())
-      .def("reset", &PyVecEnv::reset, py::arg("seed"))
+      .def("reset", &PyVecEnv::reset, py::arg("seed"), py::arg("first") = std::vector<int>{})
       .def("step", &PyVecEnv::step, py::arg("actions"))
       .def("step_relaxed", &PyVecEnv::step_relaxed, py::arg("scores"))
       .def("state",
            [](PyVecEnv& v) {
-             return v.batched<float>("VecEnv.state", {v.n_envs(), py::ssize_t(v.shapes().state_size)},
+             return v.batched<float>("state", {v.n_envs(), py::ssize_t(v.shapes().state_size)},
                                      [](VecEnv& e, std::span<float> s) { e.state(s); });
            })
       .def("constraint_matrix",
            [](PyVecEnv& v) {
              const auto& s = v.shapes();
-             return v.batched<uint8_t>("VecEnv.constraint_matrix", {v.n_envs(), s.agents, s.grid, s.grid},
+             return v.batched<uint8_t>("constraint_matrix", {v.n_envs(), s.agents, s.grid, s.grid},
                                        [](VecEnv& e, std::span<uint8_t> o) { e.constraint_matrix(o); });
            })
       .def("graph_snapshot",
            [](PyVecEnv& v) {
              const auto& s = v.shapes();
-             return v.batched<float>("VecEnv.graph_snapshot", {v.n_envs(), py::ssize_t(s.nodes), s.node_features},
+             return v.batched<float>("graph_snapshot", {v.n_envs(), py::ssize_t(s.nodes), s.node_features},
                                      [](VecEnv& e, std::span<float> o) { e.graph_snapshot(o); });
            })
       .def("infos", &PyVecEnv::infos)

@@ -2,7 +2,7 @@
 """Random responders on a wire scenario, through the PettingZoo-style API and
 through the batched VecEnv; prints what each episode scored.
 
-    PYTHONPATH=build/python python3 examples/python/random_rollout.py [SCENARIO] [EPISODES]
+    PYTHONPATH=build/python /usr/bin/python3 examples/python/random_rollout.py [SCENARIO] [EPISODES]
 """
 import sys
 import time

@@ -12,14 +12,14 @@ on wire's thread pool and returns NumPy views of wire's buffers. docs/python.md
 tells the whole API.
 """
 from wire._wire import Model, __version__, channel_names, cost_names, episode_seed
-from wire.errors import (ClosedError, DTypeError, Error, RenderError, ScenarioError, ScenarioWarning,
-                         ShapeError)
+from wire.errors import (ArgumentError, BusyError, ClosedError, DTypeError, Error, RenderError, ScenarioError,
+                         ScenarioWarning, ShapeError)
 from wire.parallel_env import ParallelEnv
 from wire.spaces import Box, Dict, Discrete
 from wire.vec_env import VecEnv
 
 __all__ = [
-    "Box", "ClosedError", "DTypeError", "Dict", "Discrete", "Error", "Model", "ParallelEnv", "RenderError",
+    "ArgumentError", "Box", "BusyError", "ClosedError", "DTypeError", "Dict", "Discrete", "Error", "Model", "ParallelEnv", "RenderError",
     "ScenarioError", "ScenarioWarning", "ShapeError", "VecEnv", "channel_names", "cost_names", "episode_seed",
     "load",
 ]
@@ -29,4 +29,4 @@ def load(scenario_path):
     """The scenario at `scenario_path`, loaded once and shared by the
     environments made from it (ParallelEnv and VecEnv take it in place of a path)."""
     from wire.parallel_env import _model
-    return _model(scenario_path, stacklevel=3)
+    return _model(scenario_path, stacklevel=2)

@@ -28,6 +28,14 @@ class DTypeError(Error, TypeError):
     """An array of the wrong element type (actions must be integers)."""
 
 
+class ArgumentError(Error, ValueError):
+    """A bad argument: a seed, size, count, camera or policy name wire cannot use."""
+
+
+class BusyError(Error, RuntimeError):
+    """A second thread calling into an environment another thread is inside."""
+
+
 class ClosedError(Error, RuntimeError):
     """A call on an environment after close()."""
 

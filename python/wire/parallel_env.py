@@ -13,17 +13,38 @@ import warnings
 import numpy as np
 
 from wire import _wire
-from wire.errors import ClosedError, DTypeError, Error, ScenarioWarning, ShapeError
+from wire.errors import ArgumentError, ClosedError, DTypeError, Error, ScenarioWarning, ShapeError
 from wire.spaces import Box, Dict, Discrete
 
 
 def _model(scenario, stacklevel):
     if isinstance(scenario, _wire.Model):
         return scenario
-    model = _wire.Model(os.fspath(scenario))
+    try:
+        path = os.fspath(scenario)
+    except TypeError:
+        raise ArgumentError(f"a scenario is a path or a wire.Model, not {type(scenario).__name__}") from None
+    if isinstance(path, bytes):
+        path = os.fsdecode(path)
+    if "\0" in path:
+        raise ArgumentError(f"scenario path {path!r} holds a NUL character")
+    model = _wire.Model(path)
     for w in model.warnings:
         warnings.warn(w, ScenarioWarning, stacklevel=stacklevel + 1)
     return model
+
+
+def _integer(value, what, low, high):
+    """`value` as an int in [low, high]: Python and NumPy integers only."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise ArgumentError(f"{what} must be an integer, got {value!r}")
+    if not low <= int(value) <= high:
+        raise ArgumentError(f"{what} must be in {low}..{high}, got {int(value)}")
+    return int(value)
+
+
+def _seed(seed):
+    return _integer(seed, "seed", 0, 2**64 - 1)
 
 
 def action_names(n_actions):
@@ -63,9 +84,15 @@ class ParallelEnv:
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode {render_mode!r}: wire renders only 'rgb_array' (or None)")
         self._model = _model(scenario_path, stacklevel=2)
+        if not isinstance(render_size, (tuple, list)) or len(render_size) != 2:
+            raise ArgumentError(f"render_size must be (width, height), got {render_size!r}")
+        self.render_size = (_integer(render_size[0], "render_size's width", 1, 2**31 - 1),
+                            _integer(render_size[1], "render_size's height", 1, 2**31 - 1))
+        if not isinstance(camera, str):
+            raise ArgumentError(f"camera must be 'iso', 'top' or 'follow:N', got {camera!r}")
+        _wire.check_camera(self._model, camera)
         self._env = _wire.Env(self._model, config)
         self.render_mode = render_mode
-        self.render_size = (int(render_size[0]), int(render_size[1]))
         self.camera = camera
         self.constraints = bool(constraints)
         self.shapes = self._env.shapes
@@ -78,6 +105,16 @@ class ParallelEnv:
         self.cost_names = _wire.cost_names()
         self._seed = self._model.seed
         self._episode = 0
+
+    @property
+    def unwrapped(self):
+        return self
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
 
     @property
     def num_agents(self):
@@ -99,7 +136,7 @@ class ParallelEnv:
 
     def reset(self, seed=None, options=None):
         if seed is not None:
-            self._seed, self._episode = int(seed), 0
+            self._seed, self._episode = _seed(seed), 0
         self._env.reset(_wire.episode_seed(self._seed, 0, self._episode))
         self._episode += 1
         self.agents = list(self.possible_agents)
@@ -111,17 +148,21 @@ class ParallelEnv:
         if not self.agents:
             raise Error("ParallelEnv.step: no episode is running; call reset()")
         a = np.zeros(len(self.possible_agents), np.int32)
+        n = self.shapes["actions"]
+        for agent in actions:
+            if agent not in self.action_spaces:
+                raise ShapeError(f"ParallelEnv.step: no agent {agent!r}")
         for i, agent in enumerate(self.possible_agents):
             if agent not in actions:
                 raise ShapeError(f"ParallelEnv.step: no action for {agent}")
             x = actions[agent]
-            if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, np.integer, np.ndarray)) or \
-                    (isinstance(x, np.ndarray) and (x.shape != () or x.dtype.kind not in "iu")):
+            if isinstance(x, np.ndarray) and x.shape == ():
+                x = x[()]
+            if isinstance(x, (bool, np.bool_)) or not isinstance(x, (int, np.integer)):
                 raise DTypeError(f"ParallelEnv.step: the action of {agent} must be an integer, got {x!r}")
-            a[i] = int(x) if -2**31 <= int(x) < 2**31 else -1
-        for agent in actions:
-            if agent not in self.action_spaces:
-                raise ShapeError(f"ParallelEnv.step: no agent {agent!r}")
+            if not 0 <= int(x) < n:
+                raise ShapeError(f"ParallelEnv.step: the action of {agent} is {int(x)}, not an action (0..{n - 1})")
+            a[i] = x
         info = self._env.step(a)
         reward = self._env.reward
         rewards = {agent: float(reward[i]) for i, agent in enumerate(self.possible_agents)}

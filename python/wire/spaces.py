@@ -24,20 +24,40 @@ class Space:
 
 
 class Box(Space):
-    """Arrays of `shape` with every element in [low, high]."""
+    """Arrays of `shape` with every element in [low, high]. `low` and
+    `high` may be scalars (then `shape` is needed) or arrays (which give it)."""
 
-    def __init__(self, low, high, shape, dtype=np.float32, seed=None):
+    def __init__(self, low, high, shape=None, dtype=np.float32, seed=None):
+        if shape is None:
+            shape = np.broadcast_shapes(np.shape(low), np.shape(high))
         super().__init__(shape, dtype, seed)
-        self.low = np.full(self.shape, low, dtype=self.dtype)
-        self.high = np.full(self.shape, high, dtype=self.dtype)
+        self.low = np.broadcast_to(np.asarray(low, dtype=self.dtype), self.shape).copy()
+        self.high = np.broadcast_to(np.asarray(high, dtype=self.dtype), self.shape).copy()
+        if np.any(self.low > self.high):
+            raise ValueError("Box: low above high")
 
     def sample(self):
-        lo = np.where(np.isfinite(self.low), self.low, -1.0)
-        hi = np.where(np.isfinite(self.high), self.high, 1.0)
-        return self._rng.uniform(lo, hi, self.shape).astype(self.dtype)
+        """Uniform where bounded (integers: high included), as Gymnasium:
+        normal where unbounded both ways, exponential where one way."""
+        lo, hi = self.low.astype(np.float64), self.high.astype(np.float64)
+        if self.dtype.kind in "iu":
+            return self._rng.integers(lo, hi, self.shape, endpoint=True).astype(self.dtype)
+        out = np.empty(self.shape)
+        both, below, above = np.isfinite(lo) & np.isfinite(hi), np.isfinite(lo) & ~np.isfinite(hi), \
+            ~np.isfinite(lo) & np.isfinite(hi)
+        none = ~np.isfinite(lo) & ~np.isfinite(hi)
+        out[both] = self._rng.uniform(lo[both], hi[both])
+        out[below] = lo[below] + self._rng.exponential(size=below.sum())
+        out[above] = hi[above] - self._rng.exponential(size=above.sum())
+        out[none] = self._rng.normal(size=none.sum())
+        return out.astype(self.dtype)
 
     def contains(self, x):
-        x = np.asarray(x)
+        if not isinstance(x, np.ndarray):
+            try:
+                x = np.asarray(x, dtype=self.dtype)
+            except (ValueError, TypeError):
+                return False
         return (x.shape == self.shape and np.can_cast(x.dtype, self.dtype)
                 and bool(np.all(x >= self.low)) and bool(np.all(x <= self.high)))
 
@@ -46,7 +66,8 @@ class Box(Space):
                 and np.array_equal(self.low, other.low) and np.array_equal(self.high, other.high))
 
     def __repr__(self):
-        lo, hi = self.low.flat[0], self.high.flat[0]
+        same = self.low.size and np.all(self.low == self.low.flat[0]) and np.all(self.high == self.high.flat[0])
+        lo, hi = (self.low.flat[0], self.high.flat[0]) if same else (self.low, self.high)
         return f"Box({lo}, {hi}, {self.shape}, {self.dtype})"
 
 
@@ -55,6 +76,11 @@ class Discrete(Space):
 
     def __init__(self, n, seed=None, start=0):
         super().__init__((), np.int64, seed)
+        for name, v in (("n", n), ("start", start)):
+            if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, np.integer)):
+                raise TypeError(f"Discrete: {name} must be an integer, got {v!r}")
+        if n <= 0:
+            raise ValueError(f"Discrete: n must be positive, got {n}")
         self.n, self.start = int(n), int(start)
 
     def sample(self, mask=None):
@@ -65,6 +91,8 @@ class Discrete(Space):
         mask = np.asarray(mask)
         if mask.shape != (self.n,):
             raise ValueError(f"mask has shape {mask.shape}, expected ({self.n},)")
+        if mask.dtype not in (np.int8, np.uint8, np.bool_) or not np.all((mask == 0) | (mask == 1)):
+            raise ValueError("mask must hold 0 and 1 (int8, uint8 or bool)")
         allowed = np.flatnonzero(mask)
         if allowed.size == 0:
             return self.start
@@ -85,20 +113,29 @@ class Discrete(Space):
 
 
 class Dict(Space):
-    """A dict of named spaces."""
+    """A dict of named spaces (a mapping of them, or keywords)."""
 
-    def __init__(self, spaces, seed=None):
-        super().__init__(None, None, seed)
-        self.spaces = dict(spaces)
+    def __init__(self, spaces=None, seed=None, **kwargs):
+        super().__init__(None, None, None)
+        self.spaces = dict(spaces or {}, **kwargs)
+        if seed is not None:
+            self.seed(seed)
 
     def seed(self, seed=None):
+        """One seed for all (each subspace gets its own, drawn from it), or
+        a dict of seeds by name."""
+        if isinstance(seed, dict):
+            for k, v in seed.items():
+                self.spaces[k].seed(v)
+            return seed
         rng = np.random.default_rng(seed)
         for s in self.spaces.values():
             s.seed(int(rng.integers(2**63)))
         return [seed]
 
-    def sample(self):
-        return {k: s.sample() for k, s in self.spaces.items()}
+    def sample(self, mask=None):
+        mask = mask or {}
+        return {k: s.sample(mask[k]) if k in mask else s.sample() for k, s in self.spaces.items()}
 
     def contains(self, x):
         return (isinstance(x, dict) and x.keys() == self.spaces.keys()
@@ -107,8 +144,20 @@ class Dict(Space):
     def __getitem__(self, key):
         return self.spaces[key]
 
+    def __iter__(self):
+        return iter(self.spaces)
+
+    def __len__(self):
+        return len(self.spaces)
+
     def keys(self):
         return self.spaces.keys()
+
+    def values(self):
+        return self.spaces.values()
+
+    def items(self):
+        return self.spaces.items()
 
     def __eq__(self, other):
         return isinstance(other, Dict) and self.spaces == other.spaces

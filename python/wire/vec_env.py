@@ -7,12 +7,15 @@ in a step has already started its next one: its slice of the observation is
 the new episode's first, and final_obs holds what the finished one ended on.
 Environment e's episode k is seeded by wire.episode_seed(seed, e, k), so
 results do not depend on `threads`, and environment 0 replays
-`wire simulate --seed SEED`.
+`wire simulate --seed SEED`. reset(seed=S) starts every environment at its
+episode 0 of S; reset() without a seed goes on with each environment's next
+episode, as ParallelEnv.reset() does.
 """
 import numpy as np
 
 from wire import _wire
-from wire.parallel_env import _model, action_names, observation_space_of
+from wire.errors import ArgumentError
+from wire.parallel_env import _integer, _model, _seed, action_names, observation_space_of
 from wire.spaces import Box, Discrete
 
 
@@ -20,6 +23,8 @@ class VecEnv:
     """n_envs environments of one scenario on `threads` threads.
 
     reset(seed=None) -> (grid, vector, mask)
+        With a seed, episode 0 of it everywhere; without, each environment's
+        next episode (the first reset: the constructor's seed).
         grid (E, N, C, n, n) float32, vector (E, N, V) float32, mask (E, N, A) uint8.
     step(actions) -> (grid, vector, mask, reward, cost, terminated, truncated)
         actions (E, N) integers (int32 is read in place); reward (E, N)
@@ -32,9 +37,11 @@ class VecEnv:
 
     def __init__(self, scenario_path, n_envs=8, threads=2, seed=None, config=None):
         self._model = _model(scenario_path, stacklevel=2)
-        self._v = _wire.VecEnv(self._model, int(n_envs), int(threads), config)
-        self.seed = self._model.seed if seed is None else int(seed)
-        self.n_envs, self.threads = int(n_envs), int(threads)
+        self.n_envs = _integer(n_envs, "n_envs", 1, 4096)
+        self.threads = _integer(threads, "threads", 1, 256)
+        self.base_seed = self._model.seed if seed is None else _seed(seed)
+        self._v = _wire.VecEnv(self._model, self.n_envs, self.threads, config)
+        self._started = False
         self.shapes = self._v.shapes
         self.n_agents, self.n_actions = self.shapes["agents"], self.shapes["actions"]
         self.observation_space = observation_space_of(self.shapes)
@@ -45,13 +52,26 @@ class VecEnv:
 
     def reset(self, seed=None):
         if seed is not None:
-            self.seed = int(seed)
-        return self._v.reset(self.seed)
+            self.base_seed = _seed(seed)
+            obs = self._v.reset(self.base_seed)
+        elif self._started:
+            # Each environment's next episode: the one after those it finished,
+            # and after the one it is in.
+            first = [k + 1 for k in self._v.episodes]
+            obs = self._v.reset(self.base_seed, first)
+        else:
+            obs = self._v.reset(self.base_seed)
+        self._started = True
+        return obs
 
     def step(self, actions):
+        if type(actions) is not np.ndarray:
+            actions = np.asarray(actions)
         return self._v.step(actions)
 
     def step_relaxed(self, scores):
+        if type(scores) is not np.ndarray:
+            scores = np.asarray(scores)
         return self._v.step_relaxed(scores)
 
     @property
@@ -60,7 +80,8 @@ class VecEnv:
 
     @property
     def episodes(self):
-        """Episodes finished so far, per environment."""
+        """Per environment, the episode it is in: the episodes it finished,
+        plus those a reset() without a seed skipped."""
         return self._v.episodes
 
     def infos(self):

@@ -81,6 +81,31 @@ def test_environment_zero_replays_parallel_env_and_threads_change_nothing(scenar
         assert rewards["responder_0"] == r[0, 0]
 
 
+def test_reset_without_a_seed_goes_on_to_new_episodes(scenario):
+    """Judged 30 s in: every episode starts alike (no incident, no operation yet)."""
+    vec = wire.VecEnv(scenario, n_envs=2, threads=1, seed=5)
+    zeros = np.zeros((2, vec.n_agents), np.int32)
+
+    def thirty_seconds_in(seed=None):
+        vec.reset(seed=seed)
+        for _ in range(30):
+            out = vec.step(zeros)
+        return out[1].copy()
+
+    first = thirty_seconds_in()
+    second = thirty_seconds_in()
+    assert not np.array_equal(first, second)
+    assert vec.episodes == [1, 1]
+    assert np.array_equal(thirty_seconds_in(seed=5), first)  # a seed starts over
+    # Environment 0's episode 1 is ParallelEnv's second episode of the seed.
+    env = wire.ParallelEnv(scenario)
+    env.reset(seed=5)
+    env.reset()
+    for _ in range(30):
+        obs = env.step({a: 0 for a in env.possible_agents})[0]
+    assert np.array_equal(second[0, 0], obs["responder_0"]["vector"])
+
+
 def test_int64_actions_are_accepted_and_step_relaxed_takes_scores(scenario):
     vec = wire.VecEnv(scenario, n_envs=2, threads=1, seed=1)
     vec.reset()
