@@ -24,4 +24,38 @@ torch::Tensor masked_entropy(const torch::Tensor& logits) {
   return -plogp.sum(-1).mean();
 }
 
+namespace {
+std::string adam_key(const torch::Tensor& p) { return c10::guts::to_string(p.unsafeGetTensorImpl()); }
+}  // namespace
+
+void save_adam(Writer& w, const torch::optim::Adam& opt, const torch::nn::Module& net) {
+  for (const auto& p : net.parameters()) {
+    auto it = opt.state().find(adam_key(p));
+    w.u64(it != opt.state().end());
+    if (it == opt.state().end()) continue;
+    const auto& st = static_cast<const torch::optim::AdamParamState&>(*it->second);
+    w.u64(uint64_t(st.step()));
+    w.tensor(st.exp_avg());
+    w.tensor(st.exp_avg_sq());
+  }
+}
+
+void load_adam(Reader& r, torch::optim::Adam& opt, const torch::nn::Module& net, const std::string& what) {
+  for (const auto& p : net.parameters()) {
+    const std::string key = adam_key(p);
+    if (!r.u64()) {
+      opt.state().erase(key);
+      continue;
+    }
+    auto st = std::make_unique<torch::optim::AdamParamState>();
+    st->step(int64_t(r.u64()));
+    st->exp_avg(torch::zeros_like(p));
+    st->exp_avg_sq(torch::zeros_like(p));
+    r.tensor(st->exp_avg(), what + " moments");
+    r.tensor(st->exp_avg_sq(), what + " moments");
+    opt.state()[key] = std::move(st);
+  }
+}
+
+
 }  // namespace wire::learning

@@ -89,6 +89,7 @@ wire_test_suite(render_tests
 wire_test_suite(learning_tests
   SOURCES
     learning/checkpoint_test.cpp
+    learning/constraint_model_test.cpp
     learning/maddpg_test.cpp
     learning/mpe_spread_test.cpp
     learning/qp_test.cpp
