@@ -5,6 +5,8 @@
 //
 //   build/bench/engine_bench
 #include <benchmark/benchmark.h>
+
+#include <chrono>
 #include <unistd.h>
 
 #include <fstream>
@@ -61,17 +63,23 @@ void BM_SimulationGreedy(benchmark::State& state) {
   HeuristicPolicy policy(PolicyKind::greedy);
   uint64_t seed = 1;
   long decisions = 0;
+  double plan_s = 0;  // the traffic planner's wall time, summed over episodes
+  const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : state) {
     if (sim.done()) {
+      plan_s += sim.state().traffic.stats().seconds;
       sim.reset(++seed);
       policy.reset();
     }
     sim.step(policy.act(sim));
     ++decisions;
   }
+  plan_s += sim.state().traffic.stats().seconds;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double sim_seconds = decisions * fx().s.episode.decision_interval;
   state.counters["sim_s/s"] = benchmark::Counter(sim_seconds, benchmark::Counter::kIsRate);
   state.counters["steps/s"] = benchmark::Counter(static_cast<double>(decisions * sim.substeps()), benchmark::Counter::kIsRate);
+  state.counters["traffic_share"] = wall > 0 ? plan_s / wall : 0;  // layout A 3x6: 10 AGVs
 }
 BENCHMARK(BM_SimulationGreedy)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
@@ -128,6 +136,32 @@ ModelPtr hall(int goods_per_level, int fleet, int responders, int operations, do
   s.operations.release = {0, 0.8 * duration};
   return Model::make(std::move(s));
 }
+
+// One planning round of the whole fleet on the hall's lanes: N AGVs at
+// distinct lane nodes bound for random shelves (the planner's worst case:
+// every AGV replans at once). Time per AGV planned.
+void BM_TrafficPlanHall(benchmark::State& state) {
+  static const ModelPtr model = hall(0, 0, 1, 0, 60);
+  const SimContext& c = model->context;
+  const LaneGraph& lanes = c.L.lanes;
+  const int n = static_cast<int>(state.range(0));
+  Rng rng(5);
+  std::vector<NodeId> free;
+  for (size_t v = 0; v < lanes.g.nodes.size(); ++v)
+    if (lanes.g.degree(NodeId(v)) > 0 && !c.traffic.keep_clear(NodeId(v))) free.push_back(NodeId(v));
+  for (size_t k = free.size(); k > 1; --k) std::swap(free[k - 1], free[rng.uniform_int(0, int64_t(k) - 1)]);
+  std::vector<TrafficAgent> agents(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    agents[i].at = free[static_cast<size_t>(i)];
+    agents[i].goal = lanes.shelf_node[static_cast<size_t>(rng.uniform_int(0, int64_t(lanes.shelf_node.size()) - 1))];
+    agents[i].rank = i;
+  }
+  TrafficPlanner planner;
+  for (auto _ : state) planner.plan(c.traffic, agents);
+  state.counters["ms/agent"] = benchmark::Counter(double(state.iterations()) * n / 1e3,
+                                                  benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_TrafficPlanHall)->Arg(10)->Arg(30)->Arg(100)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 
 void hall_episodes(benchmark::State& state, const ModelPtr& model) {
   Simulation sim(model);

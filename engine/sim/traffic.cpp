@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -549,7 +550,14 @@ void TrafficPlanner::way_of(const TrafficMap& m, const TrafficAgent& a, std::vec
 void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& agents, OperationGraph::NodeFilter open_node,
                           OperationGraph::EdgeFilter open_edge, const std::vector<uint8_t>* yield_node,
                           const std::vector<uint8_t>* yield_edge) {
+  const auto start = std::chrono::steady_clock::now();
+  struct Timed {  // on every way out of plan()
+    TrafficStats& st;
+    std::chrono::steady_clock::time_point t0;
+    ~Timed() { st.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
+  } timed{stats_, start};
   ++stats_.plans;
+  stats_.agents += static_cast<int64_t>(agents.size());
   yield_node_ = yield_node;
   yield_edge_ = yield_edge;
   const OperationGraph& g = *m.g;

@@ -76,6 +76,8 @@ struct TrafficStats {
   int64_t expansions = 0;   // A* states expanded
   int64_t repairs = 0;      // conflicts solved by a group search
   int64_t fallbacks = 0;    // AGVs left standing with no conflict-free plan
+  int64_t agents = 0;       // agents planned, over every round
+  double seconds = 0;       // wall time in plan() (for benchmarks; results never read it)
 };
 
 class TrafficPlanner {
