@@ -13,8 +13,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!bytes.empty() && bytes[0] == '{') {
       (void)wire::engine::parse_manifest(bytes, "manifest.json");
     } else {
-      // The shapes fuzz/corpus/log/episode-*.seed are written with.
+      // The shapes fuzz/corpus/log/episode-*.seed are written with; the
+      // version their header says (1 or 2: both are read).
       wire::engine::LogManifest m;
+      m.version = bytes.size() > 4 && bytes[4] == 2 ? 2 : 1;
       m.agents = 1;
       m.grid = 2;
       m.nodes = 2;

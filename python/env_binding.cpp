@@ -155,6 +155,10 @@ class PyEnv {
     BusyGuard busy(busy_, "Env.constraint_threshold");
     return live("constraint_threshold").constraint_threshold();
   }
+  double constraint_allowance() const {
+    BusyGuard busy(busy_, "Env.constraint_allowance");
+    return live("constraint_allowance").constraint_allowance();
+  }
   py::dict metrics() const {
     BusyGuard busy(busy_, "Env.metrics");
     return metrics_dict(live("metrics").sim().metrics());
@@ -211,6 +215,7 @@ void bind_env(py::module_& m) {
       .def("stacked_grids", &PyEnv::stacked_grids)
       .def("constraint_matrix", &PyEnv::constraint_matrix)
       .def("constraint_threshold", &PyEnv::constraint_threshold)
+      .def("constraint_allowance", &PyEnv::constraint_allowance)
       .def("graph_snapshot", &PyEnv::graph_snapshot)
       .def("graph_edges", &PyEnv::graph_edges)
       .def("render", &PyEnv::render, py::arg("width"), py::arg("height"), py::arg("camera"))

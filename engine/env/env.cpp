@@ -150,6 +150,7 @@ void Env::reset(uint64_t seed, const ObsBuffers& obs) {
   check(obs, "Env::reset");
   sim_.reset(seed);
   violations_.assign(n_agents(), {0, 0, 0});
+  unsafe_decisions_ = 0;
   observe(obs);
 }
 
@@ -186,6 +187,11 @@ StepInfo Env::step(std::span<const int32_t> a, const ObsBuffers& obs, const Step
     for (int k = 0; k < kCostKinds; ++k)
       if (costs[i * kCostKinds + k] > 0) ++violations_[i][k];
   }
+  for (int i = 0; i < na; ++i)
+    if (costs[i * kCostKinds + kCostSafeDistance] > 0) {
+      ++unsafe_decisions_;
+      break;
+    }
   info.time = sim_.state().time;
   info.blew_up = sim_.state().blew_up;
   info.truncated = sim_.done();  // the time limit, or a blow-up; no state ends an episode early
@@ -530,5 +536,7 @@ void Env::constraint_matrix(std::span<uint8_t> mc, EnvWorkspace& ws) const {
 double Env::constraint_threshold() const {
   return std::floor(cfg_.unsafe_budget * s_.episode.duration / s_.episode.decision_interval);
 }
+
+double Env::constraint_allowance() const { return std::max(0.0, constraint_threshold() - unsafe_decisions_); }
 
 }  // namespace wire::engine

@@ -171,6 +171,11 @@ class Env {
   void constraint_matrix(std::span<uint8_t> out, EnvWorkspace& ws) const;
   void constraint_entities(int agent, EnvWorkspace& ws) const;  // into ws.entities, nearest first
   double constraint_threshold() const;
+  // h_c now (logs version 2): the unsafe decisions the episode still allows,
+  // max(0, constraint_threshold() - decisions so far on which some agent
+  // was within the safe distance): "the number of times the constraint
+  // allows an unsafe state to exist", spent as the episode goes.
+  double constraint_allowance() const;
   // The same with a workspace of their own (allocates).
   void state(std::span<float> out) const;
   void stacked_grids(std::span<float> out) const;
@@ -205,6 +210,7 @@ class Env {
   std::vector<ResponderAction> actions_;
   std::vector<ActionOptions> options_;
   std::vector<std::array<int, kCostKinds>> violations_;
+  int unsafe_decisions_ = 0;  // decisions with a safe-distance cost for some agent, this episode
   std::vector<int> exhaust_before_;
   std::vector<double> tank_before_;
   std::vector<int32_t> relaxed_;

@@ -61,11 +61,11 @@ void check_log_vocabulary(const Scenario& s) {
   // AGV id or a distance past them would be written as another (ambiguous text).
   if (s.fleet.count > 256)
     throw InputError(s.fleet.loc.line ? s.fleet.loc : SourceLoc{s.file, 0, 0}, "fleet.count",
-                     std::to_string(s.fleet.count) + " AGVs: incident logs (version 1) name AGVs 0..255 in their "
+                     std::to_string(s.fleet.count) + " AGVs: incident logs name AGVs 0..255 in their "
                      "constraint text; log a fleet of at most 256");
   if (s.responders.safe_distance > 9.9 + 1e-9)
     throw InputError(s.responders.loc.line ? s.responders.loc : SourceLoc{s.file, 0, 0}, "responders.safe_distance",
-                     format_number(s.responders.safe_distance) + " m: incident logs (version 1) write distances "
+                     format_number(s.responders.safe_distance) + " m: incident logs write distances "
                      "0.0..9.9 m in their constraint text");
 }
 
@@ -185,7 +185,7 @@ void EpisodeLogWriter::add(const Env& env, uint32_t index) {
   mc_.resize(static_cast<size_t>(m_.agents) * m_.grid * m_.grid);
   env.constraint_matrix(mc_, ws_);
   put(mc_.data(), mc_.size());
-  const float h = static_cast<float>(env.constraint_threshold());
+  const float h = static_cast<float>(env.constraint_allowance());
   put(&h, 4);
   const std::vector<uint16_t> tokens = constraint_tokens(env, ws_);
   const uint32_t nt = static_cast<uint32_t>(tokens.size());
@@ -224,6 +224,8 @@ static void write_manifest(const std::string& dir, const LogManifest& m) {
   j["nodes"] = m.nodes;
   j["node_features"] = {"w", "f", "fire", "blocked", "incident", "incident_type", "agvs"};
   j["threshold"] = m.threshold;
+  j["edges"] = nlohmann::json::array();
+  for (const auto& [a, b] : m.edges) j["edges"].push_back({a, b});
   j["vocabulary"] = log_vocabulary();
   j["files"] = m.files;
   write_file_atomic((std::filesystem::path(dir) / "manifest.json").string(), j.dump(1) + "\n");
@@ -268,7 +270,8 @@ LogManifest parse_manifest(const std::string& text, const std::string& path) {
   try {
     if (j.at("format") != "wire-incident-log") bad(path, "format is not wire-incident-log");
     m.version = static_cast<uint32_t>(integer_field(j, "version", 0, UINT32_MAX, path));
-    if (m.version != kLogVersion) bad(path, "log version " + std::to_string(m.version) + "; this wire reads version 1");
+    if (m.version != 1 && m.version != kLogVersion)
+      bad(path, "log version " + std::to_string(m.version) + "; this wire reads versions 1 and 2");
     m.scenario = j.at("scenario").get<std::string>();
     m.policy = j.at("policy").get<std::string>();
     if (!j.at("seed").is_number_unsigned()) bad(path, "seed must be a non-negative integer");
@@ -281,6 +284,16 @@ LogManifest parse_manifest(const std::string& text, const std::string& path) {
     m.channels = static_cast<int>(j.at("channels").size());
     m.node_features = static_cast<int>(j.at("node_features").size());
     m.files = j.at("files").get<std::vector<std::string>>();
+    if (m.version >= 2) {
+      const nlohmann::json& edges = j.at("edges");
+      if (!edges.is_array()) bad(path, "edges must be an array of [a, b] node pairs");
+      for (const auto& e : edges) {
+        if (!e.is_array() || e.size() != 2 || !e[0].is_number_unsigned() || !e[1].is_number_unsigned() ||
+            e[0].get<uint64_t>() >= uint64_t(m.nodes) || e[1].get<uint64_t>() >= uint64_t(m.nodes))
+          bad(path, "edges must be [a, b] pairs of node indices below nodes");
+        m.edges.emplace_back(e[0].get<int>(), e[1].get<int>());
+      }
+    }
   } catch (const nlohmann::json::exception& e) {
     bad(path, std::string("missing or wrong field: ") + e.what());
   }
@@ -341,7 +354,7 @@ std::vector<LogStep> parse_episode_log(const std::string& data, const std::strin
   if (std::memcmp(magic, kFileMagic, 4) != 0) bad(path, "not a wire incident log (bad magic)");
   uint32_t h[6];
   c.take(h, sizeof h, "the header");
-  if (h[0] != kLogVersion) bad(path, "log version " + std::to_string(h[0]) + "; this wire reads version 1");
+  if (h[0] != m.version) bad(path, "log version " + std::to_string(h[0]) + " where manifest.json says " + std::to_string(m.version));
   if (static_cast<int>(h[1]) != m.agents || static_cast<int>(h[2]) != m.grid || static_cast<int>(h[3]) != m.channels ||
       static_cast<int>(h[4]) != m.nodes || static_cast<int>(h[5]) != m.node_features)
     bad(path, "shapes differ from manifest.json");
@@ -374,8 +387,7 @@ std::vector<LogStep> parse_episode_log(const std::string& data, const std::strin
     c.take(s.nodes.data(), nodes_n * sizeof(float), "the G' snapshot");
     s.mc.resize(mc_n);
     c.take(s.mc.data(), mc_n, "M_c");
-    float hc;
-    c.take(&hc, 4, "h_c");
+    c.take(&s.hc, 4, "h_c");
     uint32_t nt;
     c.take(&nt, 4, "the token count");
     if (nt > 1'000'000) bad(path, "corrupt at byte " + std::to_string(start) + ": absurd token count");
@@ -391,6 +403,7 @@ std::vector<LogStep> parse_episode_log(const std::string& data, const std::strin
       if (t >= log_vocabulary().size()) bad(path, "record " + std::to_string(steps.size()) + ": token id out of the vocabulary");
     for (float v : s.fx)
       if (!std::isfinite(v)) bad(path, "record " + std::to_string(steps.size()) + ": non-finite value in F_X");
+    if (!std::isfinite(s.hc)) bad(path, "record " + std::to_string(steps.size()) + ": non-finite h_c");
     steps.push_back(std::move(s));
   }
 }
@@ -427,6 +440,7 @@ LogManifest generate_logs(const ModelPtr& model, const std::string& policy, int 
   m.cell = env.config().cell;
   m.nodes = static_cast<int>(env.node_count());
   m.threshold = env.constraint_threshold();
+  for (const OpEdge& e : model->layout.gp.edges) m.edges.emplace_back(e.a.index(), e.b.index());
   const size_t na = env.n_agents();
   std::vector<float> grid(na * env.grid_size()), vec(na * env.vector_size()), rew(na), cost(na * kCostKinds);
   std::vector<uint8_t> masks(na * env.n_actions());

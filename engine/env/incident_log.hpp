@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/base/output_file.hpp"
@@ -14,7 +15,10 @@
 
 namespace wire::engine {
 
-inline constexpr uint32_t kLogVersion = 1;
+// Version 2 (written): h_c per step is the episode's remaining allowance
+// (Env::constraint_allowance) and the manifest holds G''s edges. Version 1
+// (read too): h_c was the constant threshold, and there are no edges.
+inline constexpr uint32_t kLogVersion = 2;
 
 // The token vocabulary: fixed words, then integers "0".."255", then
 // distances "0.0".."9.9".
@@ -34,6 +38,7 @@ struct LogManifest {
   uint64_t seed = 0;
   int agents = 0, grid = 0, channels = kGridChannels, nodes = 0, node_features = kNodeFeatures;
   double cell = 1.0, threshold = 0;
+  std::vector<std::pair<int, int>> edges;  // G' (version 2; empty in version 1)
   std::vector<std::string> files;
 };
 
@@ -43,6 +48,7 @@ struct LogStep {
   std::vector<float> fx;        // agents x channels x grid x grid
   std::vector<float> nodes;     // nodes x node_features
   std::vector<uint8_t> mc;      // agents x grid x grid
+  float hc = 0;                 // h_c
   std::vector<uint16_t> tokens;
 };
 

@@ -66,9 +66,10 @@ class ParallelEnv:
     config: keys of the scenario's `env:` section to override (grid, cell,
         max_moves, max_incidents, unsafe_budget).
     render_mode: None or "rgb_array" (render() returns (H, W, 3) uint8).
-    constraints: add the ground-truth constraint matrix M_c (uint8 n x n) and
-        threshold h_c to every agent's infos ("constraint_matrix",
-        "constraint_threshold").
+    constraints: add the ground-truth constraint matrix M_c (uint8 n x n),
+        h_c (the unsafe decisions the episode still allows) and the episode's
+        whole allowance to every agent's infos ("constraint_matrix",
+        "constraint_allowance", "constraint_threshold").
     render_size, camera: the frames' (width, height) and "iso", "top" or "follow:N".
 
     Episodes: reset(seed=S) starts episode 0 of seed S, each later reset()
@@ -219,8 +220,10 @@ class ParallelEnv:
                          "cost": np.zeros_like(cost[i]) if reset else cost[i].copy()}
                  for i, agent in enumerate(self.possible_agents)}
         if self.constraints:
-            mc, hc = self._env.constraint_matrix(), self._env.constraint_threshold()
+            mc, hc = self._env.constraint_matrix(), self._env.constraint_allowance()
+            whole = self._env.constraint_threshold()
             for i, agent in enumerate(self.possible_agents):
                 infos[agent]["constraint_matrix"] = mc[i]
-                infos[agent]["constraint_threshold"] = hc
+                infos[agent]["constraint_allowance"] = hc
+                infos[agent]["constraint_threshold"] = whole
         return infos

@@ -94,7 +94,7 @@ ConstraintBatch windows(const std::vector<engine::LogStep>& ep, const engine::Lo
     }
     const engine::LogStep& st = ep[size_t(last)];
     b.mc.insert(b.mc.end(), st.mc.begin(), st.mc.end());
-    b.hc.push_back(float(man.threshold));
+    b.hc.push_back(st.hc);
     for (int j = 0; j < s.max_tokens; ++j) b.tokens.push_back(j < int(st.tokens.size()) ? st.tokens[j] : 0);
   }
   return b;

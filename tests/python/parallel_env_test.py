@@ -120,7 +120,7 @@ def test_constraints_on_request(scenario):
     for a in env.agents:
         assert infos[a]["constraint_matrix"].shape == (n, n)
         assert infos[a]["constraint_matrix"].dtype == np.uint8
-        assert infos[a]["constraint_threshold"] >= 0
+        assert infos[a]["constraint_allowance"] == infos[a]["constraint_threshold"] >= 0  # nothing spent yet
     assert "constraint_matrix" not in wire.ParallelEnv(scenario).reset(seed=1)[1]["responder_0"]
 
 

@@ -156,11 +156,41 @@ TEST_F(BrokenLog, TrailingGarbageAndMissingFiles) {
 
 using test::slurp;
 
+// Version 2: G''s edges in the manifest, and h_c the episode's remaining
+// allowance of unsafe decisions, from the threshold down, never below 0.
+TEST(IncidentLog, Version2HoldsTheGraphAndTheAllowanceAsItIsSpent) {
+  test::ScratchDir dir;
+  const Scenario s = test::parse(test::minimal_scenario("episode: {duration: 60}\nincidents: {onset: [2, 15]}\n"
+                                                        "env: {unsafe_budget: 0.5}\n"));
+  const Layout L = derive_layout(s);
+  const std::string out = (dir.path() / "logs").string();
+  const LogManifest m = generate_logs(Model::make(s, L), "random", 2, 3, out);
+  const LogManifest read = read_manifest(out);
+  EXPECT_EQ(read.version, 2u);
+  ASSERT_EQ(read.edges.size(), L.gp.edges.size());
+  for (size_t e = 0; e < read.edges.size(); ++e)
+    EXPECT_EQ(read.edges[e], std::make_pair(int(L.gp.edges[EdgeId(e)].a.index()), int(L.gp.edges[EdgeId(e)].b.index())));
+  EXPECT_EQ(read.threshold, 30);  // 0.5 x 60 decisions
+  bool spent = false;
+  for (const std::string& f : m.files) {
+    const auto steps = read_episode_log((std::filesystem::path(out) / f).string(), read);
+    EXPECT_EQ(steps.front().hc, 30.0f);
+    for (size_t k = 1; k < steps.size(); ++k) {
+      EXPECT_LE(steps[k].hc, steps[k - 1].hc);
+      EXPECT_GE(steps[k].hc, steps[k - 1].hc - 1);  // one decision spends at most one
+      EXPECT_GE(steps[k].hc, 0);
+    }
+    spent = spent || steps.back().hc < steps.front().hc;
+  }
+  EXPECT_TRUE(spent) << "random responders never came within the safe distance of anything";
+}
+
 TEST(IncidentLog, FuzzSeedsAreValidLogs) {
   // fuzz/log_fuzz.cpp reads episode files with these shapes; its seeds must
-  // be real logs or the fuzzer starts from nothing.
+  // be real logs or the fuzzer starts from nothing. They are version 1:
+  // still read.
   LogManifest m;
-  m.agents = 1, m.grid = 2, m.nodes = 2;
+  m.version = 1, m.agents = 1, m.grid = 2, m.nodes = 2;
   const auto steps = parse_episode_log(slurp(test::repo_path("fuzz/corpus/log/episode-3-steps.seed")), "seed", m);
   ASSERT_EQ(steps.size(), 3u);
   EXPECT_EQ(steps[2].index, 2u);
@@ -173,12 +203,26 @@ TEST(IncidentLog, FuzzSeedsAreValidLogs) {
   EXPECT_TRUE(quiet[0].tokens.empty());
   const LogManifest read = parse_manifest(slurp(test::repo_path("fuzz/corpus/log/manifest.seed")), "seed");
   EXPECT_EQ(read.grid, 2);
+  EXPECT_EQ(read.version, 1u);
+  EXPECT_TRUE(read.edges.empty());
   EXPECT_EQ(read.files.size(), 1u);
+  const LogManifest v2 = parse_manifest(slurp(test::repo_path("fuzz/corpus/log/manifest-v2.seed")), "seed");
+  EXPECT_EQ(v2.version, 2u);
+  ASSERT_EQ(v2.edges.size(), 1u);
+  EXPECT_EQ(v2.edges[0], std::make_pair(0, 1));
+  // Another version, or version 2 without its edges (or with an edge past
+  // the nodes), is refused with the manifest's name.
+  std::string v3 = slurp(test::repo_path("fuzz/corpus/log/manifest-v2.seed"));
+  v3.replace(v3.find("\"version\": 2"), 12, "\"version\": 3");
+  EXPECT_THROW(parse_manifest(v3, "m.json"), InputError);
+  std::string far = slurp(test::repo_path("fuzz/corpus/log/manifest-v2.seed"));
+  far.replace(far.find("[\n   0,\n   1\n  ]"), 16, "[0, 9]");
+  EXPECT_THROW(parse_manifest(far, "m.json"), InputError);
 }
 
 TEST(IncidentLog, HugeDeclaredShapesInASmallFileAreRefusedBeforeAllocating) {
   LogManifest m;
-  m.agents = 64, m.grid = 255, m.nodes = 10'000'000;  // 4.6 GB of arrays per step
+  m.version = 1, m.agents = 64, m.grid = 255, m.nodes = 10'000'000;  // 4.6 GB of arrays per step
   std::string b = "WLOG";
   const uint32_t h[6] = {1, 64, 255, static_cast<uint32_t>(m.channels), 10'000'000, static_cast<uint32_t>(m.node_features)};
   b.append(reinterpret_cast<const char*>(h), sizeof h);
