@@ -3,6 +3,7 @@
 # torch_ops.cpp and torch_info.cpp (each such file compiles in ~20 s).
 add_library(wire_learning STATIC
   checkpoint.cpp
+  constraint_data.cpp
   constraint_model.cpp
   evaluate.cpp
   maddpg.cpp

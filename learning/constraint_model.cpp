@@ -30,8 +30,7 @@ torch::Tensor view(const float* p, std::vector<int64_t> sizes) {
 }
 
 struct Net : nn::Module {
-  Net(const ConstraintShapes& s, const ConstraintConfig& c, torch::Tensor ahat) : s(s), c(c) {
-    this->ahat = register_buffer("ahat", ahat);
+  Net(const ConstraintShapes& s, const ConstraintConfig& c) : s(s), c(c) {
     int in = s.node_features;
     if (c.gcn) {
       for (int l = 0; l < c.gcn_layers; ++l) {
@@ -55,10 +54,11 @@ struct Net : nn::Module {
     hc_out = register_module("hc_out", nn::Linear(c.lstm_hidden, 1));
   }
 
-  // [B, K, V, F] -> graph features [B, K, H]: propagation, then the mean over nodes.
-  torch::Tensor graph_features(const torch::Tensor& nodes) {
+  // [B, K, V, F] -> graph features [B, K, H]: propagation over A^ [V, V],
+  // then the mean over nodes.
+  torch::Tensor graph_features(const torch::Tensor& nodes, const torch::Tensor& ahat) {
     const int64_t B = nodes.size(0), K = nodes.size(1);
-    auto x = nodes.reshape({B * K, s.nodes, s.node_features});
+    auto x = nodes.reshape({B * K, nodes.size(2), s.node_features});
     if (c.gcn) {
       for (auto& layer : gcn) x = torch::relu(torch::matmul(ahat, layer(x)));
     } else {
@@ -118,7 +118,6 @@ struct Net : nn::Module {
 
   ConstraintShapes s;
   ConstraintConfig c;
-  torch::Tensor ahat;
   std::vector<nn::Linear> gcn;
   nn::Linear node_fc{nullptr}, word{nullptr}, grid_fc{nullptr}, mc_out{nullptr}, hc_out{nullptr};
   nn::LSTMCell lstm1{nullptr}, lstm2{nullptr}, mc_cell{nullptr};
@@ -130,13 +129,12 @@ struct Net : nn::Module {
 }  // namespace
 
 struct ConstraintModel::Impl {
-  Impl(const ConstraintShapes& s, const ConstraintConfig& c, const std::vector<std::pair<int, int>>& edges, uint64_t seed)
-      : s(s), c(c) {
-    if (s.agents < 1 || s.grid < 1 || s.channels < 1 || s.nodes < 1 || s.node_features < 1 || s.vocab <= kEos ||
+  Impl(const ConstraintShapes& s, const ConstraintConfig& c, uint64_t seed) : s(s), c(c) {
+    if (s.agents < 1 || s.grid < 1 || s.channels < 1 || s.node_features < 1 || s.vocab <= kEos ||
         s.steps < 1 || s.max_tokens < 1)
       throw std::invalid_argument("ConstraintModel: every shape must be positive (and the vocabulary hold <eos>)");
     torch::manual_seed(seed);
-    net = std::make_shared<Net>(s, c, normalised_adjacency(s.nodes, edges));
+    net = std::make_shared<Net>(s, c);
     opt = std::make_unique<torch::optim::Adam>(net->parameters(), torch::optim::AdamOptions(c.lr));
   }
 
@@ -144,19 +142,20 @@ struct ConstraintModel::Impl {
     torch::Tensor nodes, fx, tokens, mc, hc;
   };
   Views views(const ConstraintBatch& b) const {
-    const int64_t B = b.size, K = s.steps, N = s.agents, n = s.grid;
+    if (b.graph < 0 || b.graph >= int(graphs.size())) throw std::invalid_argument("ConstraintBatch: no graph " + std::to_string(b.graph));
+    const int64_t B = b.size, K = s.steps, N = s.agents, n = s.grid, V = graphs[size_t(b.graph)].size(0);
     auto check = [&](size_t got, int64_t want, const char* what) {
       if (got != size_t(want))
         throw std::invalid_argument(std::string("ConstraintBatch: ") + what + " has " + std::to_string(got) +
                                     " values, expected " + std::to_string(want));
     };
-    check(b.nodes.size(), B * K * s.nodes * s.node_features, "nodes");
+    check(b.nodes.size(), B * K * V * s.node_features, "nodes");
     check(b.fx.size(), B * K * N * s.channels * n * n, "fx");
     check(b.tokens.size(), B * s.max_tokens, "tokens");
     check(b.mc.size(), B * N * n * n, "mc");
     check(b.hc.size(), B, "hc");
     Views v;
-    v.nodes = view(b.nodes.data(), {B, K, s.nodes, s.node_features});
+    v.nodes = view(b.nodes.data(), {B, K, V, s.node_features});
     v.fx = view(b.fx.data(), {B, K, N, s.channels, n, n});
     v.tokens = torch::from_blob(const_cast<int32_t*>(b.tokens.data()), {B, s.max_tokens}, torch::kInt32).to(torch::kInt64);
     v.mc = torch::from_blob(const_cast<uint8_t*>(b.mc.data()), {B, N, n, n}, torch::kUInt8).to(torch::kFloat32);
@@ -168,7 +167,7 @@ struct ConstraintModel::Impl {
   std::pair<torch::Tensor, ConstraintLosses> forward(const ConstraintBatch& b) {
     const Views v = views(b);
     const int64_t B = b.size;
-    auto st = net->encode(net->graph_features(v.nodes));
+    auto st = net->encode(net->graph_features(v.nodes, graphs[size_t(b.graph)]));
     const auto hc = net->hc_out(st.h2).squeeze(1);
     torch::Tensor text_ce = torch::zeros({}), text = torch::zeros({B, c.text_hidden});
     if (c.text) {
@@ -194,12 +193,18 @@ struct ConstraintModel::Impl {
   ConstraintConfig c;
   std::shared_ptr<Net> net;
   std::unique_ptr<torch::optim::Adam> opt;
+  std::vector<torch::Tensor> graphs;  // A^ per graph
 };
 
-ConstraintModel::ConstraintModel(const ConstraintShapes& s, const ConstraintConfig& c,
-                                 const std::vector<std::pair<int, int>>& edges, uint64_t seed)
-    : impl_(std::make_unique<Impl>(s, c, edges, seed)) {}
+ConstraintModel::ConstraintModel(const ConstraintShapes& s, const ConstraintConfig& c, uint64_t seed)
+    : impl_(std::make_unique<Impl>(s, c, seed)) {}
 ConstraintModel::~ConstraintModel() = default;
+
+int ConstraintModel::add_graph(int nodes, const std::vector<std::pair<int, int>>& edges) {
+  if (nodes < 1) throw std::invalid_argument("ConstraintModel::add_graph: a graph needs a node");
+  impl_->graphs.push_back(normalised_adjacency(nodes, edges));
+  return int(impl_->graphs.size()) - 1;
+}
 
 ConstraintLosses ConstraintModel::train_step(const ConstraintBatch& b) {
   Impl& m = *impl_;
@@ -221,7 +226,7 @@ ConstraintPrediction ConstraintModel::predict(const ConstraintBatch& b) {
   torch::NoGradGuard no_grad;
   const auto v = m.views(b);
   const int64_t B = b.size, T = m.s.max_tokens;
-  auto st = m.net->encode(m.net->graph_features(v.nodes));
+  auto st = m.net->encode(m.net->graph_features(v.nodes, m.graphs[size_t(b.graph)]));
   ConstraintPrediction p;
   const auto hc = m.net->hc_out(st.h2).squeeze(1).contiguous();
   p.hc.assign(hc.data_ptr<float>(), hc.data_ptr<float>() + B);

@@ -17,8 +17,9 @@
 
 namespace wire::learning {
 
+// What every sample shares; G' differs from layout to layout (add_graph).
 struct ConstraintShapes {
-  int agents = 0, grid = 0, channels = 0, nodes = 0, node_features = 0;
+  int agents = 0, grid = 0, channels = 0, node_features = 0;
   int vocab = 0;        // token ids 0..vocab-1; 0 is <pad>, 1 <bos>, 2 <eos> (docs/incident-log-format.md)
   int steps = 4;        // K: decision steps a sample looks back over, oldest first
   int max_tokens = 48;  // T: the longest constraint text of a step (every agent's)
@@ -37,10 +38,11 @@ struct ConstraintConfig {
   bool cnn = true;         // off: M_c from the text and the agent's id alone
 };
 
-// B samples of K consecutive steps; the targets are the last step's.
+// B samples of K consecutive steps on one graph; the targets are the last step's.
 struct ConstraintBatch {
   int size = 0;
-  std::vector<float> nodes;     // B x K x nodes x node_features
+  int graph = 0;                // add_graph's id
+  std::vector<float> nodes;     // B x K x the graph's nodes x node_features
   std::vector<float> fx;        // B x K x agents x channels x n x n
   std::vector<int32_t> tokens;  // B x T: the text, <pad> (0) after its end
   std::vector<uint8_t> mc;      // B x agents x n x n
@@ -60,12 +62,14 @@ struct ConstraintPrediction {
 
 class ConstraintModel {
  public:
-  // `edges`: G' as pairs of node indices (both ways implied).
-  ConstraintModel(const ConstraintShapes& s, const ConstraintConfig& c, const std::vector<std::pair<int, int>>& edges,
-                  uint64_t seed);
+  ConstraintModel(const ConstraintShapes& s, const ConstraintConfig& c, uint64_t seed);
   ~ConstraintModel();
   ConstraintModel(const ConstraintModel&) = delete;
   ConstraintModel& operator=(const ConstraintModel&) = delete;
+
+  // A G' of `nodes` nodes (edges: pairs of node indices, both ways implied);
+  // returns its id for batches. Graphs are data, not weights: not saved.
+  int add_graph(int nodes, const std::vector<std::pair<int, int>>& edges);
 
   // One Adam step on the batch, the text by teacher forcing.
   ConstraintLosses train_step(const ConstraintBatch& b);

@@ -26,16 +26,17 @@ std::string to_yaml(const TrainConfig& c) {
   return o.str();
 }
 
-TrainConfig parse_train_config(const std::string& text, const std::string& file) {
-  namespace y = engine::yaml;
-  TrainConfig c;
-  // Nothing but blanks and comments: every default.
+namespace {
+
+// A config file's root mapping; a null node for nothing but blanks and
+// comments (every default). Throws InputError at the syntax error.
+YAML::Node config_root(const std::string& text, const std::string& file) {
   bool blank = true;
   for (size_t i = 0; i < text.size() && blank; ++i) {
     if (text[i] == '#') i = text.find('\n', i) == std::string::npos ? text.size() : text.find('\n', i);
     else if (!std::isspace(static_cast<unsigned char>(text[i]))) blank = false;
   }
-  if (blank) return c;
+  if (blank) return YAML::Node();
   engine::guard_yaml(text, file);
   YAML::Node root;
   try {
@@ -43,9 +44,36 @@ TrainConfig parse_train_config(const std::string& text, const std::string& file)
   } catch (const YAML::Exception& e) {
     throw engine::InputError({file, e.mark.line + 1, e.mark.column + 1}, "", "YAML syntax error: " + e.msg);
   }
+  if (root && !root.IsNull() && !root.IsMap())
+    engine::yaml::Field{root, "", file}.fail("a training config is a mapping of keys to values");
+  return root;
+}
+
+bool flag(const engine::yaml::Field& f) {
+  try {
+    return f.node.as<bool>();
+  } catch (const YAML::Exception&) {
+    f.fail("must be true or false");
+  }
+  return false;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw engine::InputError({path, 0, 0}, "", "cannot open for reading");
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  return buf.str();
+}
+
+}  // namespace
+
+TrainConfig parse_train_config(const std::string& text, const std::string& file) {
+  namespace y = engine::yaml;
+  TrainConfig c;
+  const YAML::Node root = config_root(text, file);
   if (!root || root.IsNull()) return c;
   const y::Field top{root, "", file};
-  if (!root.IsMap()) top.fail("a training config is a mapping of keys to values");
   const y::Map m(top, {"lr_actor", "lr_critic", "gamma", "tau", "batch", "hidden", "replay_capacity", "warmup",
                        "update_every", "grad_clip", "logit_reg", "temperature", "share_parameters",
                        "checkpoint_every", "eval_window", "cost_limits", "safety_rho", "cost_pretrain_steps",
@@ -76,22 +104,42 @@ TrainConfig parse_train_config(const std::string& text, const std::string& file)
   num("cost_lr", c.cost_lr, y::above(0, 1));
   if (auto f = m.get("cost_limits"))
     for (const y::Field& item : y::sequence(*f, 16)) c.cost_limits.push_back(y::number(item, y::Range{}));
-  if (auto f = m.get("share_parameters")) {
-    try {
-      c.share_parameters = f->node.as<bool>();
-    } catch (const YAML::Exception&) {
-      f->fail("must be true or false");
-    }
-  }
+  if (auto f = m.get("share_parameters")) c.share_parameters = flag(*f);
   return c;
 }
 
-TrainConfig load_train_config(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw engine::InputError({path, 0, 0}, "", "cannot open for reading");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return parse_train_config(buf.str(), path);
+TrainConfig load_train_config(const std::string& path) { return parse_train_config(read_text(path), path); }
+
+ConstraintTrainConfig parse_constraint_config(const std::string& text, const std::string& file) {
+  namespace y = engine::yaml;
+  ConstraintTrainConfig c;
+  const YAML::Node root = config_root(text, file);
+  if (!root || root.IsNull()) return c;
+  const y::Field top{root, "", file};
+  const y::Map m(top, {"steps", "batch", "gcn_layers", "gcn_hidden", "lstm_hidden", "embed", "text_hidden", "cnn_hidden",
+                       "lr", "grad_clip", "gcn", "text", "cnn"});
+  auto whole = [&](const char* key, int& v, int64_t lo, int64_t hi) {
+    if (auto f = m.get(key)) v = static_cast<int>(y::integer(*f, lo, hi));
+  };
+  ConstraintConfig& n = c.model;
+  whole("steps", c.steps, 1, 64);
+  whole("batch", c.batch, 1, 4096);
+  whole("gcn_layers", n.gcn_layers, 1, 16);
+  whole("gcn_hidden", n.gcn_hidden, 1, 4096);
+  whole("lstm_hidden", n.lstm_hidden, 1, 4096);
+  whole("embed", n.embed, 1, 4096);
+  whole("text_hidden", n.text_hidden, 1, 4096);
+  whole("cnn_hidden", n.cnn_hidden, 1, 4096);
+  if (auto f = m.get("lr")) n.lr = y::number(*f, y::above(0, 1));
+  if (auto f = m.get("grad_clip")) n.grad_clip = y::number(*f, y::above(0));
+  if (auto f = m.get("gcn")) n.gcn = flag(*f);
+  if (auto f = m.get("text")) n.text = flag(*f);
+  if (auto f = m.get("cnn")) n.cnn = flag(*f);
+  return c;
+}
+
+ConstraintTrainConfig load_constraint_config(const std::string& path) {
+  return parse_constraint_config(read_text(path), path);
 }
 
 }  // namespace wire::learning

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "learning/constraint_model.hpp"
+
 namespace wire::learning {
 
 enum class Algo { maddpg, safe_maddpg };
@@ -42,5 +44,15 @@ std::string to_yaml(const TrainConfig& c);
 // Throws engine::InputError (file:line:col, key) for a bad file.
 TrainConfig parse_train_config(const std::string& text, const std::string& file);
 TrainConfig load_train_config(const std::string& path);
+
+// `wire constraints train --config F`: the model's sizes and switches
+// (ConstraintConfig's keys), the steps K a sample spans and the batch.
+struct ConstraintTrainConfig {
+  ConstraintConfig model;
+  int steps = 4;
+  int batch = 32;
+};
+ConstraintTrainConfig parse_constraint_config(const std::string& text, const std::string& file);
+ConstraintTrainConfig load_constraint_config(const std::string& path);
 
 }  // namespace wire::learning

@@ -2,6 +2,7 @@
 add_executable(wire
   bench_figures.cpp
   cli_bench.cpp
+  cli_constraints.cpp
   cli_eval.cpp
   cli_graph.cpp
   cli_logs.cpp

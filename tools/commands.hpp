@@ -27,6 +27,7 @@ void add_render(CLI::App& app, Action& action);
 void add_bench(CLI::App& app, Action& action);
 void add_train(CLI::App& app, Action& action);
 void add_eval(CLI::App& app, Action& action);
+void add_constraints(CLI::App& app, Action& action);
 
 // -s,--seed into `seed` (and `given`): a whole number below 2^64 by the
 // scenario's own rule; "-5" or 2^64 is a usage error, never a wrapped seed.

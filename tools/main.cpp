@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   add_bench(app, action);
   add_train(app, action);
   add_eval(app, action);
+  add_constraints(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

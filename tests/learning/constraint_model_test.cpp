@@ -37,7 +37,7 @@ TEST(Gcn, PropagatesAsAHandComputedStar) {
 
 ConstraintShapes tiny_shapes() {
   ConstraintShapes s;
-  s.agents = 1, s.grid = 3, s.channels = 1, s.nodes = 4, s.node_features = 2, s.vocab = 12, s.steps = 3, s.max_tokens = 7;
+  s.agents = 1, s.grid = 3, s.channels = 1, s.node_features = 2, s.vocab = 12, s.steps = 3, s.max_tokens = 7;
   return s;
 }
 
@@ -49,10 +49,11 @@ ConstraintConfig small_config() {
 
 TEST(S2vt, FitsTwoFixedTextsAndDecodesThemBackExactly) {
   const ConstraintShapes s = tiny_shapes();
-  ConstraintModel m(s, small_config(), {{0, 1}, {1, 2}, {2, 3}}, 1);
+  ConstraintModel m(s, small_config(), 1);
   ConstraintBatch b;
   b.size = 2;
-  b.nodes.assign(size_t(2) * s.steps * s.nodes * s.node_features, 0.0f);
+  b.graph = m.add_graph(4, {{0, 1}, {1, 2}, {2, 3}});
+  b.nodes.assign(size_t(2) * s.steps * 4 * s.node_features, 0.0f);
   for (size_t k = 0; k < b.nodes.size() / 2; ++k) b.nodes[k] = float(k % 5) / 5;  // sample 0
   for (size_t k = b.nodes.size() / 2; k < b.nodes.size(); ++k) b.nodes[k] = -1.0f + float(k % 3);  // sample 1
   b.fx.assign(size_t(2) * s.steps * s.channels * 9, 0.0f);
@@ -69,12 +70,13 @@ TEST(S2vt, FitsTwoFixedTextsAndDecodesThemBackExactly) {
   EXPECT_NEAR(p.hc[0], 1.0, 0.1);
   EXPECT_NEAR(p.hc[1], 3.0, 0.1);
   // Saved and loaded, the same predictions; another shape is refused.
-  ConstraintModel again(s, small_config(), {{0, 1}, {1, 2}, {2, 3}}, 9);
+  ConstraintModel again(s, small_config(), 9);
+  again.add_graph(4, {{0, 1}, {1, 2}, {2, 3}});
   again.load(m.save());
   EXPECT_EQ(again.predict(b).tokens, p.tokens);
   ConstraintShapes other = s;
   other.grid = 5;
-  ConstraintModel wrong(other, small_config(), {}, 1);
+  ConstraintModel wrong(other, small_config(), 1);
   EXPECT_THROW(wrong.load(m.save()), std::runtime_error);
 }
 
@@ -107,16 +109,16 @@ TEST(ConstraintModel, EveryLossFallsOnAGeneratedLog) {
   const engine::LogManifest man = engine::generate_logs(engine::Model::make(sc, L), "random", 1, 7, dir.path().string());
   const auto ep = engine::read_episode_log((dir.path() / man.files[0]).string(), man);
   ConstraintShapes s;
-  s.agents = man.agents, s.grid = man.grid, s.channels = man.channels, s.nodes = man.nodes;
+  s.agents = man.agents, s.grid = man.grid, s.channels = man.channels;
   s.node_features = man.node_features, s.vocab = int(engine::log_vocabulary().size()), s.steps = 3;
   s.max_tokens = 0;
   for (const auto& st : ep) s.max_tokens = std::max(s.max_tokens, int(st.tokens.size()));
-  std::vector<std::pair<int, int>> edges;
-  for (const engine::OpEdge& e : L.gp.edges) edges.emplace_back(e.a.index(), e.b.index());
   ConstraintConfig c = small_config();
   c.lr = 3e-3;
-  ConstraintModel m(s, c, edges, 3);
-  const ConstraintBatch b = windows(ep, man, s, 8);
+  ConstraintModel m(s, c, 3);
+  ASSERT_FALSE(man.edges.empty());
+  ConstraintBatch b = windows(ep, man, s, 8);
+  b.graph = m.add_graph(man.nodes, man.edges);
   const ConstraintLosses before = m.losses(b);
   for (int k = 0; k < 60; ++k) m.train_step(b);
   const ConstraintLosses after = m.losses(b);
@@ -126,7 +128,8 @@ TEST(ConstraintModel, EveryLossFallsOnAGeneratedLog) {
   // Every part off but the heads: the losses still compute and fall.
   ConstraintConfig bare = c;
   bare.gcn = bare.text = bare.cnn = false;
-  ConstraintModel ablated(s, bare, edges, 3);
+  ConstraintModel ablated(s, bare, 3);
+  ablated.add_graph(man.nodes, man.edges);
   const ConstraintLosses b0 = ablated.losses(b);
   EXPECT_EQ(b0.text_ce, 0);
   for (int k = 0; k < 30; ++k) ablated.train_step(b);

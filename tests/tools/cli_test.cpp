@@ -381,6 +381,54 @@ TEST(Cli, LogsGenerateThenCheck) {
   EXPECT_EQ(run("logs check " + (dir.path() / "missing").string()).status, 1);
 }
 
+// wire constraints: train on logs, evaluate, resume; every bad input a
+// one-line error with exit 1.
+TEST(Cli, ConstraintsTrainEvalResumeAndBadInputs) {
+  test::ScratchDir dir;
+  const std::string logs = (dir.path() / "logs").string(), model = (dir.path() / "m.model").string();
+  const std::string scen = dir.write("s.yaml", test::minimal_scenario("episode: {duration: 30}\nincidents: {onset: [2, 20]}\n"));
+  ASSERT_EQ(run("logs generate " + scen + " --episodes 5 --policy random --seed 2 --out " + logs).status, 0);
+  const std::string cfg = dir.write("c.yaml", "steps: 2\nbatch: 16\ngcn_hidden: 16\nlstm_hidden: 32\ntext_hidden: 16\ncnn_hidden: 16\n");
+  const CmdResult t = run("constraints train " + logs + " --out " + model + " --epochs 1 --config " + cfg);
+  ASSERT_EQ(t.status, 0) << t.out;
+  EXPECT_NE(t.out.find("held out: M_c BCE"), std::string::npos) << t.out;
+  const CmdResult r = run("constraints train " + logs + " --out " + model + " --epochs 2 --resume");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("epochs 1..2"), std::string::npos) << r.out;
+  const std::string json = (dir.path() / "scores.json").string();
+  const CmdResult e = run("constraints eval " + model + " " + logs + " --split held-out --json " + json);
+  ASSERT_EQ(e.status, 0) << e.out;
+  EXPECT_NE(e.out.find("(2 epochs)"), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("every marked cell"), std::string::npos) << e.out;
+  const auto j = nlohmann::json::parse(slurp(json));
+  EXPECT_GT(j["scores"]["samples"].get<int>(), 0);
+  EXPECT_EQ(j["marked_cells"]["mc_recall"], 1.0);  // M_c's cells are all marked ones
+  // A bad config key, a cut log, another grid's logs, a cut model.
+  const std::string bad_cfg = dir.write("bad.yaml", "stepz: 2\n");
+  const CmdResult bc = run("constraints train " + logs + " --out " + (dir.path() / "x.model").string() + " --config " + bad_cfg);
+  EXPECT_EQ(bc.status, 1);
+  EXPECT_NE(bc.out.find("bad.yaml:1:1: error: stepz"), std::string::npos) << bc.out;
+  const std::string ep = logs + "/episode-000001.wlog";
+  const std::string bytes = slurp(ep);
+  std::ofstream(ep, std::ios::binary | std::ios::trunc).write(bytes.data(), std::streamsize(bytes.size() / 2));
+  const CmdResult cut = run("constraints eval " + model + " " + logs);
+  EXPECT_EQ(cut.status, 1);
+  EXPECT_NE(cut.out.find("episode-000001.wlog: error: truncated"), std::string::npos) << cut.out;
+  const std::string logs7 = (dir.path() / "logs7").string();
+  const std::string scen7 = dir.write("s7.yaml", test::minimal_scenario("episode: {duration: 5}\nenv: {grid: 7}\n"));
+  ASSERT_EQ(run("logs generate " + scen7 + " --episodes 1 --out " + logs7).status, 0);
+  const CmdResult other = run("constraints eval " + model + " " + logs7);
+  EXPECT_EQ(other.status, 1);
+  EXPECT_NE(other.out.find("a model for 3 agents and a 11-cell grid; these logs have 3 agents and a 7-cell grid"),
+            std::string::npos) << other.out;
+  const std::string m2 = (dir.path() / "cut.model").string();
+  const std::string mb = slurp(model);
+  std::ofstream(m2, std::ios::binary).write(mb.data(), std::streamsize(mb.size() / 3));
+  const CmdResult cm = run("constraints eval " + m2 + " " + logs7);
+  EXPECT_EQ(cm.status, 1);
+  EXPECT_NE(cm.out.find("cut.model"), std::string::npos) << cm.out;
+}
+
 TEST(Cli, RenderStillIsTheSameWhateverTheThreadCount) {
   test::ScratchDir dir;
   const std::string base = "render " + test::repo_path("scenarios/layout-a-2x4.yaml") + " --size 320x180 --still ";
