@@ -35,9 +35,13 @@ inline Fixture& fx() {
 // responders; same gravity, step and solver iterations.
 class BareWorld {
  public:
-  BareWorld() {
-    const Scenario& s = fx().s;
-    const SimContext& c = fx().model->context;
+  BareWorld() : BareWorld(fx().model, true, true) {}
+  // `stored_goods`: each shelf's goods as static boxes (wire keeps them as
+  // data until disturbed); `movers`: the fleet and responders as kinematic
+  // boxes driving a loop.
+  BareWorld(const ModelPtr& model, bool stored_goods, bool movers) {
+    const Scenario& s = model->scenario;
+    const SimContext& c = model->context;
     world_.setGravity(btVector3(0, 0, -9.81f));
     world_.getSolverInfo().m_numIterations = 10;
     world_.setForceUpdateAllAabbs(false);
@@ -52,12 +56,12 @@ class BareWorld {
         compound->addChildShape(at(p.centre.x, p.centre.y, p.centre.z, 0), box(p.size));
       add(compound.get(), 0, tr);
       shapes_.push_back(std::move(compound));
-      for (size_t k = 0; k < c.cargo_slots[sh.shelf_type].size(); ++k) {
+      for (size_t k = 0; stored_goods && k < c.cargo_slots[sh.shelf_type].size(); ++k) {
         const Vec3 p = cargo_slot_position(c, static_cast<int>(i), static_cast<int>(k));
         add(box(c.cargo_size[sh.shelf_type]), 0, at(p.x, p.y, p.z, deg_to_rad(sh.yaw)));
       }
     }
-    for (int i = 0; i < s.fleet.count + s.responders.count; ++i) {
+    for (int i = 0; movers && i < s.fleet.count + s.responders.count; ++i) {
       btRigidBody* b = add(box(s.fleet.size), 0, at(2.0 + i, 2.0, 0.2, 0));
       b->setCollisionFlags(b->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
       b->setActivationState(DISABLE_DEACTIVATION);
@@ -76,6 +80,17 @@ class BareWorld {
     world_.stepSimulation(1.0f / 60, 1, 1.0f / 60);
   }
   size_t bodies() const { return bodies_.size(); }
+  // A box of `mass` kg at p (turned by yaw), moving at v: thrown cargo.
+  void add_thrown_box(Vec3 size, double mass, Vec3 p, double yaw, Vec3 v) {
+    btBoxShape* shape = box(size);
+    btVector3 inertia(0, 0, 0);
+    shape->calculateLocalInertia(float(mass), inertia);
+    motions_.push_back(std::make_unique<btDefaultMotionState>(at(p.x, p.y, p.z, yaw)));
+    btRigidBody::btRigidBodyConstructionInfo info(float(mass), motions_.back().get(), shape, inertia);
+    bodies_.push_back(std::make_unique<btRigidBody>(info));
+    bodies_.back()->setLinearVelocity(btVector3(float(v.x), float(v.y), float(v.z)));
+    world_.addRigidBody(bodies_.back().get());
+  }
 
  private:
   static btTransform at(double x, double y, double z, double yaw) {

@@ -17,6 +17,7 @@
 #include "engine/policy/policy.hpp"
 #include "engine/scenario/scenario.hpp"
 #include "engine/scenario/synthetic_layout.hpp"
+#include "engine/sim/cargo.hpp"
 #include "engine/sim/simulation.hpp"
 
 namespace {
@@ -162,6 +163,85 @@ void BM_TrafficPlanHall(benchmark::State& state) {
                                                   benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_TrafficPlanHall)->Arg(10)->Arg(30)->Arg(100)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+
+// A shelf anomaly in the hall: at 1 s it throws a shelf's boxes toward its
+// aisle. Physics steps per second over the 10 s after it (the boxes falling
+// and settling), beside bare Bullet stepping the same bodies: the hall's
+// shelves, the struck shelf's goods (wire makes them bodies once disturbed),
+// and as many boxes thrown from its slots at 1.6 m/s.
+struct HallAnomaly {
+  ModelPtr model;
+  uint64_t seed = 0;
+  int shelf = -1, thrown = 0;
+};
+const HallAnomaly& hall_anomaly() {
+  static const HallAnomaly a = [] {
+    HallAnomaly h;
+    Scenario s = hall(4, 0, 1, 0, 12)->scenario;
+    s.incidents.count = 1;
+    s.incidents.weights = {0, 1, 0};
+    s.incidents.onset = {1, 1};
+    h.model = Model::make(std::move(s));
+    HeuristicPolicy idle(PolicyKind::idle);
+    for (h.seed = 1; h.thrown == 0; ++h.seed) {  // the first episode whose anomaly has impact
+      Simulation sim(h.model);
+      sim.reset(h.seed);
+      while (sim.state().time < 2) sim.step(idle.act(sim));
+      h.thrown = static_cast<int>(sim.state().floor_cargo.size());
+      for (const Incident& inc : sim.state().incidents)
+        if (inc.type == IncidentType::shelf_anomaly) h.shelf = inc.shelf;
+      if (h.thrown > 0) break;
+    }
+    return h;
+  }();
+  return a;
+}
+
+void BM_HallFallingCargo(benchmark::State& state) {
+  const HallAnomaly& a = hall_anomaly();
+  HeuristicPolicy idle(PolicyKind::idle);
+  long steps = 0;
+  double secs = 0;
+  for (auto _ : state) {
+    Simulation sim(a.model);
+    sim.reset(a.seed);
+    while (sim.state().time < 1) sim.step(idle.act(sim));
+    const auto t0 = std::chrono::steady_clock::now();
+    while (sim.state().time < 11) {
+      sim.step(idle.act(sim));
+      steps += sim.substeps();
+    }
+    secs += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  state.counters["steps/s"] = steps / secs;
+  state.counters["thrown"] = a.thrown;
+}
+BENCHMARK(BM_HallFallingCargo)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+void BM_BareHallFallingCargo(benchmark::State& state) {
+  const HallAnomaly& a = hall_anomaly();
+  const SimContext& c = a.model->context;
+  const Shelf& sh = a.model->scenario.shelves[size_t(a.shelf)];
+  long steps = 0;
+  double secs = 0;
+  for (auto _ : state) {
+    BareWorld w(a.model, false, false);
+    const double yaw = deg_to_rad(sh.yaw);
+    const size_t slots = c.cargo_slots[sh.shelf_type].size();
+    for (size_t k = 0; k < slots; ++k) {
+      const Vec3 p = cargo_slot_position(c, a.shelf, static_cast<int>(k));
+      const double mass = int(k) < a.thrown ? a.model->scenario.type_of(sh).good_mass : 0;  // the rest stay, static
+      w.add_thrown_box(c.cargo_size[sh.shelf_type], mass, {p.x, p.y, p.z + 0.01}, yaw,
+                       mass > 0 ? Vec3{1.6 * std::cos(yaw + 1.5708), 1.6 * std::sin(yaw + 1.5708), 0} : Vec3{0, 0, 0});
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long i = 0; i < 600; ++i) w.step(i);
+    secs += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    steps += 600;
+  }
+  state.counters["steps/s"] = steps / secs;
+}
+BENCHMARK(BM_BareHallFallingCargo)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 void hall_episodes(benchmark::State& state, const ModelPtr& model) {
   Simulation sim(model);

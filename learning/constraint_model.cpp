@@ -182,7 +182,11 @@ struct ConstraintModel::Impl {
           torch::nn::functional::CrossEntropyFuncOptions().ignore_index(kPad));
       text = net->text_features(v.tokens);
     }
-    const auto mc = torch::binary_cross_entropy_with_logits(net->mc_logits(v.fx, text), v.mc);
+    // M_c is sparse (a few cells in a thousand): positives weighted by the
+    // batch's negatives per positive (at most 1000), or the model learns "none".
+    const double pos = v.mc.sum().item<double>(), all = double(v.mc.numel());
+    const auto weight = torch::full({1}, pos > 0 ? std::min(1000.0, (all - pos) / pos) : 1.0);
+    const auto mc = torch::binary_cross_entropy_with_logits(net->mc_logits(v.fx, text), v.mc, {}, weight);
     const auto mse = torch::mse_loss(hc, v.hc);
     ConstraintLosses l;
     l.mc_bce = mc.item<double>(), l.hc_mse = mse.item<double>(), l.text_ce = text_ce.item<double>();

@@ -44,6 +44,8 @@ const std::map<std::string, std::vector<Spec>>& specs() {
            {"engine.hall_stored_goods", {"BM_HallStoredGoods", "sim_s/s"}, "x real time", {"BM_HallNoGoods", "sim_s/s"},
             "the same 3,200-shelf hall without its 51,200 goods"},
            {"engine.hall_30_agvs_real_time", {"BM_HallBusy", "sim_s/s"}, "x real time"},
+           {"engine.hall_falling_cargo", {"BM_HallFallingCargo", "steps/s"}, "steps/s", {"BM_BareHallFallingCargo", "steps/s"},
+            "bare Bullet: the hall's shelves and as many boxes thrown from the struck shelf"},
        }},
       {"env",
        {
