@@ -168,7 +168,7 @@ BENCHMARK(BM_TrafficPlanHall)->Arg(10)->Arg(30)->Arg(100)->Unit(benchmark::kMill
 // aisle. Physics steps per second over the 10 s after it (the boxes falling
 // and settling), beside bare Bullet stepping the same bodies: the hall's
 // shelves, the struck shelf's goods (wire makes them bodies once disturbed),
-// and as many boxes thrown from its slots at 1.6 m/s.
+// and as many boxes thrown from its slots at 1.6 m/s toward its aisle.
 struct HallAnomaly {
   ModelPtr model;
   uint64_t seed = 0;
@@ -228,11 +228,14 @@ void BM_BareHallFallingCargo(benchmark::State& state) {
     BareWorld w(a.model, false, false);
     const double yaw = deg_to_rad(sh.yaw);
     const size_t slots = c.cargo_slots[sh.shelf_type].size();
+    // Toward the aisle of the shelf's primary access point, as wire throws them.
+    const Vec2 to = c.L.gp.nodes[c.L.gp.shelf_node[size_t(a.shelf)]].pos - sh.pos;
+    const Vec2 dir = (1.0 / std::max(1e-9, std::hypot(to.x, to.y))) * to;
     for (size_t k = 0; k < slots; ++k) {
       const Vec3 p = cargo_slot_position(c, a.shelf, static_cast<int>(k));
       const double mass = int(k) < a.thrown ? a.model->scenario.type_of(sh).good_mass : 0;  // the rest stay, static
       w.add_thrown_box(c.cargo_size[sh.shelf_type], mass, {p.x, p.y, p.z + 0.01}, yaw,
-                       mass > 0 ? Vec3{1.6 * std::cos(yaw + 1.5708), 1.6 * std::sin(yaw + 1.5708), 0} : Vec3{0, 0, 0});
+                       mass > 0 ? Vec3{1.6 * dir.x, 1.6 * dir.y, 0} : Vec3{0, 0, 0});
     }
     const auto t0 = std::chrono::steady_clock::now();
     for (long i = 0; i < 600; ++i) w.step(i);
