@@ -126,12 +126,13 @@ def test_batched_views(scenario):
 
 
 def test_stepping_releases_the_gil(scenario):
-    """While one thread is inside a long VecEnv.step, the main thread keeps
-    running Python. Held, the GIL would stop it for the whole step: its
-    ticks would show a gap as long as the step. Judged by that gap, not by
-    speed, so a busy machine cannot fail it."""
-    vec = wire.VecEnv(scenario, n_envs=96, threads=1, seed=1)
-    zeros = np.zeros((96, vec.n_agents), np.int32)
+    """While one thread is inside a long VecEnv.step (200 environments, about
+    0.12 s), the main thread keeps running Python. Held, the GIL would stop
+    it for the whole step: its ticks would show a gap nearly as long as the
+    step. Judged by that gap, not by speed: a busy machine deschedules the
+    main thread for a time slice, far less than half the step."""
+    vec = wire.VecEnv(scenario, n_envs=200, threads=1, seed=1)
+    zeros = np.zeros((200, vec.n_agents), np.int32)
     vec.reset()
     vec.step(zeros)
     go, span = threading.Barrier(2), []
