@@ -1,5 +1,5 @@
 // wire constraints train LOGS... --out MODEL [--config F] [--epochs N] [--seed S] [--resume]
-// wire constraints eval MODEL LOGS... [--split all|held-out] [--json F]
+// wire constraints eval MODEL LOGS... [--against MODEL2]... [--split all|held-out] [--json F]
 // The paper's constraint extraction (Alg. 2) trained on incident logs
 // (version 2), and scored beside the trivial predictor. MODEL is one
 // checkpoint file (atomic, checksummed; learning/checkpoint.hpp) written
@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -26,7 +27,7 @@ namespace {
 constexpr const char* kKind = "wire-constraint-model";
 
 struct ConstraintsArgs {
-  std::vector<std::string> logs;
+  std::vector<std::string> logs, against;
   std::string out, config, model, json, split = "all";
   int epochs = 10;
   uint64_t seed = 1;
@@ -216,32 +217,63 @@ nlohmann::ordered_json scores_json(const learning::ConstraintScores& s) {
           {"exact_match", s.exact_match}};
 }
 
+// What a model's switches leave on: "GCN + text + CNN", "CNN only", ...
+std::string paths(const learning::ConstraintConfig& c) {
+  std::string out;
+  for (const auto& [on, name] : {std::pair{c.gcn, "GCN"}, std::pair{c.text, "text"}, std::pair{c.cnn, "CNN"}})
+    if (on) out += (out.empty() ? "" : " + ") + std::string(name);
+  return out.empty() ? "heads only" : out == "CNN" ? "CNN only" : out;
+}
+
 int run_eval(const ConstraintsArgs& a) {
   learning::configure_threads(1);
-  const learning::Checkpoint c = learning::read_checkpoint(a.model);
-  const ModelMeta meta = parse_meta_text(c.meta, a.model);
-  learning::ConstraintDataset d = learning::load_constraint_dataset(a.logs, meta.shapes.steps);
-  check_fits(meta.shapes, d.shapes, a.model);
-  d.shapes.max_tokens = meta.shapes.max_tokens;  // longer texts are cut to what the model emits
-  auto model = load_model(c, meta, a.model);
-  const std::vector<int> graphs = add_graphs(*model, d);
-  const auto refs = learning::samples(d, a.split == "held-out" ? learning::Split::held_out : learning::Split::all);
-  const auto mine = learning::score_model(*model, d, graphs, refs, std::max(1, meta.cfg.batch));
+  struct Scored {
+    std::string file, name;
+    ModelMeta meta;
+    learning::ConstraintScores scores;
+  };
+  std::vector<Scored> rows;
+  std::vector<learning::SampleRef> refs;
+  learning::ConstraintDataset d;
+  std::vector<std::string> files = {a.model};
+  files.insert(files.end(), a.against.begin(), a.against.end());
+  for (const std::string& file : files) {
+    const learning::Checkpoint c = learning::read_checkpoint(file);
+    Scored r{file, "", parse_meta_text(c.meta, file), {}};
+    if (rows.empty()) {
+      d = learning::load_constraint_dataset(a.logs, r.meta.shapes.steps);
+      check_fits(r.meta.shapes, d.shapes, file);
+      refs = learning::samples(d, a.split == "held-out" ? learning::Split::held_out : learning::Split::all);
+    } else if (r.meta.shapes.steps != rows[0].meta.shapes.steps) {
+      throw learning::CheckpointError(file + ": a model over " + std::to_string(r.meta.shapes.steps) + " steps; " +
+                                      a.model + " looks back over " + std::to_string(rows[0].meta.shapes.steps));
+    }
+    check_fits(r.meta.shapes, d.shapes, file);
+    d.shapes.max_tokens = r.meta.shapes.max_tokens;  // longer texts are cut to what the model emits
+    auto model = load_model(c, r.meta, file);
+    const std::vector<int> graphs = add_graphs(*model, d);
+    r.scores = learning::score_model(*model, d, graphs, refs, std::max(1, r.meta.cfg.batch));
+    r.name = std::filesystem::path(file).filename().string() + " (" + paths(r.meta.cfg.model) + ")";
+    rows.push_back(std::move(r));
+  }
   const auto marked = learning::score_marked_cells(d, refs);
   std::printf("wire constraints eval: %s (%d epochs) on %zu folders, %s episodes, %zu samples\n", a.model.c_str(),
-              meta.epochs_done, d.logs.size(), a.split.c_str(), refs.size());
-  std::printf("%-34s %9s %9s %9s %9s %9s %9s\n", "", "M_c P", "M_c R", "M_c F1", "h_c MAE", "token acc", "exact");
-  const auto row = [](const char* name, const learning::ConstraintScores& s, bool text) {
-    std::printf("%-34s %9.3f %9.3f %9.3f %9.3f %9s %9s\n", name, s.precision, s.recall, s.f1, s.hc_mae,
-                text ? std::to_string(s.token_accuracy).substr(0, 5).c_str() : "-",
-                text ? std::to_string(s.exact_match).substr(0, 5).c_str() : "-");
+              rows[0].meta.epochs_done, d.logs.size(), a.split.c_str(), refs.size());
+  std::printf("%-40s %9s %9s %9s %9s %9s %9s\n", "", "M_c P", "M_c R", "M_c F1", "h_c MAE", "token acc", "exact");
+  const auto row = [](const std::string& name, const learning::ConstraintScores& s, bool text) {
+    char acc[16] = "-", exact[16] = "-";
+    if (text) std::snprintf(acc, sizeof acc, "%.3f", s.token_accuracy), std::snprintf(exact, sizeof exact, "%.3f", s.exact_match);
+    std::printf("%-40s %9.3f %9.3f %9.3f %9.3f %9s %9s\n", name.c_str(), s.precision, s.recall, s.f1, s.hc_mae, acc, exact);
   };
-  row("model", mine, meta.cfg.model.text);
+  for (const Scored& r : rows) row(r.name, r.scores, r.meta.cfg.model.text);
   row("every marked cell (h_c: threshold)", marked, false);
   if (!a.json.empty()) {
     nlohmann::ordered_json j = {{"model", a.model}, {"logs", a.logs}, {"split", a.split},
-                                {"epochs", meta.epochs_done}, {"scores", scores_json(mine)},
+                                {"epochs", rows[0].meta.epochs_done}, {"scores", scores_json(rows[0].scores)},
                                 {"marked_cells", scores_json(marked)}};
+    j["against"] = nlohmann::json::array();
+    for (size_t k = 1; k < rows.size(); ++k)
+      j["against"].push_back({{"model", rows[k].file}, {"paths", paths(rows[k].meta.cfg.model)}, {"scores", scores_json(rows[k].scores)}});
     engine::write_file_atomic(a.json, j.dump(2) + "\n");
     std::printf("  json: %s\n", a.json.c_str());
   }
@@ -268,6 +300,7 @@ void add_constraints(CLI::App& app, Action& action) {
   eval->add_option("MODEL", a->model, "A model file of wire constraints train")->required();
   eval->add_option("LOGS", a->logs, "Log folders")->required()->check(CLI::ExistingDirectory);
   eval->add_option("--split", a->split, "all | held-out (every 5th episode)")->check(CLI::IsMember({"all", "held-out"}))->capture_default_str();
+  eval->add_option("--against", a->against, "Other models scored in the same table (e.g. CNN only: gcn and text off)");
   eval->add_option("--json", a->json, "Write the scores as JSON here");
   eval->callback([&action, a] { action = [a] { return run_eval(*a); }; });
 }

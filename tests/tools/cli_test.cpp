@@ -395,13 +395,21 @@ TEST(Cli, ConstraintsTrainEvalResumeAndBadInputs) {
   const CmdResult r = run("constraints train " + logs + " --out " + model + " --epochs 2 --resume");
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("epochs 1..2"), std::string::npos) << r.out;
+  // The CNN-only baseline, in the same table.
+  const std::string cnn = (dir.path() / "cnn.model").string();
+  const std::string cnn_cfg = dir.write("cnn.yaml", "steps: 2\nbatch: 16\ngcn: false\ntext: false\ncnn_hidden: 16\n");
+  ASSERT_EQ(run("constraints train " + logs + " --out " + cnn + " --epochs 1 --config " + cnn_cfg).status, 0);
   const std::string json = (dir.path() / "scores.json").string();
-  const CmdResult e = run("constraints eval " + model + " " + logs + " --split held-out --json " + json);
+  const CmdResult e = run("constraints eval " + model + " " + logs + " --against " + cnn + " --split held-out --json " + json);
   ASSERT_EQ(e.status, 0) << e.out;
   EXPECT_NE(e.out.find("(2 epochs)"), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("m.model (GCN + text + CNN)"), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("cnn.model (CNN only)"), std::string::npos) << e.out;
   EXPECT_NE(e.out.find("every marked cell"), std::string::npos) << e.out;
   const auto j = nlohmann::json::parse(slurp(json));
   EXPECT_GT(j["scores"]["samples"].get<int>(), 0);
+  ASSERT_EQ(j["against"].size(), 1u);
+  EXPECT_EQ(j["against"][0]["paths"], "CNN only");
   EXPECT_GT(j["marked_cells"]["mc_recall"].get<double>(), 0.5);  // most of M_c's cells are marked ones
   // A bad config key, a cut log, another grid's logs, a cut model.
   const std::string bad_cfg = dir.write("bad.yaml", "stepz: 2\n");
