@@ -82,14 +82,7 @@ class BareWorld {
   size_t bodies() const { return bodies_.size(); }
   // A box of `mass` kg at p (turned by yaw), moving at v: thrown cargo.
   void add_thrown_box(Vec3 size, double mass, Vec3 p, double yaw, Vec3 v) {
-    btBoxShape* shape = box(size);
-    btVector3 inertia(0, 0, 0);
-    shape->calculateLocalInertia(float(mass), inertia);
-    motions_.push_back(std::make_unique<btDefaultMotionState>(at(p.x, p.y, p.z, yaw)));
-    btRigidBody::btRigidBodyConstructionInfo info(float(mass), motions_.back().get(), shape, inertia);
-    bodies_.push_back(std::make_unique<btRigidBody>(info));
-    bodies_.back()->setLinearVelocity(btVector3(float(v.x), float(v.y), float(v.z)));
-    world_.addRigidBody(bodies_.back().get());
+    add(box(size), float(mass), at(p.x, p.y, p.z, yaw))->setLinearVelocity(btVector3(float(v.x), float(v.y), float(v.z)));
   }
 
  private:
@@ -116,7 +109,9 @@ class BareWorld {
   }
   btRigidBody* add(btCollisionShape* shape, float mass, const btTransform& tr) {
     motions_.push_back(std::make_unique<btDefaultMotionState>(tr));
-    btRigidBody::btRigidBodyConstructionInfo info(mass, motions_.back().get(), shape);
+    btVector3 inertia(0, 0, 0);  // static and kinematic bodies: none
+    if (mass > 0) shape->calculateLocalInertia(mass, inertia);
+    btRigidBody::btRigidBodyConstructionInfo info(mass, motions_.back().get(), shape, inertia);
     bodies_.push_back(std::make_unique<btRigidBody>(info));
     world_.addRigidBody(bodies_.back().get());
     return bodies_.back().get();

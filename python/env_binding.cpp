@@ -190,20 +190,6 @@ class PyEnv {
 
 }  // namespace
 
-py::dict shapes_dict(const engine::EnvShapes& s) {
-  py::dict d;
-  d["agents"] = s.agents;
-  d["actions"] = s.actions;
-  d["grid"] = s.grid;
-  d["channels"] = s.channels;
-  d["vector_size"] = s.vector_size;
-  d["state_size"] = s.state_size;
-  d["nodes"] = s.nodes;
-  d["node_features"] = s.node_features;
-  d["cost_kinds"] = s.cost_kinds;
-  return d;
-}
-
 void bind_env(py::module_& m) {
   py::class_<PyEnv>(m, "Env", "One environment; its buffers are NumPy views valid until the next reset or step")
       .def(py::init<const ModelHandle&, const py::object&>(), py::arg("model"), py::arg("config") = py::none())

@@ -96,29 +96,27 @@ std::span<const int32_t> int32_actions(const py::array& a, const std::vector<py:
   if (kind != 'i' && kind != 'u')
     throw DTypeError(std::string(call) + ": expected an integer array, got dtype " + std::string(py::str(a.dtype())));
   check_shape(a, shape, call);
-  std::span<const int32_t> out;
+  const auto refuse = [&](size_t k, int64_t v) {
+    throw engine::ShapeError(std::string(call) + index_text(k, shape) + " = " + std::to_string(v) +
+                             " is not an action (0.." + std::to_string(n_actions - 1) + ")");
+  };
   if (py::isinstance<py::array_t<int32_t>>(a) && (a.flags() & py::array::c_style)) {
-    out = {static_cast<const int32_t*>(a.data()), static_cast<size_t>(a.size())};
-  } else {
-    // Through int64, so a value int32 cannot hold is seen, not wrapped
-    // (uint64 past int64's range wraps negative: out of range as well).
-    const auto wide = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
-    if (!wide) throw DTypeError(std::string(call) + ": cannot read the array as integers");
-    scratch.resize(size_t(wide.size()));
-    for (size_t k = 0; k < scratch.size(); ++k) {
-      const int64_t v = wide.data()[k];
-      if (v < 0 || v >= n_actions)
-        throw engine::ShapeError(std::string(call) + index_text(k, shape) + " = " + std::to_string(v) +
-                                 " is not an action (0.." + std::to_string(n_actions - 1) + ")");
-      scratch[k] = static_cast<int32_t>(v);
-    }
-    out = scratch;
+    const std::span<const int32_t> in(static_cast<const int32_t*>(a.data()), static_cast<size_t>(a.size()));
+    for (size_t k = 0; k < in.size(); ++k)
+      if (in[k] < 0 || in[k] >= n_actions) refuse(k, in[k]);
+    return in;
   }
-  for (size_t k = 0; k < out.size(); ++k)
-    if (out[k] < 0 || out[k] >= n_actions)
-      throw engine::ShapeError(std::string(call) + index_text(k, shape) + " = " + std::to_string(out[k]) +
-                               " is not an action (0.." + std::to_string(n_actions - 1) + ")");
-  return out;
+  // Through int64, so a value int32 cannot hold is seen, not wrapped
+  // (uint64 past int64's range wraps negative: out of range as well).
+  const auto wide = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
+  if (!wide) throw DTypeError(std::string(call) + ": cannot read the array as integers");
+  scratch.resize(size_t(wide.size()));
+  for (size_t k = 0; k < scratch.size(); ++k) {
+    const int64_t v = wide.data()[k];
+    if (v < 0 || v >= n_actions) refuse(k, v);
+    scratch[k] = static_cast<int32_t>(v);
+  }
+  return scratch;
 }
 
 std::span<const float> float32_scores(const py::array& a, const std::vector<py::ssize_t>& shape,
@@ -145,6 +143,20 @@ std::span<const float> float32_scores(const py::array& a, const std::vector<py::
 py::dict metrics_dict(const engine::EpisodeMetrics& m) {
   py::dict d;
   for (const auto& [name, v] : engine::metric_list(m)) d[py::str(name)] = v;
+  return d;
+}
+
+py::dict shapes_dict(const engine::EnvShapes& s) {
+  py::dict d;
+  d["agents"] = s.agents;
+  d["actions"] = s.actions;
+  d["grid"] = s.grid;
+  d["channels"] = s.channels;
+  d["vector_size"] = s.vector_size;
+  d["state_size"] = s.state_size;
+  d["nodes"] = s.nodes;
+  d["node_features"] = s.node_features;
+  d["cost_kinds"] = s.cost_kinds;
   return d;
 }
 

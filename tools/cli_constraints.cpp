@@ -242,7 +242,6 @@ int run_eval(const ConstraintsArgs& a) {
     Scored r{file, "", parse_meta_text(c.meta, file), {}};
     if (rows.empty()) {
       d = learning::load_constraint_dataset(a.logs, r.meta.shapes.steps);
-      check_fits(r.meta.shapes, d.shapes, file);
       refs = learning::samples(d, a.split == "held-out" ? learning::Split::held_out : learning::Split::all);
     } else if (r.meta.shapes.steps != rows[0].meta.shapes.steps) {
       throw learning::CheckpointError(file + ": a model over " + std::to_string(r.meta.shapes.steps) + " steps; " +
