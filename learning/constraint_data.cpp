@@ -77,9 +77,9 @@ namespace {
 struct Tally {
   long samples = 0, tp = 0, fp = 0, fn = 0, tokens = 0, tokens_right = 0, exact = 0;
   double hc_abs = 0;
-  void cells(const std::vector<uint8_t>& truth, const std::vector<float>& p) {
+  void cells(const std::vector<uint8_t>& truth, const std::vector<float>& p, float threshold) {
     for (size_t i = 0; i < truth.size(); ++i) {
-      const bool yes = p[i] >= 0.5f;
+      const bool yes = p[i] >= threshold;
       tp += yes && truth[i], fp += yes && !truth[i], fn += !yes && truth[i];
     }
   }
@@ -96,18 +96,62 @@ struct Tally {
   }
 };
 
-}  // namespace
-
-ConstraintScores score_model(ConstraintModel& m, const ConstraintDataset& d, const std::vector<int>& graphs,
-                             const std::vector<SampleRef>& refs, int batch) {
-  Tally t;
-  const int T = d.shapes.max_tokens;
+// Predictions batch by batch, each batch within one folder (one graph).
+template <class F>
+void for_each_prediction(ConstraintModel& m, const ConstraintDataset& d, const std::vector<int>& graphs,
+                         const std::vector<SampleRef>& refs, int batch, F&& f) {
   for (size_t i = 0; i < refs.size();) {
-    size_t j = i;  // a batch stays within one folder (one graph)
+    size_t j = i;
     while (j < refs.size() && j - i < size_t(batch) && refs[j].log == refs[i].log) ++j;
     const ConstraintBatch b = make_batch(d, refs.data() + i, int(j - i), graphs[size_t(refs[i].log)]);
-    const ConstraintPrediction p = m.predict(b);
-    t.cells(b.mc, p.mc);
+    f(b, m.predict(b));
+    i = j;
+  }
+}
+
+}  // namespace
+
+double best_f1_threshold(const std::vector<float>& p, const std::vector<uint8_t>& truth) {
+  // Cells per logit bin, positive and negative; the threshold at bin k's
+  // lower edge marks the cells of bins k and above.
+  constexpr double kLo = -16, kPerUnit = 40;
+  constexpr int kBins = int(32 * kPerUnit);
+  std::vector<long> pos(kBins, 0), neg(kBins, 0);
+  for (size_t i = 0; i < truth.size(); ++i) {
+    const double q = std::clamp(double(p[i]), 1e-12, 1 - 1e-12), logit = std::log(q / (1 - q));
+    const int k = std::clamp(int(std::floor((logit - kLo) * kPerUnit)), 0, kBins - 1);
+    (truth[i] ? pos : neg)[size_t(k)]++;
+  }
+  long all_pos = 0;
+  for (long v : pos) all_pos += v;
+  if (all_pos == 0) return 0.5;
+  double best_f1 = -1, best_logit = 0;
+  long tp = 0, fp = 0;
+  for (int k = kBins - 1; k >= 1; --k) {
+    tp += pos[size_t(k)], fp += neg[size_t(k)];
+    const double f1 = 2.0 * double(tp) / double(2 * tp + fp + (all_pos - tp));
+    if (f1 > best_f1) best_f1 = f1, best_logit = kLo + k / kPerUnit;
+  }
+  return 1 / (1 + std::exp(-best_logit));
+}
+
+double fit_mc_threshold(ConstraintModel& m, const ConstraintDataset& d, const std::vector<int>& graphs,
+                        const std::vector<SampleRef>& refs, int batch) {
+  std::vector<float> p;
+  std::vector<uint8_t> truth;
+  for_each_prediction(m, d, graphs, refs, batch, [&](const ConstraintBatch& b, const ConstraintPrediction& q) {
+    p.insert(p.end(), q.mc.begin(), q.mc.end());
+    truth.insert(truth.end(), b.mc.begin(), b.mc.end());
+  });
+  return best_f1_threshold(p, truth);
+}
+
+ConstraintScores score_model(ConstraintModel& m, const ConstraintDataset& d, const std::vector<int>& graphs,
+                             const std::vector<SampleRef>& refs, int batch, double mc_threshold) {
+  Tally t;
+  const int T = d.shapes.max_tokens;
+  for_each_prediction(m, d, graphs, refs, batch, [&](const ConstraintBatch& b, const ConstraintPrediction& p) {
+    t.cells(b.mc, p.mc, float(mc_threshold));
     for (int k = 0; k < b.size; ++k) {
       ++t.samples;
       t.hc_abs += std::abs(double(p.hc[size_t(k)]) - b.hc[size_t(k)]);
@@ -121,8 +165,7 @@ ConstraintScores score_model(ConstraintModel& m, const ConstraintDataset& d, con
       }
       t.exact += same;
     }
-    i = j;
-  }
+  });
   return t.scores();
 }
 
@@ -141,7 +184,7 @@ ConstraintScores score_marked_cells(const ConstraintDataset& d, const std::vecto
         for (size_t c = 0; c < cells; ++c)
           if (st.fx[(size_t(a) * s.channels + size_t(ch)) * cells + c] >= (ch == engine::kChFire ? 1.0f : 0.5f))
             p[size_t(a) * cells + c] = 1.0f;
-    t.cells(st.mc, p);
+    t.cells(st.mc, p, 0.5f);
     ++t.samples;
     t.hc_abs += std::abs(logs.manifest.threshold - st.hc);
     for (uint16_t tok : st.tokens) t.tokens += tok != 0;

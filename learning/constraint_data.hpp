@@ -1,8 +1,9 @@
 // Incident logs as the constraint model's data: every step of every episode
 // a sample (the K steps up to it, the first repeated before an episode's
 // start), split by episode, batched per log folder (one G' each), and scored:
-// M_c precision, recall and F1 at 0.5, h_c's mean absolute error, the text's
-// token accuracy and exact matches; and the trivial predictor beside it.
+// M_c precision, recall and F1 at the model's threshold, h_c's mean absolute
+// error, the text's token accuracy and exact matches; and the trivial
+// predictor beside it.
 #pragma once
 
 #include <cstdint>
@@ -42,15 +43,25 @@ ConstraintBatch make_batch(const ConstraintDataset& d, const SampleRef* refs, in
 
 struct ConstraintScores {
   long samples = 0;
-  double precision = 0, recall = 0, f1 = 0;  // M_c cells at 0.5
+  double precision = 0, recall = 0, f1 = 0;  // M_c cells at the threshold
   double hc_mae = 0;
   double token_accuracy = 0;  // over the logged text's tokens, position by position
   double exact_match = 0;     // whole texts
 };
 
-// The model's predictions, batch by batch (graphs: the model's id per log folder).
+// The model's predictions, batch by batch (graphs: the model's id per log
+// folder); a cell is constrained where its probability is >= mc_threshold.
 ConstraintScores score_model(ConstraintModel& m, const ConstraintDataset& d, const std::vector<int>& graphs,
-                             const std::vector<SampleRef>& refs, int batch);
+                             const std::vector<SampleRef>& refs, int batch, double mc_threshold);
+
+// The M_c threshold with the best F1 on `refs` (training samples: the loss
+// weights the rare positives by up to 1000, so the model's probabilities
+// are not calibrated and 0.5 marks far too many cells). Thresholds are
+// tried at logits -16..16 in steps of 1/40 (probabilities near 1 matter);
+// 0.5 when no cell is positive.
+double best_f1_threshold(const std::vector<float>& p, const std::vector<uint8_t>& truth);
+double fit_mc_threshold(ConstraintModel& m, const ConstraintDataset& d, const std::vector<int>& graphs,
+                        const std::vector<SampleRef>& refs, int batch);
 // The trivial predictor: every cell a grid channel marks as solid, an AGV,
 // a responder, cargo or fire is constrained; h_c the threshold; no text.
 ConstraintScores score_marked_cells(const ConstraintDataset& d, const std::vector<SampleRef>& refs);

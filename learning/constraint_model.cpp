@@ -83,8 +83,8 @@ struct Net : nn::Module {
     return st;
   }
   // One decoding step: layer 1 reads padding, layer 2 the previous word.
-  torch::Tensor decode_step(S2vtState& st, const torch::Tensor& prev) {
-    const auto pad = torch::zeros({prev.size(0), c.gcn_hidden});
+  // One word; `pad` [B, gcn_hidden] of zeros is what layer 1 reads while decoding.
+  torch::Tensor decode_step(S2vtState& st, const torch::Tensor& prev, const torch::Tensor& pad) {
     std::tie(st.h1, st.c1) = lstm1(pad, std::make_tuple(st.h1, st.c1));
     std::tie(st.h2, st.c2) = lstm2(torch::cat({st.h1, embed(prev)}, 1), std::make_tuple(st.h2, st.c2));
     return word(st.h2);
@@ -173,8 +173,9 @@ struct ConstraintModel::Impl {
     if (c.text) {
       std::vector<torch::Tensor> logits;
       auto prev = torch::full({B}, kBos, torch::kInt64);
+      const auto pad = torch::zeros({B, c.gcn_hidden});
       for (int64_t j = 0; j < s.max_tokens; ++j) {
-        logits.push_back(net->decode_step(st, prev));
+        logits.push_back(net->decode_step(st, prev, pad));
         prev = v.tokens.select(1, j);
       }
       text_ce = torch::nn::functional::cross_entropy(
@@ -227,7 +228,7 @@ ConstraintLosses ConstraintModel::losses(const ConstraintBatch& b) {
 
 ConstraintPrediction ConstraintModel::predict(const ConstraintBatch& b) {
   Impl& m = *impl_;
-  torch::NoGradGuard no_grad;
+  c10::InferenceMode inference;  // lighter than NoGradGuard: no version counters or views tracked
   const auto v = m.views(b);
   const int64_t B = b.size, T = m.s.max_tokens;
   auto st = m.net->encode(m.net->graph_features(v.nodes, m.graphs[size_t(b.graph)]));
@@ -239,13 +240,16 @@ ConstraintPrediction ConstraintModel::predict(const ConstraintBatch& b) {
   if (m.c.text) {
     auto prev = torch::full({B}, kBos, torch::kInt64);
     auto eos_seen = torch::zeros({B}, torch::kInt64);
+    const auto pad = torch::zeros({B, m.c.gcn_hidden});
     for (int64_t j = 0; j < T; ++j) {
-      auto next = m.net->decode_step(st, prev).argmax(1);
+      auto next = m.net->decode_step(st, prev, pad).argmax(1);
       // Past the last agent's <eos>, padding.
       next = torch::where(eos_seen >= m.s.agents, torch::full_like(next, kPad), next);
       tokens.select(1, j).copy_(next);
       eos_seen += (next == kEos).to(torch::kInt64);
       prev = next;
+      // Every text ended: the rest is padding (tokens are zeros already).
+      if ((eos_seen >= m.s.agents).all().item<bool>()) break;
     }
     text = m.net->text_features(tokens);
   }

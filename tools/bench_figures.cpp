@@ -59,6 +59,8 @@ const std::map<std::string, std::vector<Spec>>& specs() {
            {"learning.maddpg_update", {"BM_MaddpgUpdate", "ms/update"}, "ms", {"BM_PyTorchUpdate", "ms/update"},
             "the same update in PyTorch (bench/maddpg_reference.py, python3-torch), same threads"},
            {"learning.action_selection", {"BM_ActionSelection", "us/env"}, "us per environment"},
+           {"learning.constraint_inference", {"BM_ConstraintInference", "ms/step"}, "ms per env step (all agents)"},
+           {"learning.constraint_train", {"BM_ConstraintTrain", "samples/s"}, "samples/s (batch 32)"},
        }},
       {"python",
        {

@@ -40,6 +40,7 @@ struct ModelMeta {
   learning::ConstraintTrainConfig cfg;
   uint64_t seed = 1;
   int epochs_done = 0;
+  double mc_threshold = 0.5;  // fitted on training samples after each epoch
   std::vector<std::string> logs;
 };
 
@@ -54,7 +55,7 @@ std::string meta_text(const ModelMeta& m) {
                   {"lstm_hidden", c.lstm_hidden}, {"embed", c.embed}, {"text_hidden", c.text_hidden},
                   {"cnn_hidden", c.cnn_hidden}, {"lr", c.lr}, {"grad_clip", c.grad_clip}, {"gcn", c.gcn},
                   {"text", c.text}, {"cnn", c.cnn}}},
-      {"seed", m.seed}, {"epochs_done", m.epochs_done}, {"logs", m.logs}};
+      {"seed", m.seed}, {"epochs_done", m.epochs_done}, {"mc_threshold", m.mc_threshold}, {"logs", m.logs}};
   return j.dump(1);
 }
 
@@ -75,6 +76,8 @@ ModelMeta parse_meta_text(const std::string& text, const std::string& path) {
     mc.embed = c.at("embed"), mc.text_hidden = c.at("text_hidden"), mc.cnn_hidden = c.at("cnn_hidden");
     mc.lr = c.at("lr"), mc.grad_clip = c.at("grad_clip"), mc.gcn = c.at("gcn"), mc.text = c.at("text"), mc.cnn = c.at("cnn");
     m.seed = j.at("seed"), m.epochs_done = j.at("epochs_done");
+    m.mc_threshold = j.value("mc_threshold", 0.5);
+    if (!(m.mc_threshold > 0 && m.mc_threshold < 1)) throw learning::CheckpointError(path + ": mc_threshold out of (0, 1)");
     m.logs = j.at("logs").get<std::vector<std::string>>();
   } catch (const nlohmann::json::exception& e) {
     throw learning::CheckpointError(path + ": constraint model metadata unreadable: " + e.what());
@@ -160,6 +163,11 @@ int run_train(const ConstraintsArgs& a) {
     for (size_t k = out.size(); k > 1; --k) std::swap(out[k - 1], out[size_t(rng.uniform_int(0, int64_t(k) - 1))]);
     return out;
   };
+  // The M_c threshold is fitted on at most kCalibration training samples, evenly spread.
+  constexpr size_t kCalibration = 2000;
+  std::vector<learning::SampleRef> calibration;
+  for (size_t i = 0, stride = (train.size() + kCalibration - 1) / kCalibration; i < train.size(); i += stride)
+    calibration.push_back(train[i]);
   const long per_epoch = long((train.size() + size_t(B) - 1) / size_t(B)) + long(d.logs.size());
   Progress bar("constraints", (a.epochs - meta.epochs_done) * per_epoch);
   long done = 0;
@@ -198,12 +206,13 @@ int run_train(const ConstraintsArgs& a) {
       i = j;
     }
     meta.epochs_done = epoch + 1;
+    meta.mc_threshold = learning::fit_mc_threshold(*model, d, graphs, calibration, B);
     save_model(a.out, meta, *model);
     if (hn > 0)
-      std::printf("epoch %d: train loss %.4g; held out: M_c BCE %.4g, h_c MSE %.4g, text CE %.4g\n", epoch + 1, sum / n,
-                  h.mc_bce / hn, h.hc_mse / hn, h.text_ce / hn);
+      std::printf("epoch %d: train loss %.4g; held out: M_c BCE %.4g, h_c MSE %.4g, text CE %.4g; M_c threshold %.6g\n",
+                  epoch + 1, sum / n, h.mc_bce / hn, h.hc_mse / hn, h.text_ce / hn, meta.mc_threshold);
     else
-      std::printf("epoch %d: train loss %.4g\n", epoch + 1, sum / n);
+      std::printf("epoch %d: train loss %.4g; M_c threshold %.6g\n", epoch + 1, sum / n, meta.mc_threshold);
     std::fflush(stdout);
   }
   bar.finish();
@@ -251,28 +260,32 @@ int run_eval(const ConstraintsArgs& a) {
     d.shapes.max_tokens = r.meta.shapes.max_tokens;  // longer texts are cut to what the model emits
     auto model = load_model(c, r.meta, file);
     const std::vector<int> graphs = add_graphs(*model, d);
-    r.scores = learning::score_model(*model, d, graphs, refs, std::max(1, r.meta.cfg.batch));
-    r.name = std::filesystem::path(file).filename().string() + " (" + paths(r.meta.cfg.model) + ")";
+    r.scores = learning::score_model(*model, d, graphs, refs, std::max(1, r.meta.cfg.batch), r.meta.mc_threshold);
+    char at[32];
+    std::snprintf(at, sizeof at, ", M_c at %.4g", r.meta.mc_threshold);
+    r.name = std::filesystem::path(file).filename().string() + " (" + paths(r.meta.cfg.model) + at + ")";
     rows.push_back(std::move(r));
   }
   const auto marked = learning::score_marked_cells(d, refs);
   std::printf("wire constraints eval: %s (%d epochs) on %zu folders, %s episodes, %zu samples\n", a.model.c_str(),
               rows[0].meta.epochs_done, d.logs.size(), a.split.c_str(), refs.size());
-  std::printf("%-40s %9s %9s %9s %9s %9s %9s\n", "", "M_c P", "M_c R", "M_c F1", "h_c MAE", "token acc", "exact");
+  std::printf("%-52s %9s %9s %9s %9s %9s %9s\n", "", "M_c P", "M_c R", "M_c F1", "h_c MAE", "token acc", "exact");
   const auto row = [](const std::string& name, const learning::ConstraintScores& s, bool text) {
     char acc[16] = "-", exact[16] = "-";
     if (text) std::snprintf(acc, sizeof acc, "%.3f", s.token_accuracy), std::snprintf(exact, sizeof exact, "%.3f", s.exact_match);
-    std::printf("%-40s %9.3f %9.3f %9.3f %9.3f %9s %9s\n", name.c_str(), s.precision, s.recall, s.f1, s.hc_mae, acc, exact);
+    std::printf("%-52s %9.3f %9.3f %9.3f %9.3f %9s %9s\n", name.c_str(), s.precision, s.recall, s.f1, s.hc_mae, acc, exact);
   };
   for (const Scored& r : rows) row(r.name, r.scores, r.meta.cfg.model.text);
   row("every marked cell (h_c: threshold)", marked, false);
   if (!a.json.empty()) {
     nlohmann::ordered_json j = {{"model", a.model}, {"logs", a.logs}, {"split", a.split},
-                                {"epochs", rows[0].meta.epochs_done}, {"scores", scores_json(rows[0].scores)},
+                                {"epochs", rows[0].meta.epochs_done}, {"mc_threshold", rows[0].meta.mc_threshold},
+                                {"scores", scores_json(rows[0].scores)},
                                 {"marked_cells", scores_json(marked)}};
     j["against"] = nlohmann::json::array();
     for (size_t k = 1; k < rows.size(); ++k)
-      j["against"].push_back({{"model", rows[k].file}, {"paths", paths(rows[k].meta.cfg.model)}, {"scores", scores_json(rows[k].scores)}});
+      j["against"].push_back({{"model", rows[k].file}, {"paths", paths(rows[k].meta.cfg.model)},
+                              {"mc_threshold", rows[k].meta.mc_threshold}, {"scores", scores_json(rows[k].scores)}});
     engine::write_file_atomic(a.json, j.dump(2) + "\n");
     std::printf("  json: %s\n", a.json.c_str());
   }

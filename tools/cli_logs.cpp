@@ -33,7 +33,8 @@ void add_logs(CLI::App& app, Action& action) {
       "rewritten after each episode, so an interrupted run leaves a valid log of the episodes done.");
   gen->add_option("SCENARIO", a->file, "Scenario YAML file")->required();
   gen->add_option("-n,--episodes", a->episodes, "Episodes to log")->check(CLI::Range(1, 100000))->capture_default_str();
-  gen->add_option("-p,--policy", a->policy, "random | greedy")->check(CLI::IsMember({"random", "greedy"}))->capture_default_str();
+  gen->add_option("-p,--policy", a->policy, "random | greedy | assign")
+      ->check(CLI::IsMember({"random", "greedy", "assign"}))->capture_default_str();
   add_seed_option(gen, a->seed, a->seed_given, "Base seed");
   gen->add_option("-o,--out", a->out, "Output folder")->required();
   gen->callback([&action, a] {

@@ -427,7 +427,8 @@ LogSummary check_logs(const std::string& dir) {
 
 LogManifest generate_logs(const ModelPtr& model, const std::string& policy, int episodes, uint64_t seed,
                           const std::string& dir, const std::function<void(int)>& progress) {
-  if (policy != "random" && policy != "greedy") throw std::invalid_argument("unknown log policy '" + policy + "' (random, greedy)");
+  if (policy != "random" && policy != "greedy" && policy != "assign")
+    throw std::invalid_argument("unknown log policy '" + policy + "' (random, greedy, assign)");
   check_log_vocabulary(model->scenario);
   make_output_dir(dir);
   Env env(model);
@@ -447,20 +448,21 @@ LogManifest generate_logs(const ModelPtr& model, const std::string& policy, int 
   const ObsBuffers obs{grid, vec, masks};
   const StepBuffers out{rew, cost};
   std::vector<int32_t> a(na);
-  HeuristicPolicy greedy(PolicyKind::greedy);
+  // The heuristics act from the simulation; random draws allowed actions.
+  HeuristicPolicy heuristic(policy == "assign" ? PolicyKind::assign : PolicyKind::greedy);
   for (int e = 0; e < episodes; ++e) {
     char name[32];
     std::snprintf(name, sizeof name, "episode-%06d.wlog", e);
     const uint64_t es = episode_seed(seed, 0, e);
     Rng rng(es ^ 0x5851F42D4C957F2Dull);  // the random policy's own stream
     env.reset(es, obs);
-    greedy.reset();
+    heuristic.reset();
     EpisodeLogWriter w((std::filesystem::path(dir) / name).string(), m);
     uint32_t k = 0;
     w.add(env, k++);
     while (!env.done()) {
-      if (policy == "greedy") {
-        const std::vector<ResponderAction> ra = greedy.act(env.sim());
+      if (policy != "random") {
+        const std::vector<ResponderAction> ra = heuristic.act(env.sim());
         for (size_t i = 0; i < na; ++i) a[i] = env.action_index(static_cast<int>(i), ra[i]);
       } else {
         random_allowed_actions(rng, masks, env.n_actions(), a);

@@ -1,6 +1,7 @@
 // The constraint extraction model: the GCN's propagation by hand, S2VT
 // fitting a text and decoding it back exactly, and every loss falling on a
 // small generated log.
+#include "learning/constraint_data.hpp"
 #include "learning/constraint_model.hpp"
 
 #include <gtest/gtest.h>
@@ -135,6 +136,23 @@ TEST(ConstraintModel, EveryLossFallsOnAGeneratedLog) {
   for (int k = 0; k < 30; ++k) ablated.train_step(b);
   EXPECT_LT(ablated.losses(b).total(), b0.total());
   EXPECT_EQ(ablated.predict(b).tokens, std::vector<int32_t>(size_t(b.size) * s.max_tokens, 0));
+}
+
+// The M_c threshold is the one with the best F1: here the only one that
+// separates the positives (0.999) from the negatives (0.99 and below).
+TEST(ConstraintData, ThresholdWithTheBestF1) {
+  std::vector<float> p = {0.999f, 0.999f, 0.99f, 0.5f, 0.1f, 0.99f};
+  std::vector<uint8_t> truth = {1, 1, 0, 0, 0, 0};
+  const double t = best_f1_threshold(p, truth);
+  EXPECT_GT(t, 0.99);
+  EXPECT_LE(t, 0.999);
+  // Two more positives at 0.5: taking them with 0.5's and 0.99's negatives
+  // (F1 8/11) beats leaving them (F1 4/6).
+  p.insert(p.end(), {0.5f, 0.5f}), truth.insert(truth.end(), {1, 1});
+  const double lower = best_f1_threshold(p, truth);
+  EXPECT_LE(lower, 0.5);
+  EXPECT_GT(lower, 0.1);
+  EXPECT_EQ(best_f1_threshold({0.7f}, {0}), 0.5);  // no positives
 }
 
 }  // namespace

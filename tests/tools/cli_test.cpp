@@ -387,7 +387,7 @@ TEST(Cli, ConstraintsTrainEvalResumeAndBadInputs) {
   test::ScratchDir dir;
   const std::string logs = (dir.path() / "logs").string(), model = (dir.path() / "m.model").string();
   const std::string scen = dir.write("s.yaml", test::minimal_scenario("episode: {duration: 30}\nincidents: {onset: [2, 20]}\n"));
-  ASSERT_EQ(run("logs generate " + scen + " --episodes 5 --policy random --seed 2 --out " + logs).status, 0);
+  ASSERT_EQ(run("logs generate " + scen + " --episodes 5 --policy assign --seed 2 --out " + logs).status, 0);
   const std::string cfg = dir.write("c.yaml", "steps: 2\nbatch: 16\ngcn_hidden: 16\nlstm_hidden: 32\ntext_hidden: 16\ncnn_hidden: 16\n");
   const CmdResult t = run("constraints train " + logs + " --out " + model + " --epochs 1 --config " + cfg);
   ASSERT_EQ(t.status, 0) << t.out;
@@ -403,11 +403,13 @@ TEST(Cli, ConstraintsTrainEvalResumeAndBadInputs) {
   const CmdResult e = run("constraints eval " + model + " " + logs + " --against " + cnn + " --split held-out --json " + json);
   ASSERT_EQ(e.status, 0) << e.out;
   EXPECT_NE(e.out.find("(2 epochs)"), std::string::npos) << e.out;
-  EXPECT_NE(e.out.find("m.model (GCN + text + CNN)"), std::string::npos) << e.out;
-  EXPECT_NE(e.out.find("cnn.model (CNN only)"), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("m.model (GCN + text + CNN, M_c at "), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("cnn.model (CNN only, M_c at "), std::string::npos) << e.out;
   EXPECT_NE(e.out.find("every marked cell"), std::string::npos) << e.out;
   const auto j = nlohmann::json::parse(slurp(json));
   EXPECT_GT(j["scores"]["samples"].get<int>(), 0);
+  EXPECT_GT(j["mc_threshold"].get<double>(), 0);  // fitted on the training samples
+  EXPECT_LT(j["mc_threshold"].get<double>(), 1);
   ASSERT_EQ(j["against"].size(), 1u);
   EXPECT_EQ(j["against"][0]["paths"], "CNN only");
   EXPECT_GT(j["marked_cells"]["mc_recall"].get<double>(), 0.5);  // most of M_c's cells are marked ones
