@@ -2,6 +2,8 @@
 
 #include <torch/torch.h>
 
+#include <Eigen/Core>
+#include <cmath>
 #include <stdexcept>
 
 #include "learning/torch_ops.hpp"
@@ -54,13 +56,18 @@ struct Net : nn::Module {
     hc_out = register_module("hc_out", nn::Linear(c.lstm_hidden, 1));
   }
 
-  // [B, K, V, F] -> graph features [B, K, H]: propagation over A^ [V, V],
-  // then the mean over nodes.
+  // [B, K, V, F] -> graph features [B, K, H]: propagation over A^ [V, V]
+  // (sparse: G' has about 3 entries a row, and dense A^ made the GCN most of
+  // a step's work), then the mean over nodes.
   torch::Tensor graph_features(const torch::Tensor& nodes, const torch::Tensor& ahat) {
-    const int64_t B = nodes.size(0), K = nodes.size(1);
-    auto x = nodes.reshape({B * K, nodes.size(2), s.node_features});
+    const int64_t B = nodes.size(0), K = nodes.size(1), V = nodes.size(2);
+    auto x = nodes.reshape({B * K, V, s.node_features});
     if (c.gcn) {
-      for (auto& layer : gcn) x = torch::relu(torch::matmul(ahat, layer(x)));
+      for (auto& layer : gcn) {
+        // Every snapshot's nodes side by side: [V, B K H], one sparse product.
+        const auto h = layer(x).transpose(0, 1).reshape({V, B * K * c.gcn_hidden});
+        x = torch::relu(torch::mm(ahat, h).reshape({V, B * K, c.gcn_hidden}).transpose(0, 1));
+      }
     } else {
       x = torch::relu(node_fc(x));
     }
@@ -96,16 +103,18 @@ struct Net : nn::Module {
     return std::get<0>(std::get<1>(out)).squeeze(0);
   }
 
+  // Grid features [B, K, N, cnn_hidden] of F_X [B, K, N, C, n, n] (zeros with the CNN off).
+  torch::Tensor grid_features(const torch::Tensor& fx) {
+    const int64_t B = fx.size(0), K = fx.size(1), N = s.agents;
+    if (!c.cnn) return torch::zeros({B, K, N, c.cnn_hidden});
+    auto g = fx.reshape({B * K * N, s.channels, s.grid, s.grid});
+    return torch::relu(grid_fc(torch::relu(conv2(torch::relu(conv1(g)))).flatten(1))).reshape({B, K, N, c.cnn_hidden});
+  }
+
   // M_c logits [B, N, n, n] from F_X [B, K, N, C, n, n] and F_Ctext.
   torch::Tensor mc_logits(const torch::Tensor& fx, const torch::Tensor& text) {
     const int64_t B = fx.size(0), K = fx.size(1), N = s.agents;
-    torch::Tensor feat;
-    if (c.cnn) {
-      auto g = fx.reshape({B * K * N, s.channels, s.grid, s.grid});
-      feat = torch::relu(grid_fc(torch::relu(conv2(torch::relu(conv1(g)))).flatten(1))).reshape({B, K, N, c.cnn_hidden});
-    } else {
-      feat = torch::zeros({B, K, N, c.cnn_hidden});
-    }
+    const torch::Tensor feat = grid_features(fx);
     const auto ids = torch::eye(N).unsqueeze(0).expand({B, N, N});
     const auto t = text.unsqueeze(1).expand({B, N, c.text_hidden});
     auto h = torch::zeros({B * N, c.cnn_hidden}), cs = torch::zeros({B * N, c.cnn_hidden});
@@ -127,6 +136,25 @@ struct Net : nn::Module {
 };
 
 }  // namespace
+
+
+// Greedy decoding on the weights' own memory with Eigen: per word LibTorch
+// dispatches some forty small ops (about 0.1 ms a word here), which made the
+// text most of an inference. The arithmetic is LibTorch's LSTMCell: gates in
+// its order (input, forget, cell, output), layer 1 reading zeros.
+using RowMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+Eigen::Map<const RowMatrix> matrix(const torch::Tensor& t) {
+  return {t.data_ptr<float>(), t.size(0), t.dim() > 1 ? t.size(1) : 1};
+}
+Eigen::VectorXf biases(const nn::LSTMCell& cell) { return (matrix(cell->bias_ih) + matrix(cell->bias_hh)).col(0); }
+
+void lstm_update(const Eigen::MatrixXf& gates, Eigen::MatrixXf& h, Eigen::MatrixXf& c) {
+  const Eigen::Index H = h.rows();
+  const auto sigmoid = [](const auto& x) { return (1.0f + (-x).exp()).inverse(); };
+  const auto rows = [&](int k) { return gates.middleRows(k * H, H).array(); };
+  c.array() = sigmoid(rows(1)) * c.array() + sigmoid(rows(0)) * rows(2).tanh();
+  h.array() = sigmoid(rows(3)) * c.array().tanh();
+}
 
 struct ConstraintModel::Impl {
   Impl(const ConstraintShapes& s, const ConstraintConfig& c, uint64_t seed) : s(s), c(c) {
@@ -198,7 +226,7 @@ struct ConstraintModel::Impl {
   ConstraintConfig c;
   std::shared_ptr<Net> net;
   std::unique_ptr<torch::optim::Adam> opt;
-  std::vector<torch::Tensor> graphs;  // A^ per graph
+  std::vector<torch::Tensor> graphs;  // A^ per graph, sparse
 };
 
 ConstraintModel::ConstraintModel(const ConstraintShapes& s, const ConstraintConfig& c, uint64_t seed)
@@ -207,7 +235,7 @@ ConstraintModel::~ConstraintModel() = default;
 
 int ConstraintModel::add_graph(int nodes, const std::vector<std::pair<int, int>>& edges) {
   if (nodes < 1) throw std::invalid_argument("ConstraintModel::add_graph: a graph needs a node");
-  impl_->graphs.push_back(normalised_adjacency(nodes, edges));
+  impl_->graphs.push_back(normalised_adjacency(nodes, edges).to_sparse());
   return int(impl_->graphs.size()) - 1;
 }
 
@@ -226,37 +254,106 @@ ConstraintLosses ConstraintModel::losses(const ConstraintBatch& b) {
   return impl_->forward(b).second;
 }
 
+// Inference: the batched parts (GCN, CNN) in LibTorch, the recurrences in
+// Eigen on the same weights (LibTorch dispatches some forty small ops per
+// LSTM step: 0.1 ms a decoded word here). The arithmetic is the training
+// forward's: LSTMCell gates in LibTorch's order, layer 1 reading zeros while
+// decoding, the text LSTM over all T positions, padding included.
 ConstraintPrediction ConstraintModel::predict(const ConstraintBatch& b) {
   Impl& m = *impl_;
-  c10::InferenceMode inference;  // lighter than NoGradGuard: no version counters or views tracked
+  Net& net = *m.net;
+  c10::InferenceMode inference;
   const auto v = m.views(b);
-  const int64_t B = b.size, T = m.s.max_tokens;
-  auto st = m.net->encode(m.net->graph_features(v.nodes, m.graphs[size_t(b.graph)]));
-  ConstraintPrediction p;
-  const auto hc = m.net->hc_out(st.h2).squeeze(1).contiguous();
-  p.hc.assign(hc.data_ptr<float>(), hc.data_ptr<float>() + B);
-  auto tokens = torch::zeros({B, T}, torch::kInt64);
-  torch::Tensor text = torch::zeros({B, m.c.text_hidden});
-  if (m.c.text) {
-    auto prev = torch::full({B}, kBos, torch::kInt64);
-    auto eos_seen = torch::zeros({B}, torch::kInt64);
-    const auto pad = torch::zeros({B, m.c.gcn_hidden});
-    for (int64_t j = 0; j < T; ++j) {
-      auto next = m.net->decode_step(st, prev, pad).argmax(1);
-      // Past the last agent's <eos>, padding.
-      next = torch::where(eos_seen >= m.s.agents, torch::full_like(next, kPad), next);
-      tokens.select(1, j).copy_(next);
-      eos_seen += (next == kEos).to(torch::kInt64);
-      prev = next;
-      // Every text ended: the rest is padding (tokens are zeros already).
-      if ((eos_seen >= m.s.agents).all().item<bool>()) break;
-    }
-    text = m.net->text_features(tokens);
+  const int64_t B = b.size, T = m.s.max_tokens, K = m.s.steps, N = m.s.agents;
+  const Eigen::Index H = m.c.lstm_hidden, GH = m.c.gcn_hidden, TH = m.c.text_hidden, C = m.c.cnn_hidden;
+  const torch::Tensor frames = net.graph_features(v.nodes, m.graphs[size_t(b.graph)]).contiguous();
+  const Eigen::Map<const RowMatrix> frame(frames.data_ptr<float>(), B * K, GH);  // row b K + t
+  const auto ih1 = matrix(net.lstm1->weight_ih), hh1 = matrix(net.lstm1->weight_hh);
+  const auto ih2 = matrix(net.lstm2->weight_ih), hh2 = matrix(net.lstm2->weight_hh);
+  const Eigen::VectorXf b1 = biases(net.lstm1), b2 = biases(net.lstm2);
+  // S2VT's encoding half: layer 1 reads the frames, layer 2 no word yet.
+  Eigen::MatrixXf h1 = Eigen::MatrixXf::Zero(H, B), c1 = h1, h2 = h1, c2 = h1, g, x(GH, B);
+  const auto layer2 = [&](const Eigen::MatrixXf& in) {  // [h1; the word] or h1 alone
+    g.noalias() = ih2.leftCols(in.rows()) * in;
+    g.noalias() += hh2 * h2;
+    g.colwise() += b2;
+    lstm_update(g, h2, c2);
+  };
+  for (int64_t t = 0; t < K; ++t) {
+    for (int64_t i = 0; i < B; ++i) x.col(i) = frame.row(i * K + t).transpose();
+    g.noalias() = ih1 * x;
+    g.noalias() += hh1 * h1;
+    g.colwise() += b1;
+    lstm_update(g, h1, c1);
+    layer2(h1);
   }
-  const auto t32 = tokens.to(torch::kInt32).contiguous();
-  p.tokens.assign(t32.data_ptr<int32_t>(), t32.data_ptr<int32_t>() + B * T);
-  const auto mc = torch::sigmoid(m.net->mc_logits(v.fx, text)).contiguous();
-  p.mc.assign(mc.data_ptr<float>(), mc.data_ptr<float>() + mc.numel());
+  ConstraintPrediction p;
+  const Eigen::VectorXf hc = (matrix(net.hc_out->weight) * h2).transpose();
+  p.hc.resize(size_t(B));
+  for (int64_t i = 0; i < B; ++i) p.hc[size_t(i)] = hc(i) + net.hc_out->bias.item<float>();
+  p.tokens.assign(size_t(B * T), 0);
+  Eigen::MatrixXf text = Eigen::MatrixXf::Zero(TH, B);  // F_Ctext
+  if (m.c.text) {
+    const auto emb = matrix(net.embed->weight), word = matrix(net.word->weight);
+    const Eigen::VectorXf bw = matrix(net.word->bias).col(0);
+    const Eigen::Index E = emb.cols();
+    Eigen::MatrixXf x2(H + E, B), logits;
+    std::vector<int32_t> prev(static_cast<size_t>(B), static_cast<int32_t>(kBos));
+    std::vector<int> eos_seen(size_t(B), 0);
+    for (int64_t j = 0; j < T; ++j) {
+      g.noalias() = hh1 * h1;
+      g.colwise() += b1;
+      lstm_update(g, h1, c1);
+      x2.topRows(H) = h1;
+      for (int64_t i = 0; i < B; ++i) x2.col(i).tail(E) = emb.row(prev[size_t(i)]).transpose();
+      layer2(x2);
+      logits.noalias() = word * h2;
+      logits.colwise() += bw;
+      bool all_ended = true;
+      for (int64_t i = 0; i < B; ++i) {
+        Eigen::Index next = kPad;  // past the last agent's <eos>, padding
+        if (eos_seen[size_t(i)] < N) logits.col(i).maxCoeff(&next);
+        p.tokens[size_t(i * T + j)] = prev[size_t(i)] = int32_t(next);
+        eos_seen[size_t(i)] += next == kEos;
+        all_ended = all_ended && eos_seen[size_t(i)] >= N;
+      }
+      if (all_ended) break;  // the rest is padding
+    }
+    // F_Ctext: the text LSTM over all T positions, as text_features reads them.
+    const auto params = net.text_lstm->named_parameters();
+    const auto tih = matrix(params["weight_ih_l0"]), thh = matrix(params["weight_hh_l0"]);
+    const Eigen::VectorXf tb = (matrix(params["bias_ih_l0"]) + matrix(params["bias_hh_l0"])).col(0);
+    Eigen::MatrixXf tc = text, xt(E, B);
+    for (int64_t j = 0; j < T; ++j) {
+      for (int64_t i = 0; i < B; ++i) xt.col(i) = emb.row(p.tokens[size_t(i * T + j)]).transpose();
+      g.noalias() = tih * xt;
+      g.noalias() += thh * text;
+      g.colwise() += tb;
+      lstm_update(g, text, tc);
+    }
+  }
+  // M_c: an LSTM cell over the K steps' grid features, with F_Ctext and the
+  // agent's id (columns b N + agent), then the n x n logits.
+  const torch::Tensor feats = net.grid_features(v.fx).contiguous();
+  const Eigen::Map<const RowMatrix> feat(feats.data_ptr<float>(), B * K * N, C);  // row (b K + t) N + agent
+  const auto mih = matrix(net.mc_cell->weight_ih), mhh = matrix(net.mc_cell->weight_hh);
+  Eigen::MatrixXf fixed = mih.middleCols(C, TH) * text;  // [4C, B], then per agent
+  Eigen::MatrixXf per(4 * C, B * N), h = Eigen::MatrixXf::Zero(C, B * N), cs = h, xf(C, B * N);
+  const Eigen::VectorXf bm = biases(net.mc_cell);
+  for (int64_t i = 0; i < B; ++i)
+    for (int64_t a = 0; a < N; ++a) per.col(i * N + a) = fixed.col(i) + mih.col(C + TH + a) + bm;
+  for (int64_t t = 0; t < K; ++t) {
+    for (int64_t i = 0; i < B; ++i)
+      for (int64_t a = 0; a < N; ++a) xf.col(i * N + a) = feat.row((i * K + t) * N + a).transpose();
+    g.noalias() = mih.leftCols(C) * xf;
+    g.noalias() += mhh * h;
+    g += per;
+    lstm_update(g, h, cs);
+  }
+  Eigen::MatrixXf mc = matrix(net.mc_out->weight) * h;  // [n n, B N]: column-major is p.mc's order
+  mc.colwise() += matrix(net.mc_out->bias).col(0);
+  mc = (1.0f + (-mc.array()).exp()).inverse().matrix();
+  p.mc.assign(mc.data(), mc.data() + mc.size());
   return p;
 }
 

@@ -27,7 +27,7 @@ packages=(
   build-essential cmake ninja-build ccache pkg-config git python3
   libbullet-dev libeigen3-dev libyaml-cpp-dev libassimp-dev
   libosmesa6-dev libpng-dev libstb-dev fonts-dejavu-core
-  libtorch-dev libopenblas0-pthread python3-matplotlib
+  libtorch-dev libopenblas0-pthread libblas-dev python3-matplotlib
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libnlopt-cxx-dev
   pybind11-dev python3-dev python3-numpy python3-pytest

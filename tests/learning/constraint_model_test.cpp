@@ -103,17 +103,32 @@ ConstraintBatch windows(const std::vector<engine::LogStep>& ep, const engine::Lo
   return b;
 }
 
-TEST(ConstraintModel, EveryLossFallsOnAGeneratedLog) {
-  test::ScratchDir dir;
+// A generated log of a minimal scenario (random responders, one episode).
+struct GeneratedLog {
+  engine::LogManifest man;
+  std::vector<engine::LogStep> ep;
+  ConstraintShapes s;
+};
+GeneratedLog generated_log(const test::ScratchDir& dir) {
+  GeneratedLog g;
   const engine::Scenario sc = test::parse(test::minimal_scenario("episode: {duration: 25}\nincidents: {onset: [2, 15]}\n"));
   const engine::Layout L = engine::derive_layout(sc);
-  const engine::LogManifest man = engine::generate_logs(engine::Model::make(sc, L), "random", 1, 7, dir.path().string());
-  const auto ep = engine::read_episode_log((dir.path() / man.files[0]).string(), man);
-  ConstraintShapes s;
-  s.agents = man.agents, s.grid = man.grid, s.channels = man.channels;
-  s.node_features = man.node_features, s.vocab = int(engine::log_vocabulary().size()), s.steps = 3;
+  g.man = engine::generate_logs(engine::Model::make(sc, L), "random", 1, 7, dir.path().string());
+  g.ep = engine::read_episode_log((dir.path() / g.man.files[0]).string(), g.man);
+  ConstraintShapes& s = g.s;
+  s.agents = g.man.agents, s.grid = g.man.grid, s.channels = g.man.channels;
+  s.node_features = g.man.node_features, s.vocab = int(engine::log_vocabulary().size()), s.steps = 3;
   s.max_tokens = 0;
-  for (const auto& st : ep) s.max_tokens = std::max(s.max_tokens, int(st.tokens.size()));
+  for (const auto& st : g.ep) s.max_tokens = std::max(s.max_tokens, int(st.tokens.size()));
+  return g;
+}
+
+TEST(ConstraintModel, EveryLossFallsOnAGeneratedLog) {
+  test::ScratchDir dir;
+  const GeneratedLog g = generated_log(dir);
+  const engine::LogManifest& man = g.man;
+  const auto& ep = g.ep;
+  const ConstraintShapes& s = g.s;
   ConstraintConfig c = small_config();
   c.lr = 3e-3;
   ConstraintModel m(s, c, 3);
@@ -136,6 +151,35 @@ TEST(ConstraintModel, EveryLossFallsOnAGeneratedLog) {
   for (int k = 0; k < 30; ++k) ablated.train_step(b);
   EXPECT_LT(ablated.losses(b).total(), b0.total());
   EXPECT_EQ(ablated.predict(b).tokens, std::vector<int32_t>(size_t(b.size) * s.max_tokens, 0));
+}
+
+// Inference runs the recurrences in Eigen: it must compute what the
+// training forward does. Given the decoded text as the batch's, the M_c
+// BCE and the h_c MSE from predict() equal losses()'s.
+TEST(ConstraintModel, InferenceAgreesWithTheTrainingForward) {
+  test::ScratchDir dir;
+  const GeneratedLog g = generated_log(dir);
+  for (const bool text : {true, false}) {
+    ConstraintConfig c = small_config();
+    c.text = text;
+    ConstraintModel m(g.s, c, 5);
+    ConstraintBatch b = windows(g.ep, g.man, g.s, 6);
+    b.graph = m.add_graph(g.man.nodes, g.man.edges);
+    for (int k = 0; k < 10; ++k) m.train_step(b);  // weights away from their start
+    const ConstraintPrediction p = m.predict(b);
+    b.tokens = p.tokens;
+    const ConstraintLosses l = m.losses(b);
+    double pos = 0, bce = 0, mse = 0;
+    for (uint8_t y : b.mc) pos += y;
+    const double w = pos > 0 ? std::min(1000.0, (double(b.mc.size()) - pos) / pos) : 1.0;
+    for (size_t i = 0; i < b.mc.size(); ++i)
+      bce -= b.mc[i] ? w * std::log(double(p.mc[i])) : std::log(1.0 - double(p.mc[i]));
+    bce /= double(b.mc.size());
+    for (int i = 0; i < b.size; ++i) mse += std::pow(double(p.hc[size_t(i)]) - b.hc[size_t(i)], 2) / b.size;
+    EXPECT_NEAR(bce, l.mc_bce, 1e-4 * std::max(1.0, l.mc_bce)) << "text " << text;
+    EXPECT_NEAR(mse, l.hc_mse, 1e-4 * std::max(1.0, l.hc_mse)) << "text " << text;
+    if (!text) EXPECT_EQ(p.tokens, std::vector<int32_t>(size_t(b.size) * g.s.max_tokens, 0));
+  }
 }
 
 // The M_c threshold is the one with the best F1: here the only one that
