@@ -31,6 +31,25 @@ torch::Tensor view(const float* p, std::vector<int64_t> sizes) {
   return torch::from_blob(const_cast<float*>(p), sizes, torch::kFloat32);
 }
 
+// Eigen on the weights' own memory, for the recurrences at inference: per
+// LSTM step LibTorch dispatches some forty small ops (about 0.1 ms a decoded
+// word here). The arithmetic is LibTorch's LSTMCell: gates in its order
+// (input, forget, cell, output).
+using RowMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+Eigen::Map<const RowMatrix> matrix(const torch::Tensor& t) {
+  return {t.data_ptr<float>(), t.size(0), t.dim() > 1 ? t.size(1) : 1};
+}
+Eigen::VectorXf biases(const nn::LSTMCell& cell) { return (matrix(cell->bias_ih) + matrix(cell->bias_hh)).col(0); }
+
+void lstm_update(const Eigen::MatrixXf& gates, Eigen::MatrixXf& h, Eigen::MatrixXf& c) {
+  const Eigen::Index H = h.rows();
+  const auto sigmoid = [](const auto& x) { return (1.0f + (-x).exp()).inverse(); };
+  const auto rows = [&](int k) { return gates.middleRows(k * H, H).array(); };
+  c.array() = sigmoid(rows(1)) * c.array() + sigmoid(rows(0)) * rows(2).tanh();
+  h.array() = sigmoid(rows(3)) * c.array().tanh();
+}
+
+
 struct Net : nn::Module {
   Net(const ConstraintShapes& s, const ConstraintConfig& c) : s(s), c(c) {
     int in = s.node_features;
@@ -138,23 +157,50 @@ struct Net : nn::Module {
 }  // namespace
 
 
-// Greedy decoding on the weights' own memory with Eigen: per word LibTorch
-// dispatches some forty small ops (about 0.1 ms a word here), which made the
-// text most of an inference. The arithmetic is LibTorch's LSTMCell: gates in
-// its order (input, forget, cell, output), layer 1 reading zeros.
-using RowMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-Eigen::Map<const RowMatrix> matrix(const torch::Tensor& t) {
-  return {t.data_ptr<float>(), t.size(0), t.dim() > 1 ? t.size(1) : 1};
+// S2VT's decoding half, greedily, from the encoder's state (each H x B):
+// layer 1 reads zeros, layer 2 the previous word. B x T tokens, padding
+// after each text's last agent's <eos>. Training feeds F_Ctext with these
+// words too, as inference does: with the logged text there (teacher
+// forcing), M_c learnt to trust words it never gets when decoding.
+std::vector<int32_t> greedy_decode(Net& net, const ConstraintShapes& s, Eigen::MatrixXf h1, Eigen::MatrixXf c1,
+                                   Eigen::MatrixXf h2, Eigen::MatrixXf c2) {
+  const int64_t B = h1.cols(), T = s.max_tokens, N = s.agents;
+  const Eigen::Index H = h1.rows();
+  const auto hh1 = matrix(net.lstm1->weight_hh), ih2 = matrix(net.lstm2->weight_ih), hh2 = matrix(net.lstm2->weight_hh);
+  const Eigen::VectorXf b1 = biases(net.lstm1), b2 = biases(net.lstm2);
+  const auto emb = matrix(net.embed->weight), word = matrix(net.word->weight);
+  const Eigen::VectorXf bw = matrix(net.word->bias).col(0);
+  const Eigen::Index E = emb.cols();
+  Eigen::MatrixXf g, x2(H + E, B), logits;
+  std::vector<int32_t> tokens(size_t(B * T), 0), prev(static_cast<size_t>(B), static_cast<int32_t>(kBos));
+  std::vector<int> eos_seen(size_t(B), 0);
+  for (int64_t j = 0; j < T; ++j) {
+    g.noalias() = hh1 * h1;
+    g.colwise() += b1;
+    lstm_update(g, h1, c1);
+    x2.topRows(H) = h1;
+    for (int64_t i = 0; i < B; ++i) x2.col(i).tail(E) = emb.row(prev[size_t(i)]).transpose();
+    g.noalias() = ih2 * x2;
+    g.noalias() += hh2 * h2;
+    g.colwise() += b2;
+    lstm_update(g, h2, c2);
+    logits.noalias() = word * h2;
+    logits.colwise() += bw;
+    bool all_ended = true;
+    for (int64_t i = 0; i < B; ++i) {
+      Eigen::Index next = kPad;  // past the last agent's <eos>, padding
+      if (eos_seen[size_t(i)] < N) logits.col(i).maxCoeff(&next);
+      tokens[size_t(i * T + j)] = prev[size_t(i)] = int32_t(next);
+      eos_seen[size_t(i)] += next == kEos;
+      all_ended = all_ended && eos_seen[size_t(i)] >= N;
+    }
+    if (all_ended) break;  // the rest is padding
+  }
+  return tokens;
 }
-Eigen::VectorXf biases(const nn::LSTMCell& cell) { return (matrix(cell->bias_ih) + matrix(cell->bias_hh)).col(0); }
 
-void lstm_update(const Eigen::MatrixXf& gates, Eigen::MatrixXf& h, Eigen::MatrixXf& c) {
-  const Eigen::Index H = h.rows();
-  const auto sigmoid = [](const auto& x) { return (1.0f + (-x).exp()).inverse(); };
-  const auto rows = [&](int k) { return gates.middleRows(k * H, H).array(); };
-  c.array() = sigmoid(rows(1)) * c.array() + sigmoid(rows(0)) * rows(2).tanh();
-  h.array() = sigmoid(rows(3)) * c.array().tanh();
-}
+// Eigen's H x B copy of a [B, H] state.
+Eigen::MatrixXf columns(const torch::Tensor& t) { return matrix(t.contiguous()).transpose(); }
 
 struct ConstraintModel::Impl {
   Impl(const ConstraintShapes& s, const ConstraintConfig& c, uint64_t seed) : s(s), c(c) {
@@ -199,6 +245,11 @@ struct ConstraintModel::Impl {
     const auto hc = net->hc_out(st.h2).squeeze(1);
     torch::Tensor text_ce = torch::zeros({}), text = torch::zeros({B, c.text_hidden});
     if (c.text) {
+      // F_Ctext from the encoder's own words (greedy, no gradient through them).
+      const torch::Tensor h1 = st.h1.detach(), c1 = st.c1.detach(), h2 = st.h2.detach(), c2 = st.c2.detach();
+      auto words = greedy_decode(*net, s, columns(h1), columns(c1), columns(h2), columns(c2));
+      text = net->text_features(torch::from_blob(words.data(), {B, s.max_tokens}, torch::kInt32).to(torch::kInt64));
+      // The text's loss by teacher forcing.
       std::vector<torch::Tensor> logits;
       auto prev = torch::full({B}, kBos, torch::kInt64);
       const auto pad = torch::zeros({B, c.gcn_hidden});
@@ -209,7 +260,6 @@ struct ConstraintModel::Impl {
       text_ce = torch::nn::functional::cross_entropy(
           torch::stack(logits, 1).reshape({B * s.max_tokens, s.vocab}), v.tokens.reshape({B * s.max_tokens}),
           torch::nn::functional::CrossEntropyFuncOptions().ignore_index(kPad));
-      text = net->text_features(v.tokens);
     }
     // M_c is sparse (a few cells in a thousand): positives weighted by the
     // batch's negatives per positive (at most 1000), or the model learns "none".
@@ -294,31 +344,9 @@ ConstraintPrediction ConstraintModel::predict(const ConstraintBatch& b) {
   p.tokens.assign(size_t(B * T), 0);
   Eigen::MatrixXf text = Eigen::MatrixXf::Zero(TH, B);  // F_Ctext
   if (m.c.text) {
-    const auto emb = matrix(net.embed->weight), word = matrix(net.word->weight);
-    const Eigen::VectorXf bw = matrix(net.word->bias).col(0);
+    p.tokens = greedy_decode(net, m.s, h1, c1, h2, c2);
+    const auto emb = matrix(net.embed->weight);
     const Eigen::Index E = emb.cols();
-    Eigen::MatrixXf x2(H + E, B), logits;
-    std::vector<int32_t> prev(static_cast<size_t>(B), static_cast<int32_t>(kBos));
-    std::vector<int> eos_seen(size_t(B), 0);
-    for (int64_t j = 0; j < T; ++j) {
-      g.noalias() = hh1 * h1;
-      g.colwise() += b1;
-      lstm_update(g, h1, c1);
-      x2.topRows(H) = h1;
-      for (int64_t i = 0; i < B; ++i) x2.col(i).tail(E) = emb.row(prev[size_t(i)]).transpose();
-      layer2(x2);
-      logits.noalias() = word * h2;
-      logits.colwise() += bw;
-      bool all_ended = true;
-      for (int64_t i = 0; i < B; ++i) {
-        Eigen::Index next = kPad;  // past the last agent's <eos>, padding
-        if (eos_seen[size_t(i)] < N) logits.col(i).maxCoeff(&next);
-        p.tokens[size_t(i * T + j)] = prev[size_t(i)] = int32_t(next);
-        eos_seen[size_t(i)] += next == kEos;
-        all_ended = all_ended && eos_seen[size_t(i)] >= N;
-      }
-      if (all_ended) break;  // the rest is padding
-    }
     // F_Ctext: the text LSTM over all T positions, as text_features reads them.
     const auto params = net.text_lstm->named_parameters();
     const auto tih = matrix(params["weight_ih_l0"]), thh = matrix(params["weight_hh_l0"]);

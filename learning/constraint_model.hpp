@@ -71,11 +71,13 @@ class ConstraintModel {
   // returns its id for batches. Graphs are data, not weights: not saved.
   int add_graph(int nodes, const std::vector<std::pair<int, int>>& edges);
 
-  // One Adam step on the batch, the text by teacher forcing.
+  // One Adam step on the batch: the text's loss by teacher forcing; F_Ctext
+  // (and so M_c) from the greedily decoded text, as in inference.
   ConstraintLosses train_step(const ConstraintBatch& b);
   // The same losses, no step.
   ConstraintLosses losses(const ConstraintBatch& b);
-  // Greedy decoding of the text; M_c from the decoded text.
+  // Greedy decoding of the text; M_c from the decoded text. The recurrences
+  // run in Eigen on the weights (a test holds them to the training forward).
   ConstraintPrediction predict(const ConstraintBatch& b);
 
   const ConstraintShapes& shapes() const;
