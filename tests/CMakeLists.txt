@@ -55,6 +55,7 @@ wire_test_suite(engine_sim_tests
     engine/sim/avoidance_test.cpp
     engine/sim/fire_test.cpp
     engine/sim/incidents_test.cpp
+    engine/sim/lane_index_test.cpp
     engine/sim/metrics_test.cpp
     engine/sim/responders_test.cpp
     engine/sim/simulation_test.cpp

@@ -4,6 +4,7 @@ add_library(wire_sim STATIC
   cargo.cpp
   fire.cpp
   incidents.cpp
+  lane_index.cpp
   metrics.cpp
   model.cpp
   motion.cpp

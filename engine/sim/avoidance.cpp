@@ -172,7 +172,8 @@ void responder_way(const SimContext& c, const Responder& r, std::vector<Vec2>& o
   }
 }
 
-void mark_near_way(const SimContext& c, const std::vector<Vec2>& way, std::vector<uint8_t>& nodes, std::vector<uint8_t>& edges) {
+void mark_near_way(const SimContext& c, const std::vector<Vec2>& way, std::vector<uint8_t>& nodes, std::vector<uint8_t>& edges,
+                   std::vector<NodeId>& near_nodes, std::vector<EdgeId>& near_edges) {
   const OperationGraph& g = c.L.lanes.g;
   const double reach = c.agv_half_diagonal + c.responder_half_diagonal + kBodyMargin;
   Vec2 lo = way.front(), hi = way.front();
@@ -186,8 +187,10 @@ void mark_near_way(const SimContext& c, const std::vector<Vec2>& way, std::vecto
       if (distance(p, q) < reach) return true;
     return false;
   };
-  for (size_t n = 0; n < g.nodes.size(); ++n) nodes[n] |= near(g.nodes[n].pos);
-  for (size_t e = 0; e < g.edges.size(); ++e) {
+  c.lane_index.query(lo, hi, reach, near_nodes, near_edges);
+  for (NodeId n : near_nodes) nodes[n.index()] |= near(g.nodes[n].pos);
+  for (EdgeId id : near_edges) {
+    const size_t e = id.index();
     if (edges[e]) continue;
     const auto& path = g.edges[e].path;
     for (size_t k = 1; k < path.size() && !edges[e]; ++k) {

@@ -51,7 +51,9 @@ bool agv_stands_at(const SimContext& c, const SimState& st, NodeId n);
 // (or is about to): points every 5 cm, from where it is.
 void responder_way(const SimContext& c, const Responder& r, std::vector<Vec2>& out);
 // Marks the lane nodes and edges an AGV on them could touch a responder
-// anywhere along `way` (any heading of either).
-void mark_near_way(const SimContext& c, const std::vector<Vec2>& way, std::vector<uint8_t>& nodes, std::vector<uint8_t>& edges);
+// anywhere along `way` (any heading of either); near_nodes / near_edges are
+// scratch for the lane index's candidates.
+void mark_near_way(const SimContext& c, const std::vector<Vec2>& way, std::vector<uint8_t>& nodes, std::vector<uint8_t>& edges,
+                   std::vector<NodeId>& near_nodes, std::vector<EdgeId>& near_edges);
 
 }  // namespace wire::engine

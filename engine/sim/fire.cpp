@@ -58,6 +58,7 @@ bool start_burning(const SimContext& c, SimState& st, size_t pk, int cluster) {
   FuelPackage& p = st.fire.packages[pk];
   const double fuel = fuel_now(c, st, p);
   if (fuel <= 0) return false;
+  st.fire.burning_packages += !burning(p);
   p.cluster = cluster;
   p.hrr = p.growth_time = p.released = p.decay_hrr = p.peak_share = 0;
   p.flame = p.height;
@@ -307,7 +308,7 @@ void step_fire(const SimContext& c, SimState& st, PhysicsWorld& world, double dt
   ignited.clear();
   FireField& F = st.fire;
   const FireDef& fd = c.s.fire;
-  if (F.total_hrr <= 0 && !F.warm && std::none_of(F.packages.begin(), F.packages.end(), burning)) return;
+  if (F.total_hrr <= 0 && !F.warm && F.burning_packages == 0) return;
 
   // 1. Each burning package: t-squared growth to its peak, decay for want of
   //    fuel once decay_fraction of it is released (linear in time: Q falls as
@@ -341,6 +342,7 @@ void step_fire(const SimContext& c, SimState& st, PhysicsWorld& world, double dt
       p.extra_fuel = spent || p.fuel <= 0 ? 0.0 : p.extra_fuel * (1 - p.released / p.fuel);
       F.clusters[p.cluster].put_out = !spent;
       p.cluster = -1;
+      --F.burning_packages;
       p.hrr = 0;
       p.temperature = static_cast<float>(spent ? c.k.ambient : cooled);
     }

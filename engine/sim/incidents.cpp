@@ -302,6 +302,7 @@ void start_due_incidents(const SimContext& c, SimState& st, PhysicsWorld& world,
       case IncidentType::device_failure: {
         Agv& a = st.agvs[inc.agv];
         a.failed = true;  // stops where it is; its reservations make it an obstacle
+        ++st.blocking_version;
         a.speed = 0;
         st.replan = true;
         break;
@@ -334,6 +335,7 @@ void start_due_incidents(const SimContext& c, SimState& st, PhysicsWorld& world,
         if (inc.agv.valid()) {
           Agv& a = st.agvs[inc.agv];
           a.failed = true;  // a burning AGV halts, for good: others take over its work
+          ++st.blocking_version;
           a.speed = 0;
           st.replan = true;
           hand_over(c, st, inc.agv);
@@ -432,6 +434,7 @@ void update_incidents(const SimContext& c, SimState& st, const PhysicsWorld& wor
       }
       if (inc.agv.valid() && inc.type == IncidentType::device_failure) {
         st.agvs[inc.agv].failed = false;
+        ++st.blocking_version;
         st.replan = true;
       }
       fire_over(inc);

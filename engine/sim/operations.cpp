@@ -156,6 +156,8 @@ void set_route(const SimContext& c, SimState& st, SimScratch& sc, AgvId id, Node
   }
   a.goal = goal;
   const NodeId from = agv_node(a);
+  if (a.route_from == from && a.route_goal == goal && a.route_version == st.blocking_version) return;  // found already
+  a.route_from = from, a.route_goal = goal, a.route_version = st.blocking_version;
   auto hard = [&](NodeId n) {
     if (st.lane_node_blocked[n]) return false;
     const AgvId h = st.node_holder[n];
@@ -251,10 +253,13 @@ void mark_responders(const SimContext& c, const SimState& st, SimScratch& sc, co
   for (const Responder& r : st.responders) {
     if (r.action.kind == ActionKind::move) {
       responder_way(c, r, sc.responder_way);
-      mark_near_way(c, sc.responder_way, sc.yield_node, sc.yield_edge);
+      mark_near_way(c, sc.responder_way, sc.yield_node, sc.yield_edge, sc.near_nodes, sc.near_edges);
     }
-    for (size_t n = 0; n < rn.size(); ++n) rn[n] |= lane_node_near_responder(c, r, NodeId(n));
-    for (size_t e = 0; e < re.size(); ++e) re[e] |= lane_edge_near_responder(c, r, EdgeId(e));
+    // Within touching distance of the responder's footprint: nothing farther than both half-diagonals.
+    c.lane_index.query(r.pos, r.pos, c.agv_half_diagonal + c.responder_half_diagonal + kBodyMargin, sc.near_nodes,
+                       sc.near_edges);
+    for (NodeId n : sc.near_nodes) rn[n] |= lane_node_near_responder(c, r, n);
+    for (EdgeId e : sc.near_edges) re[e] |= lane_edge_near_responder(c, r, e);
   }
   for (const TrafficAgent& t : agents) {
     rn[t.at] = 0;
@@ -393,6 +398,7 @@ void hand_over(const SimContext& c, SimState& st, AgvId id) {
     if (d >= c.agv_clearance) st.edge_holder[e] = kNone;
   }
   a.route.clear();
+  a.route_version = 0;
   if (a.place.at_node()) {
     st.node_holder[a.place.from] = id;
     a.held_from = false;
@@ -556,7 +562,7 @@ void drive_agvs(const SimContext& c, SimState& st, SimScratch& sc, PhysicsWorld&
       const double over = a.place.along - len;
       a.held_from = false;
       a.reached = true;
-      if (!a.route.empty() && a.route.front() == to) a.route.erase(a.route.begin());
+      if (!a.route.empty() && a.route.front() == to) a.route.erase(a.route.begin()), a.route_version = 0;  // no longer as found
       if (next && !(to == a.goal && a.mode != AgvMode::idle)) {
         a.place = {to, next->node, next->via, over};
         ++a.visit;

@@ -30,6 +30,8 @@ struct SimScratch {
   IdVec<EdgeId, uint8_t> responder_edge;
   std::vector<uint8_t> yield_node, yield_edge;  // lane places a moving responder's way needs
   std::vector<Vec2> responder_way;
+  std::vector<NodeId> near_nodes;  // LaneIndex::query's answers
+  std::vector<EdgeId> near_edges;
   // Fire: packages burning, clusters' HRR weights, cells ignited by the last update.
   std::vector<uint32_t> flames;
   std::vector<double> weight;

@@ -11,6 +11,7 @@
 
 #include "engine/layout/layout.hpp"
 #include "engine/scenario/scenario.hpp"
+#include "engine/sim/lane_index.hpp"
 #include "engine/sim/traffic.hpp"
 
 namespace wire::engine {
@@ -68,6 +69,7 @@ struct SimContext {
   // node, and nodes within it of an edge's inner part.
   ReservationConflicts conflicts;
   TrafficMap traffic;        // G' as the fleet's planner sees it (refers to the above)
+  LaneIndex lane_index;      // where the lane graph's nodes and edges lie
   std::vector<NodeId> parking;  // one per AGV
   // Responders keep right where AGVs do: per G' edge inside a two-lane
   // corridor, the lane of each way of driving it as a shift from G' at each

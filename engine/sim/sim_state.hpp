@@ -64,6 +64,11 @@ struct Agv {
   double speed = 0;          // m/s along its path
   GraphPlace place;           // on the lane graph (Layout::lanes)
   std::vector<NodeId> route;  // a shortest way to its goal, nodes still to reach (front = next)
+  // What `route` was found for: from where, to where, and what blocked the
+  // lanes then (SimState::blocking_version, 0: changed since); the same
+  // again is not searched.
+  NodeId route_from, route_goal;
+  uint64_t route_version = 0;
   NodeId goal = kNoNode;
   AgvMode mode = AgvMode::idle;
   TaskId task;
@@ -138,6 +143,7 @@ struct FireField {
   std::vector<uint32_t> fuel_cells; // cells that can burn (shelf cells and device cells)
   std::vector<uint32_t> burning;    // cells burning now
   std::vector<uint32_t> flames;     // packages burning now
+  int burning_packages = 0;         // kept as packages light and go out: a quiet hall's check costs nothing
   IdVec<NodeId, uint8_t> node_hot;  // per G' node: at or above impassable_temperature (each update)
   std::vector<FireCluster> clusters;
   double next_update = 0;           // s
@@ -283,6 +289,7 @@ struct SimState {
   IdVec<EdgeId, AgvId> edge_holder;    // and per lane-graph edge
   TrafficPlanner traffic;              // the fleet's plans (engine/sim/traffic.hpp)
   double next_replan = 0;              // s
+  uint64_t blocking_version = 1;       // changes with fallen cargo on the lanes and with failed AGVs
   bool replan = false;                 // plan again at the next step (a new goal, a new obstacle)
   struct SlotBody {
     int slot;

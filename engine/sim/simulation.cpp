@@ -156,7 +156,7 @@ void Simulation::update_blocking() {
     mark_blocked(ctx_.L.gp, p, reach, st_.node_blocked, st_.edge_blocked);
     mark_blocked(ctx_.L.lanes.g, p, reach, st_.lane_node_blocked, st_.lane_edge_blocked);
   }
-  if (signature() != before) st_.replan = true;
+  if (signature() != before) st_.replan = true, ++st_.blocking_version;
   if (!st_.trace.on) return;
   // Operations held up by fallen cargo on their way, and set free again.
   for (size_t i = 0; i < st_.agvs.size(); ++i) {
