@@ -49,7 +49,6 @@ void lstm_update(const Eigen::MatrixXf& gates, Eigen::MatrixXf& h, Eigen::Matrix
   h.array() = sigmoid(rows(3)) * c.array().tanh();
 }
 
-
 struct Net : nn::Module {
   Net(const ConstraintShapes& s, const ConstraintConfig& c) : s(s), c(c) {
     int in = s.node_features;
@@ -108,8 +107,8 @@ struct Net : nn::Module {
     }
     return st;
   }
-  // One decoding step: layer 1 reads padding, layer 2 the previous word.
-  // One word; `pad` [B, gcn_hidden] of zeros is what layer 1 reads while decoding.
+  // One decoding step (teacher forcing): layer 1 reads `pad` ([B, gcn_hidden]
+  // of zeros), layer 2 the previous word.
   torch::Tensor decode_step(S2vtState& st, const torch::Tensor& prev, const torch::Tensor& pad) {
     std::tie(st.h1, st.c1) = lstm1(pad, std::make_tuple(st.h1, st.c1));
     std::tie(st.h2, st.c2) = lstm2(torch::cat({st.h1, embed(prev)}, 1), std::make_tuple(st.h2, st.c2));
@@ -153,9 +152,6 @@ struct Net : nn::Module {
   nn::LSTM text_lstm{nullptr};
   nn::Conv2d conv1{nullptr}, conv2{nullptr};
 };
-
-}  // namespace
-
 
 // S2VT's decoding half, greedily, from the encoder's state (each H x B):
 // layer 1 reads zeros, layer 2 the previous word. B x T tokens, padding
@@ -201,6 +197,8 @@ std::vector<int32_t> greedy_decode(Net& net, const ConstraintShapes& s, Eigen::M
 
 // Eigen's H x B copy of a [B, H] state.
 Eigen::MatrixXf columns(const torch::Tensor& t) { return matrix(t.contiguous()).transpose(); }
+
+}  // namespace
 
 struct ConstraintModel::Impl {
   Impl(const ConstraintShapes& s, const ConstraintConfig& c, uint64_t seed) : s(s), c(c) {
