@@ -21,9 +21,9 @@ target_link_libraries(wire_learning
   PUBLIC wire_options wire_env
   PRIVATE ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS} yaml-cpp nlohmann_json::nlohmann_json Eigen3::Eigen)
 target_include_directories(wire_learning SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
-# The constraint model's recurrences run in Eigen at inference; its products
-# go to the BLAS LibTorch uses (OpenBLAS, chosen at run time for the CPU),
-# 2-3x faster than Eigen's own baseline-x86-64 kernels.
+# The constraint model's recurrences at inference call BLAS's sgemm (CBLAS)
+# directly: the generic libblas.so.3, which LibTorch loads too (Debian's
+# alternatives make it OpenBLAS: tools/setup.sh).
+set(BLA_VENDOR Generic)
 find_package(BLAS REQUIRED)
-set_source_files_properties(constraint_model.cpp PROPERTIES COMPILE_DEFINITIONS EIGEN_USE_BLAS)
 target_link_libraries(wire_learning PRIVATE BLAS::BLAS)

@@ -77,9 +77,10 @@ namespace {
 struct Tally {
   long samples = 0, tp = 0, fp = 0, fn = 0, tokens = 0, tokens_right = 0, exact = 0;
   double hc_abs = 0;
-  void cells(const std::vector<uint8_t>& truth, const std::vector<float>& p, float threshold) {
+  // In double: a fitted threshold near 1 may lie between two floats.
+  void cells(const std::vector<uint8_t>& truth, const std::vector<float>& p, double threshold) {
     for (size_t i = 0; i < truth.size(); ++i) {
-      const bool yes = p[i] >= threshold;
+      const bool yes = double(p[i]) >= threshold;
       tp += yes && truth[i], fp += yes && !truth[i], fn += !yes && truth[i];
     }
   }
@@ -151,7 +152,7 @@ ConstraintScores score_model(ConstraintModel& m, const ConstraintDataset& d, con
   Tally t;
   const int T = d.shapes.max_tokens;
   for_each_prediction(m, d, graphs, refs, batch, [&](const ConstraintBatch& b, const ConstraintPrediction& p) {
-    t.cells(b.mc, p.mc, float(mc_threshold));
+    t.cells(b.mc, p.mc, mc_threshold);
     for (int k = 0; k < b.size; ++k) {
       ++t.samples;
       t.hc_abs += std::abs(double(p.hc[size_t(k)]) - b.hc[size_t(k)]);
@@ -184,7 +185,7 @@ ConstraintScores score_marked_cells(const ConstraintDataset& d, const std::vecto
         for (size_t c = 0; c < cells; ++c)
           if (st.fx[(size_t(a) * s.channels + size_t(ch)) * cells + c] >= (ch == engine::kChFire ? 1.0f : 0.5f))
             p[size_t(a) * cells + c] = 1.0f;
-    t.cells(st.mc, p, 0.5f);
+    t.cells(st.mc, p, 0.5);
     ++t.samples;
     t.hc_abs += std::abs(logs.manifest.threshold - st.hc);
     for (uint16_t tok : st.tokens) t.tokens += tok != 0;

@@ -2,6 +2,8 @@
 
 #include <torch/torch.h>
 
+#include <cblas.h>
+
 #include <Eigen/Core>
 #include <cmath>
 #include <stdexcept>
@@ -40,6 +42,18 @@ Eigen::Map<const RowMatrix> matrix(const torch::Tensor& t) {
   return {t.data_ptr<float>(), t.size(0), t.dim() > 1 ? t.size(1) : 1};
 }
 Eigen::VectorXf biases(const nn::LSTMCell& cell) { return (matrix(cell->bias_ih) + matrix(cell->bias_hh)).col(0); }
+
+// y = a x + beta y, with `a` a row-major block of a weight (its rows
+// outerStride() apart) and x, y column-major: BLAS's sgemm, the library
+// LibTorch calls (Eigen's own kernels are built for baseline x86-64 here,
+// 2-3x slower than OpenBLAS's for these matrix-vector products).
+template <class Block>
+void product(const Block& a, const Eigen::MatrixXf& x, Eigen::MatrixXf& y, float beta = 0) {
+  const int m = int(a.rows()), k = int(a.cols()), n = int(x.cols());
+  if (beta == 0) y.resize(m, n);
+  cblas_sgemm(CblasColMajor, CblasTrans, CblasNoTrans, m, n, k, 1.0f, a.data(), int(a.outerStride()), x.data(), k, beta,
+              y.data(), m);
+}
 
 void lstm_update(const Eigen::MatrixXf& gates, Eigen::MatrixXf& h, Eigen::MatrixXf& c) {
   const Eigen::Index H = h.rows();
@@ -171,16 +185,16 @@ std::vector<int32_t> greedy_decode(Net& net, const ConstraintShapes& s, Eigen::M
   std::vector<int32_t> tokens(size_t(B * T), 0), prev(static_cast<size_t>(B), static_cast<int32_t>(kBos));
   std::vector<int> eos_seen(size_t(B), 0);
   for (int64_t j = 0; j < T; ++j) {
-    g.noalias() = hh1 * h1;
+    product(hh1, h1, g);
     g.colwise() += b1;
     lstm_update(g, h1, c1);
     x2.topRows(H) = h1;
     for (int64_t i = 0; i < B; ++i) x2.col(i).tail(E) = emb.row(prev[size_t(i)]).transpose();
-    g.noalias() = ih2 * x2;
-    g.noalias() += hh2 * h2;
+    product(ih2, x2, g);
+    product(hh2, h2, g, 1);
     g.colwise() += b2;
     lstm_update(g, h2, c2);
-    logits.noalias() = word * h2;
+    product(word, h2, logits);
     logits.colwise() += bw;
     bool all_ended = true;
     for (int64_t i = 0; i < B; ++i) {
@@ -322,15 +336,15 @@ ConstraintPrediction ConstraintModel::predict(const ConstraintBatch& b) {
   // S2VT's encoding half: layer 1 reads the frames, layer 2 no word yet.
   Eigen::MatrixXf h1 = Eigen::MatrixXf::Zero(H, B), c1 = h1, h2 = h1, c2 = h1, g, x(GH, B);
   const auto layer2 = [&](const Eigen::MatrixXf& in) {  // [h1; the word] or h1 alone
-    g.noalias() = ih2.leftCols(in.rows()) * in;
-    g.noalias() += hh2 * h2;
+    product(ih2.leftCols(in.rows()), in, g);
+    product(hh2, h2, g, 1);
     g.colwise() += b2;
     lstm_update(g, h2, c2);
   };
   for (int64_t t = 0; t < K; ++t) {
     for (int64_t i = 0; i < B; ++i) x.col(i) = frame.row(i * K + t).transpose();
-    g.noalias() = ih1 * x;
-    g.noalias() += hh1 * h1;
+    product(ih1, x, g);
+    product(hh1, h1, g, 1);
     g.colwise() += b1;
     lstm_update(g, h1, c1);
     layer2(h1);
@@ -352,8 +366,8 @@ ConstraintPrediction ConstraintModel::predict(const ConstraintBatch& b) {
     Eigen::MatrixXf tc = text, xt(E, B);
     for (int64_t j = 0; j < T; ++j) {
       for (int64_t i = 0; i < B; ++i) xt.col(i) = emb.row(p.tokens[size_t(i * T + j)]).transpose();
-      g.noalias() = tih * xt;
-      g.noalias() += thh * text;
+      product(tih, xt, g);
+      product(thh, text, g, 1);
       g.colwise() += tb;
       lstm_update(g, text, tc);
     }
@@ -363,7 +377,8 @@ ConstraintPrediction ConstraintModel::predict(const ConstraintBatch& b) {
   const torch::Tensor feats = net.grid_features(v.fx).contiguous();
   const Eigen::Map<const RowMatrix> feat(feats.data_ptr<float>(), B * K * N, C);  // row (b K + t) N + agent
   const auto mih = matrix(net.mc_cell->weight_ih), mhh = matrix(net.mc_cell->weight_hh);
-  Eigen::MatrixXf fixed = mih.middleCols(C, TH) * text;  // [4C, B], then per agent
+  Eigen::MatrixXf fixed;
+  product(mih.middleCols(C, TH), text, fixed);  // [4C, B], then per agent
   Eigen::MatrixXf per(4 * C, B * N), h = Eigen::MatrixXf::Zero(C, B * N), cs = h, xf(C, B * N);
   const Eigen::VectorXf bm = biases(net.mc_cell);
   for (int64_t i = 0; i < B; ++i)
@@ -371,12 +386,13 @@ ConstraintPrediction ConstraintModel::predict(const ConstraintBatch& b) {
   for (int64_t t = 0; t < K; ++t) {
     for (int64_t i = 0; i < B; ++i)
       for (int64_t a = 0; a < N; ++a) xf.col(i * N + a) = feat.row((i * K + t) * N + a).transpose();
-    g.noalias() = mih.leftCols(C) * xf;
-    g.noalias() += mhh * h;
+    product(mih.leftCols(C), xf, g);
+    product(mhh, h, g, 1);
     g += per;
     lstm_update(g, h, cs);
   }
-  Eigen::MatrixXf mc = matrix(net.mc_out->weight) * h;  // [n n, B N]: column-major is p.mc's order
+  Eigen::MatrixXf mc;
+  product(matrix(net.mc_out->weight), h, mc);  // [n n, B N]: column-major is p.mc's order
   mc.colwise() += matrix(net.mc_out->bias).col(0);
   mc = (1.0f + (-mc.array()).exp()).inverse().matrix();
   p.mc.assign(mc.data(), mc.data() + mc.size());

@@ -197,6 +197,11 @@ TEST(ConstraintData, ThresholdWithTheBestF1) {
   EXPECT_LE(lower, 0.5);
   EXPECT_GT(lower, 0.1);
   EXPECT_EQ(best_f1_threshold({0.7f}, {0}), 0.5);  // no positives
+  // Near 1, where neighbouring floats are 6e-8 apart: the threshold still
+  // lies above the negative (it is compared in double).
+  const double tight = best_f1_threshold({1.0f, 0.99999994f, 0.99999988f}, {1, 1, 0});
+  EXPECT_GT(tight, double(0.99999988f));
+  EXPECT_LE(tight, double(0.99999994f));
 }
 
 }  // namespace
