@@ -77,8 +77,8 @@ class EpisodeLogWriter {
 void check_log_vocabulary(const Scenario& s);
 
 // Generates logs: `episodes` episodes of the scenario with a policy ("random":
-// uniformly among allowed actions; "greedy" or "assign", the heuristics) into dir (manifest.json and one
-// file per episode). Returns the manifest written.
+// uniformly among allowed actions; "greedy" or "assign", the heuristics) into
+// dir (manifest.json and one file per episode). Returns the manifest written.
 LogManifest generate_logs(const ModelPtr& model, const std::string& policy, int episodes, uint64_t seed,
                           const std::string& dir, const std::function<void(int)>& progress = nullptr);
 

@@ -25,6 +25,8 @@ LaneIndex::LaneIndex(const OperationGraph& g, double cell) : cell_(cell) {
   for (size_t e = 0; e < g.edges.size(); ++e) {
     Vec2 a{1e300, 1e300}, b{-1e300, -1e300};
     for (const Vec2& p : g.edges[e].path) a = {std::min(a.x, p.x), std::min(a.y, p.y)}, b = {std::max(b.x, p.x), std::max(b.y, p.y)};
+    // A hair wider: callers sample a path up to 1e-9 m past its end.
+    a = a - Vec2{1e-6, 1e-6}, b = b + Vec2{1e-6, 1e-6};
     for (int y = cell_y(a.y); y <= cell_y(b.y); ++y)
       for (int x = cell_x(a.x); x <= cell_x(b.x); ++x) edge_cells_[size_t(y) * size_t(nx_) + size_t(x)].push_back(EdgeId(e));
   }
