@@ -122,6 +122,7 @@ std::vector<int> add_graphs(learning::ConstraintModel& m, const learning::Constr
 
 int run_train(const ConstraintsArgs& a) {
   learning::configure_threads(1);
+  engine::check_output_file(a.out);  // before any work: a bad path would waste the run
   ModelMeta meta;
   std::unique_ptr<learning::ConstraintModel> model;
   if (a.resume) {
@@ -144,10 +145,16 @@ int run_train(const ConstraintsArgs& a) {
   const std::vector<int> graphs = add_graphs(*model, d);
   const auto train = learning::samples(d, learning::Split::train), held = learning::samples(d, learning::Split::held_out);
   if (train.empty()) throw engine::InputError({a.logs[0]}, "", "no training samples (the logs hold no steps)");
+  if (held.empty())
+    std::printf("wire constraints train: note: no episode is held out (every 5th is: 4, 9, ...; these folders hold "
+                "fewer than 5)\n");
   std::printf("wire constraints train: %zu folders, %zu training samples, %zu held out (every 5th episode), "
               "%lld parameters, K %d, T %d, seed %llu, epochs %d..%d\n",
               d.logs.size(), train.size(), held.size(), (long long)model->parameter_count(), d.shapes.steps,
               d.shapes.max_tokens, (unsigned long long)meta.seed, meta.epochs_done, a.epochs);
+  if (meta.epochs_done >= a.epochs)
+    std::printf("wire constraints train: note: %s has %d epochs already (--epochs is the total)\n", a.out.c_str(),
+                meta.epochs_done);
   std::fflush(stdout);
   install_interrupt_handler();
   const int B = meta.cfg.batch;
@@ -208,11 +215,17 @@ int run_train(const ConstraintsArgs& a) {
     meta.epochs_done = epoch + 1;
     meta.mc_threshold = learning::fit_mc_threshold(*model, d, graphs, calibration, B);
     save_model(a.out, meta, *model);
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    char rate[48];
+    std::snprintf(rate, sizeof rate, "%.0f samples/s", secs > 0 ? double(seen) / secs : 0.0);
+    char text_ce[40] = "";
+    if (meta.cfg.model.text && hn > 0) std::snprintf(text_ce, sizeof text_ce, ", text CE %.4g", h.text_ce / hn);
+    bar.clear();
     if (hn > 0)
-      std::printf("epoch %d: train loss %.4g; held out: M_c BCE %.4g, h_c MSE %.4g, text CE %.4g; M_c threshold %.6g\n",
-                  epoch + 1, sum / n, h.mc_bce / hn, h.hc_mse / hn, h.text_ce / hn, meta.mc_threshold);
+      std::printf("epoch %d: train loss %.4g, %s; held out: M_c BCE %.4g, h_c MSE %.4g%s; M_c threshold %.6g\n",
+                  epoch + 1, sum / n, rate, h.mc_bce / hn, h.hc_mse / hn, text_ce, meta.mc_threshold);
     else
-      std::printf("epoch %d: train loss %.4g; M_c threshold %.6g\n", epoch + 1, sum / n, meta.mc_threshold);
+      std::printf("epoch %d: train loss %.4g, %s; M_c threshold %.6g\n", epoch + 1, sum / n, rate, meta.mc_threshold);
     std::fflush(stdout);
   }
   bar.finish();
@@ -220,10 +233,12 @@ int run_train(const ConstraintsArgs& a) {
   return kOk;
 }
 
-nlohmann::ordered_json scores_json(const learning::ConstraintScores& s) {
-  return {{"samples", s.samples},       {"mc_precision", s.precision}, {"mc_recall", s.recall},
-          {"mc_f1", s.f1},              {"hc_mae", s.hc_mae},          {"token_accuracy", s.token_accuracy},
-          {"exact_match", s.exact_match}};
+// The text's scores are null for what generates no text.
+nlohmann::ordered_json scores_json(const learning::ConstraintScores& s, bool text) {
+  const auto or_null = [&](double v) { return text ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); };
+  return {{"samples", s.samples},  {"mc_precision", s.precision}, {"mc_recall", s.recall},
+          {"mc_f1", s.f1},         {"hc_mae", s.hc_mae},          {"token_accuracy", or_null(s.token_accuracy)},
+          {"exact_match", or_null(s.exact_match)}};
 }
 
 // What a model's switches leave on: "GCN + text + CNN", "CNN only", ...
@@ -236,6 +251,7 @@ std::string paths(const learning::ConstraintConfig& c) {
 
 int run_eval(const ConstraintsArgs& a) {
   learning::configure_threads(1);
+  if (!a.json.empty()) engine::check_output_file(a.json);  // before any work
   struct Scored {
     std::string file, name;
     ModelMeta meta;
@@ -252,6 +268,11 @@ int run_eval(const ConstraintsArgs& a) {
     if (rows.empty()) {
       d = learning::load_constraint_dataset(a.logs, r.meta.shapes.steps);
       refs = learning::samples(d, a.split == "held-out" ? learning::Split::held_out : learning::Split::all);
+      if (refs.empty())
+        throw engine::InputError({a.logs[0]}, "", a.split == "held-out"
+                                                      ? "no held-out samples: every 5th episode (4, 9, ...) is held out, and "
+                                                        "these folders hold fewer than 5 (--split all scores them all)"
+                                                      : "no samples (the logs hold no steps)");
     } else if (r.meta.shapes.steps != rows[0].meta.shapes.steps) {
       throw learning::CheckpointError(file + ": a model over " + std::to_string(r.meta.shapes.steps) + " steps; " +
                                       a.model + " looks back over " + std::to_string(rows[0].meta.shapes.steps));
@@ -280,12 +301,13 @@ int run_eval(const ConstraintsArgs& a) {
   if (!a.json.empty()) {
     nlohmann::ordered_json j = {{"model", a.model}, {"logs", a.logs}, {"split", a.split},
                                 {"epochs", rows[0].meta.epochs_done}, {"mc_threshold", rows[0].meta.mc_threshold},
-                                {"scores", scores_json(rows[0].scores)},
-                                {"marked_cells", scores_json(marked)}};
+                                {"paths", paths(rows[0].meta.cfg.model)}, {"scores", scores_json(rows[0].scores, rows[0].meta.cfg.model.text)},
+                                {"marked_cells", scores_json(marked, false)}};
     j["against"] = nlohmann::json::array();
     for (size_t k = 1; k < rows.size(); ++k)
       j["against"].push_back({{"model", rows[k].file}, {"paths", paths(rows[k].meta.cfg.model)},
-                              {"mc_threshold", rows[k].meta.mc_threshold}, {"scores", scores_json(rows[k].scores)}});
+                              {"mc_threshold", rows[k].meta.mc_threshold},
+                              {"scores", scores_json(rows[k].scores, rows[k].meta.cfg.model.text)}});
     engine::write_file_atomic(a.json, j.dump(2) + "\n");
     std::printf("  json: %s\n", a.json.c_str());
   }
@@ -303,10 +325,11 @@ void add_constraints(CLI::App& app, Action& action) {
                 "docs/constraints.md. Ctrl-C stops; --resume continues from MODEL's last epoch.");
   train->add_option("LOGS", a->logs, "Log folders (wire logs generate)")->required()->check(CLI::ExistingDirectory);
   train->add_option("-o,--out", a->out, "The model file")->required();
-  train->add_option("--config", a->config, "Model and training config (YAML)");
+  CLI::Option* config = train->add_option("--config", a->config, "Model and training config (YAML)");
   train->add_option("--epochs", a->epochs, "Epochs in all")->check(CLI::Range(1, 100000))->capture_default_str();
-  add_seed_option(train, a->seed, a->seed_given, "Weights and shuffling");
-  train->add_flag("--resume", a->resume, "Continue the model in --out");
+  CLI::Option* seed = add_seed_option(train, a->seed, a->seed_given, "Weights and shuffling", "1");
+  // A resumed model goes on with its own config and seed.
+  train->add_flag("--resume", a->resume, "Continue the model in --out (with its own config and seed)")->excludes(config)->excludes(seed);
   train->callback([&action, a] { action = [a] { return run_train(*a); }; });
   CLI::App* eval = cmd->add_subcommand("eval", "Score a model on incident logs beside the trivial predictor");
   eval->add_option("MODEL", a->model, "A model file of wire constraints train")->required();

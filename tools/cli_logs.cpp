@@ -3,6 +3,7 @@
 #include <memory>
 #include <string>
 
+#include "engine/base/output_file.hpp"
 #include "engine/env/incident_log.hpp"
 #include "engine/sim/model.hpp"
 #include "engine/scenario/scenario.hpp"
@@ -17,7 +18,7 @@ struct LogsArgs {
   std::string policy = "greedy";
   int episodes = 10;
   uint64_t seed = 0;
-  bool seed_given = false;
+  bool seed_given = false, force = false;
 };
 }  // namespace
 
@@ -36,12 +37,14 @@ void add_logs(CLI::App& app, Action& action) {
   gen->add_option("-p,--policy", a->policy, "random | greedy | assign")
       ->check(CLI::IsMember({"random", "greedy", "assign"}))->capture_default_str();
   add_seed_option(gen, a->seed, a->seed_given, "Base seed");
-  gen->add_option("-o,--out", a->out, "Output folder")->required();
+  gen->add_option("-o,--out", a->out, "Output folder: new or empty, unless --force")->required();
+  gen->add_flag("--force", a->force, "Write into a folder that holds files (an earlier run's episodes are overwritten)");
   gen->callback([&action, a] {
     action = [a] {
       const engine::Scenario s = engine::load_scenario(a->file);
       const engine::ModelPtr model = engine::Model::make(s);
       print_input_warnings(s, model->layout);
+      engine::OutputDir out(a->out, /*fresh=*/!a->force);  // an earlier run's episodes would mix in
       install_interrupt_handler();
       Progress progress("logs " + s.name, a->episodes);
       const engine::LogManifest m = engine::generate_logs(
@@ -50,6 +53,7 @@ void add_logs(CLI::App& app, Action& action) {
             if (interrupted()) throw Interrupted{};
           });
       progress.finish();
+      out.keep();
       std::printf("%s: %zu episodes logged to %s\n", s.name.c_str(), m.files.size(), a->out.c_str());
       return int(kOk);
     };

@@ -31,7 +31,8 @@ void add_constraints(CLI::App& app, Action& action);
 
 // -s,--seed into `seed` (and `given`): a whole number below 2^64 by the
 // scenario's own rule; "-5" or 2^64 is a usage error, never a wrapped seed.
-CLI::Option* add_seed_option(CLI::App* cmd, uint64_t& seed, bool& given, const std::string& what);
+CLI::Option* add_seed_option(CLI::App* cmd, uint64_t& seed, bool& given, const std::string& what,
+                             const std::string& default_is = "the scenario's");
 
 // Prints a scenario's and its layout's warnings to stderr
 // (file:line:col: warning: key: message; `as_errors`: "error" instead, for

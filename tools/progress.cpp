@@ -35,6 +35,11 @@ void Progress::update(long done, const std::string& extra) {
   std::fflush(stderr);
 }
 
+void Progress::clear() {
+  if (tty_) std::fprintf(stderr, "\r\033[2K");
+  std::fflush(stderr);
+}
+
 void Progress::finish() {
   if (tty_) std::fprintf(stderr, "\n");
 }

@@ -12,6 +12,7 @@ class Progress {
   Progress(std::string what, long total);
   // `done` units finished; `extra` is appended (e.g. "1234 steps/s").
   void update(long done, const std::string& extra = "");
+  void clear();  // erases the line, so a message printed next stands alone
   void finish();
 
  private:

@@ -4,7 +4,7 @@
 
 namespace wire::tools {
 
-CLI::Option* add_seed_option(CLI::App* cmd, uint64_t& seed, bool& given, const std::string& what) {
+CLI::Option* add_seed_option(CLI::App* cmd, uint64_t& seed, bool& given, const std::string& what, const std::string& default_is) {
   return cmd
       ->add_option_function<std::string>(
           "-s,--seed",
@@ -16,7 +16,7 @@ CLI::Option* add_seed_option(CLI::App* cmd, uint64_t& seed, bool& given, const s
                 throw CLI::ValidationError("--seed", "expected a whole number from 0 to 18446744073709551615, got '" + text + "'");
             }
           },
-          what + ", 0 to 2^64 - 1 (default: the scenario's)")
+          what + ", 0 to 2^64 - 1 (default: " + default_is + ")")
       ->type_name("UINT");
 }
 

@@ -410,6 +410,14 @@ TEST(Cli, ConstraintsTrainEvalResumeAndBadInputs) {
   EXPECT_GT(j["scores"]["samples"].get<int>(), 0);
   EXPECT_GT(j["mc_threshold"].get<double>(), 0);  // fitted on the training samples
   EXPECT_LT(j["mc_threshold"].get<double>(), 1);
+  EXPECT_TRUE(j["marked_cells"]["token_accuracy"].is_null());  // no text there
+  // What a run would waste or mix up is refused first: a model folder that
+  // is not there, a resume with another config, an earlier run's log folder.
+  const CmdResult nowhere = run("constraints train " + logs + " --out " + (dir.path() / "no/m.model").string() + " --epochs 1");
+  EXPECT_EQ(nowhere.status, 3);
+  EXPECT_EQ(nowhere.out.find("epoch 1"), std::string::npos) << nowhere.out;
+  EXPECT_EQ(run("constraints train " + logs + " --out " + model + " --epochs 3 --resume --config " + cfg).status, 2);
+  EXPECT_EQ(run("logs generate " + scen + " --episodes 1 --out " + logs).status, 3);
   ASSERT_EQ(j["against"].size(), 1u);
   EXPECT_EQ(j["against"][0]["paths"], "CNN only");
   EXPECT_GT(j["marked_cells"]["mc_recall"].get<double>(), 0.5);  // most of M_c's cells are marked ones
