@@ -63,6 +63,30 @@ void lstm_update(const Eigen::MatrixXf& gates, Eigen::MatrixXf& h, Eigen::Matrix
   h.array() = sigmoid(rows(3)) * c.array().tanh();
 }
 
+// An LSTM cell's weights as Eigen sees them (no copies but the summed bias).
+struct CellWeights {
+  Eigen::Map<const RowMatrix> ih, hh;
+  Eigen::VectorXf bias;
+  // One step on column states: gates = ih x + hh h + bias, then the update.
+  // An `x` of fewer rows than ih takes reads zeros for the rest; `per_column`
+  // (one column per state) stands in place of `bias` where given.
+  void step(const Eigen::MatrixXf& x, Eigen::MatrixXf& h, Eigen::MatrixXf& c, Eigen::MatrixXf& g,
+            const Eigen::MatrixXf* per_column = nullptr) const {
+    product(ih.leftCols(x.rows()), x, g);
+    product(hh, h, g, 1);
+    if (per_column) g += *per_column;
+    else g.colwise() += bias;
+    lstm_update(g, h, c);
+  }
+  // A step reading zeros (S2VT's layer 1 while decoding).
+  void step_without_input(Eigen::MatrixXf& h, Eigen::MatrixXf& c, Eigen::MatrixXf& g) const {
+    product(hh, h, g);
+    g.colwise() += bias;
+    lstm_update(g, h, c);
+  }
+};
+CellWeights weights(const nn::LSTMCell& cell) { return {matrix(cell->weight_ih), matrix(cell->weight_hh), biases(cell)}; }
+
 struct Net : nn::Module {
   Net(const ConstraintShapes& s, const ConstraintConfig& c) : s(s), c(c) {
     int in = s.node_features;
@@ -176,8 +200,7 @@ std::vector<int32_t> greedy_decode(Net& net, const ConstraintShapes& s, Eigen::M
                                    Eigen::MatrixXf h2, Eigen::MatrixXf c2) {
   const int64_t B = h1.cols(), T = s.max_tokens, N = s.agents;
   const Eigen::Index H = h1.rows();
-  const auto hh1 = matrix(net.lstm1->weight_hh), ih2 = matrix(net.lstm2->weight_ih), hh2 = matrix(net.lstm2->weight_hh);
-  const Eigen::VectorXf b1 = biases(net.lstm1), b2 = biases(net.lstm2);
+  const CellWeights layer1 = weights(net.lstm1), layer2 = weights(net.lstm2);
   const auto emb = matrix(net.embed->weight), word = matrix(net.word->weight);
   const Eigen::VectorXf bw = matrix(net.word->bias).col(0);
   const Eigen::Index E = emb.cols();
@@ -185,15 +208,10 @@ std::vector<int32_t> greedy_decode(Net& net, const ConstraintShapes& s, Eigen::M
   std::vector<int32_t> tokens(size_t(B * T), 0), prev(static_cast<size_t>(B), static_cast<int32_t>(kBos));
   std::vector<int> eos_seen(size_t(B), 0);
   for (int64_t j = 0; j < T; ++j) {
-    product(hh1, h1, g);
-    g.colwise() += b1;
-    lstm_update(g, h1, c1);
+    layer1.step_without_input(h1, c1, g);
     x2.topRows(H) = h1;
     for (int64_t i = 0; i < B; ++i) x2.col(i).tail(E) = emb.row(prev[size_t(i)]).transpose();
-    product(ih2, x2, g);
-    product(hh2, h2, g, 1);
-    g.colwise() += b2;
-    lstm_update(g, h2, c2);
+    layer2.step(x2, h2, c2, g);
     product(word, h2, logits);
     logits.colwise() += bw;
     bool all_ended = true;
@@ -330,24 +348,13 @@ ConstraintPrediction ConstraintModel::predict(const ConstraintBatch& b) {
   const Eigen::Index H = m.c.lstm_hidden, GH = m.c.gcn_hidden, TH = m.c.text_hidden, C = m.c.cnn_hidden;
   const torch::Tensor frames = net.graph_features(v.nodes, m.graphs[size_t(b.graph)]).contiguous();
   const Eigen::Map<const RowMatrix> frame(frames.data_ptr<float>(), B * K, GH);  // row b K + t
-  const auto ih1 = matrix(net.lstm1->weight_ih), hh1 = matrix(net.lstm1->weight_hh);
-  const auto ih2 = matrix(net.lstm2->weight_ih), hh2 = matrix(net.lstm2->weight_hh);
-  const Eigen::VectorXf b1 = biases(net.lstm1), b2 = biases(net.lstm2);
+  const CellWeights layer1 = weights(net.lstm1), layer2 = weights(net.lstm2);
   // S2VT's encoding half: layer 1 reads the frames, layer 2 no word yet.
   Eigen::MatrixXf h1 = Eigen::MatrixXf::Zero(H, B), c1 = h1, h2 = h1, c2 = h1, g, x(GH, B);
-  const auto layer2 = [&](const Eigen::MatrixXf& in) {  // [h1; the word] or h1 alone
-    product(ih2.leftCols(in.rows()), in, g);
-    product(hh2, h2, g, 1);
-    g.colwise() += b2;
-    lstm_update(g, h2, c2);
-  };
   for (int64_t t = 0; t < K; ++t) {
     for (int64_t i = 0; i < B; ++i) x.col(i) = frame.row(i * K + t).transpose();
-    product(ih1, x, g);
-    product(hh1, h1, g, 1);
-    g.colwise() += b1;
-    lstm_update(g, h1, c1);
-    layer2(h1);
+    layer1.step(x, h1, c1, g);
+    layer2.step(h1, h2, c2, g);
   }
   ConstraintPrediction p;
   const Eigen::VectorXf hc = (matrix(net.hc_out->weight) * h2).transpose();
@@ -361,35 +368,30 @@ ConstraintPrediction ConstraintModel::predict(const ConstraintBatch& b) {
     const Eigen::Index E = emb.cols();
     // F_Ctext: the text LSTM over all T positions, as text_features reads them.
     const auto params = net.text_lstm->named_parameters();
-    const auto tih = matrix(params["weight_ih_l0"]), thh = matrix(params["weight_hh_l0"]);
-    const Eigen::VectorXf tb = (matrix(params["bias_ih_l0"]) + matrix(params["bias_hh_l0"])).col(0);
+    const CellWeights cell{matrix(params["weight_ih_l0"]), matrix(params["weight_hh_l0"]),
+                           (matrix(params["bias_ih_l0"]) + matrix(params["bias_hh_l0"])).col(0)};
     Eigen::MatrixXf tc = text, xt(E, B);
     for (int64_t j = 0; j < T; ++j) {
       for (int64_t i = 0; i < B; ++i) xt.col(i) = emb.row(p.tokens[size_t(i * T + j)]).transpose();
-      product(tih, xt, g);
-      product(thh, text, g, 1);
-      g.colwise() += tb;
-      lstm_update(g, text, tc);
+      cell.step(xt, text, tc, g);
     }
   }
   // M_c: an LSTM cell over the K steps' grid features, with F_Ctext and the
   // agent's id (columns b N + agent), then the n x n logits.
   const torch::Tensor feats = net.grid_features(v.fx).contiguous();
   const Eigen::Map<const RowMatrix> feat(feats.data_ptr<float>(), B * K * N, C);  // row (b K + t) N + agent
-  const auto mih = matrix(net.mc_cell->weight_ih), mhh = matrix(net.mc_cell->weight_hh);
+  const CellWeights cell = weights(net.mc_cell);
+  // The text's and the id's part of the gates is the same at every step:
+  // with the bias, one column per agent of each sample.
   Eigen::MatrixXf fixed;
-  product(mih.middleCols(C, TH), text, fixed);  // [4C, B], then per agent
+  product(cell.ih.middleCols(C, TH), text, fixed);  // [4C, B]
   Eigen::MatrixXf per(4 * C, B * N), h = Eigen::MatrixXf::Zero(C, B * N), cs = h, xf(C, B * N);
-  const Eigen::VectorXf bm = biases(net.mc_cell);
   for (int64_t i = 0; i < B; ++i)
-    for (int64_t a = 0; a < N; ++a) per.col(i * N + a) = fixed.col(i) + mih.col(C + TH + a) + bm;
+    for (int64_t a = 0; a < N; ++a) per.col(i * N + a) = fixed.col(i) + cell.ih.col(C + TH + a) + cell.bias;
   for (int64_t t = 0; t < K; ++t) {
     for (int64_t i = 0; i < B; ++i)
       for (int64_t a = 0; a < N; ++a) xf.col(i * N + a) = feat.row((i * K + t) * N + a).transpose();
-    product(mih.leftCols(C), xf, g);
-    product(mhh, h, g, 1);
-    g += per;
-    lstm_update(g, h, cs);
+    cell.step(xf, h, cs, g, &per);
   }
   Eigen::MatrixXf mc;
   product(matrix(net.mc_out->weight), h, mc);  // [n n, B N]: column-major is p.mc's order
