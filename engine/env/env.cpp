@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
+#include "engine/policy/policy.hpp"
 #include "engine/sim/fire.hpp"
 #include "engine/sim/incidents.hpp"
 #include "engine/sim/motion.hpp"
@@ -25,7 +27,10 @@ namespace {
 
 constexpr int kAgentFeatures = 9;      // position 2, velocity 2, extinguishant, cargo, node position 2, at node
 constexpr int kIncidentFeatures = 10;  // present, type 3, distance, direction 2, severity, responders, age
-constexpr int kMoveFeatures = 6;       // per move slot: direction 2, path length, incident there, blocked, occupied
+constexpr int kMoveFeatures = 8;       // per move slot: direction 2, path length, incident there, blocked, occupied,
+                                       // progress toward a drop station and the depot, then toward each listed
+                                       // incident (max_incidents more)
+constexpr size_t kMaxFields = 64;      // distance fields a workspace keeps before starting over
 constexpr double kOccupiedWithin = 1.0;  // m: a body this close to a slot's node occupies it
 constexpr int kEpisodeFeatures = 6;
 
@@ -122,7 +127,7 @@ Env::Env(ModelPtr model, const EnvConfig& cfg)
   shapes_.grid = cfg_.grid;
   shapes_.grid_size = static_cast<size_t>(cfg_.grid) * cfg_.grid * kGridChannels;
   shapes_.vector_size = kAgentFeatures + static_cast<size_t>(kIncidentFeatures) * cfg_.max_incidents +
-                        static_cast<size_t>(kMoveFeatures) * cfg_.max_moves + act_.count;
+                        static_cast<size_t>(kMoveFeatures + cfg_.max_incidents) * cfg_.max_moves + act_.count;
   shapes_.state_size = shapes_.vector_size * na + kEpisodeFeatures;
   shapes_.nodes = L_.gp.nodes.size();
   actions_.resize(na);
@@ -301,6 +306,21 @@ void Env::observe_grid(int i, float* grid) const {
   }
 }
 
+// Path lengths to node n over the G' responders can reach, from ws's cache:
+// they depend on the graph alone, so a field is computed once per workspace.
+const NodeDistances& Env::distances_to(NodeId n, EnvWorkspace& ws) const {
+  if (ws.fields_of != &L_.gp || ws.fields.size() >= kMaxFields) {
+    ws.fields.clear();
+    ws.fields_of = &L_.gp;
+  }
+  for (const auto& [at, field] : ws.fields)
+    if (at == n) return field;
+  ws.fields.emplace_back(n, NodeDistances{});
+  L_.gp.distances_from(n, ws.fields.back().second, ws.search,
+                       [&](NodeId x) { return L_.responder_reachable[x] != 0; });
+  return ws.fields.back().second;
+}
+
 // The vector part, and the mask (in the vector part and in `mask`); a null
 // grid or mask is skipped.
 void Env::observe_agent(int i, float* grid, float* v, uint8_t* mask, EnvWorkspace& ws) const {
@@ -350,10 +370,38 @@ void Env::observe_agent(int i, float* grid, float* v, uint8_t* mask, EnvWorkspac
   }
   // Where each move slot leads (the slots' order differs from node to node,
   // so an agent must see it): the unit direction to the slot's node, the
-  // path length to it, and what is there; zeros for an empty slot.
+  // path length to it, what is there, and the progress the move makes toward
+  // where a responder's work is: the nearest drop station (fallen cargo goes
+  // there), the depot (extinguishant), and for each listed incident the
+  // reachable node nearest it (its AGV, fire or cargo). Progress is
+  // (distance now - distance from the slot's node) / the move's length: 1 on
+  // a shortest path, -1 straight away. Zeros for an empty slot.
+  const int listed = std::min(cfg_.max_incidents, static_cast<int>(order.size()));
+  std::array<NodeId, EnvLimits::max_incidents_max> goal;
+  for (int j = 0; j < listed; ++j) goal[j] = responder_node_near(c, incident_position(c, st, st.incidents[order[j]]));
+  const size_t stride = static_cast<size_t>(kMoveFeatures + cfg_.max_incidents);
   float* sv = iv + static_cast<size_t>(kIncidentFeatures) * cfg_.max_incidents;
-  std::fill(sv, sv + static_cast<size_t>(kMoveFeatures) * cfg_.max_moves, 0.0f);
+  std::fill(sv, sv + stride * cfg_.max_moves, 0.0f);
   const ActionOptions& opt = options_[i];
+  const double edge_full = me.place.at_node() ? 0.0 : c.edge_length(me.place.edge);
+  const auto distance_now = [&](const NodeDistances& to) {
+    if (me.place.at_node()) return to[me.place.from];
+    return std::min(to[me.place.from] + me.place.along, to[me.place.to] + edge_full - me.place.along);
+  };
+  // Progress of the move to `to` (`path` long) toward the nearest of `goals`.
+  const auto progress = [&](std::span<const NodeId> goals, NodeId to, double path) {
+    double now = std::numeric_limits<double>::infinity(), next = now;
+    for (NodeId g : goals) {
+      const NodeDistances& field = distances_to(g, ws);
+      now = std::min(now, distance_now(field));
+      next = std::min(next, field[to]);
+    }
+    const double gain = now - next;
+    return std::isfinite(gain) && path > 1e-9 ? static_cast<float>(std::clamp(gain / path, -1.0, 1.0)) : 0.0f;
+  };
+  std::vector<NodeId>& drops = ws.drop_nodes;
+  drops.clear();
+  for (int d : c.drop_stations) drops.push_back(L_.gp.station_node[d]);
   for (int k = 0; k < cfg_.max_moves && k < static_cast<int>(opt.moves.size()); ++k) {
     const NodeId to = opt.moves[k];
     const Vec2 p = L_.gp.nodes[to].pos;
@@ -364,24 +412,26 @@ void Env::observe_agent(int i, float* grid, float* v, uint8_t* mask, EnvWorkspac
       const EdgeId e = c.edge_between(me.place.from, to);
       path = e.valid() ? c.edge_length(e) : len;
     } else {
-      const double along = me.place.along, full = c.edge_length(me.place.edge);
-      path = to == me.place.to ? full - along : along;
+      path = to == me.place.to ? edge_full - me.place.along : me.place.along;
     }
     bool occupied = false;
     for (const Agv& a : st.agvs) occupied |= distance(a.pos, p) < kOccupiedWithin;
     for (int j = 0; j < n_agents(); ++j) occupied |= j != i && distance(st.responders[j].pos, p) < kOccupiedWithin;
     bool incident = false;
     for (const Incident& inc : st.incidents) incident |= active(inc) && inc.node == to;
-    float* f = sv + static_cast<size_t>(k) * kMoveFeatures;
+    float* f = sv + static_cast<size_t>(k) * stride;
     f[0] = static_cast<float>(len > 0 ? d.x / len : 0.0);
     f[1] = static_cast<float>(len > 0 ? d.y / len : 0.0);
     f[2] = static_cast<float>(path / (fs.x + fs.y));
     f[3] = incident ? 1.0f : 0.0f;
     f[4] = st.node_blocked[to] ? 1.0f : 0.0f;
     f[5] = occupied ? 1.0f : 0.0f;
+    f[6] = progress(drops, to, path);
+    f[7] = progress({&c.depot_node, 1}, to, path);
+    for (int j = 0; j < listed; ++j) f[kMoveFeatures + j] = progress({&goal[j], 1}, to, path);
   }
   // The mask, in the vector part and in its own buffer.
-  float* mv = sv + static_cast<size_t>(kMoveFeatures) * cfg_.max_moves;
+  float* mv = sv + stride * cfg_.max_moves;
   for (int k = 0; k < act_.count; ++k) {
     const bool ok = act_.allowed(k, options_[i]);
     mv[k] = ok ? 1.0f : 0.0f;

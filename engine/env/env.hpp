@@ -121,6 +121,12 @@ struct EnvWorkspace {
   NodeDistances node_dist;
   std::vector<int32_t> incident_order;
   std::vector<ConstraintEntity> entities;
+  // Path distances to incident nodes over the responders' reachable G' (static,
+  // so kept across steps): the move slots' progress features. Keyed by node,
+  // for the graph `fields_of`.
+  const void* fields_of = nullptr;
+  std::vector<std::pair<NodeId, NodeDistances>> fields;
+  std::vector<NodeId> drop_nodes;
 };
 
 // The random baseline: for every row of `masks` (rows of n_actions), an
@@ -196,6 +202,7 @@ class Env {
   void observe(const ObsBuffers& obs);
   void observe_agent(int i, float* grid, float* vec, uint8_t* mask, EnvWorkspace& ws) const;
   void observe_grid(int i, float* grid) const;
+  const NodeDistances& distances_to(NodeId n, EnvWorkspace& ws) const;
   void compute_costs(float* costs) const;
   void stamp(float* grid, Vec2 centre, Vec2 p, double radius, int ch, float value) const;
 

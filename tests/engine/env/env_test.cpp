@@ -11,6 +11,8 @@
 #include "engine/env/env_buffers.hpp"
 #include "engine/env/incident_log.hpp"
 #include "engine/policy/policy.hpp"
+#include "engine/sim/incidents.hpp"
+#include "engine/sim/motion.hpp"
 #include "support/test_files.hpp"
 
 namespace wire::engine {
@@ -35,7 +37,7 @@ TEST(Env, ShapesFollowTheConfig) {
   EXPECT_EQ(env.n_agents(), 3);
   EXPECT_EQ(env.n_actions(), 1 + 5 + 3);
   EXPECT_EQ(env.grid_size(), 9u * 9u * kGridChannels);
-  EXPECT_EQ(env.vector_size(), 9u + 10u * 4u + 6u * 5u + env.n_actions());
+  EXPECT_EQ(env.vector_size(), 9u + 10u * 4u + (8u + 4u) * 5u + env.n_actions());
   EXPECT_EQ(env.state_size(), 3 * env.vector_size() + 6);
   EnvStorage b(env.shapes());
   env.reset(1, b.obs());
@@ -397,15 +399,27 @@ TEST(Env, MoveSlotFeaturesSayWhereEachSlotLeads) {
   HeuristicPolicy greedy(PolicyKind::greedy);
   const Vec2 fs = model->scenario.floor.size;
   const size_t slots = 9 + 10 * env.config().max_incidents;  // after the agent's and the incidents' features
-  int checked = 0;
-  for (int step = 0; step < 60 && !env.done(); ++step) {
+  int checked = 0, progress_checked = 0;
+  for (int step = 0; step < 300 && !env.done(); ++step) {
     for (int i = 0; i < env.n_agents(); ++i) {
       const ActionOptions o = env.sim().options(ResponderId(i));
       const Responder& me = env.sim().state().responders[i];
       const float* f = b.vector.data() + i * env.vector_size() + slots;
-      for (int k = 0; k < env.config().max_moves; ++k, f += 6) {
+      // The listed incidents, nearest by path first, as the vector part orders them.
+      const OperationGraph& gp = model->layout.gp;
+      const auto reachable = [&](NodeId x) { return model->layout.responder_reachable[x] != 0; };
+      const NodeDistances from_me = gp.distances_from(nearest_node(model->context, me.place), reachable);
+      std::vector<int> order;
+      for (size_t q = 0; q < env.sim().state().incidents.size(); ++q)
+        if (active(env.sim().state().incidents[q])) order.push_back(static_cast<int>(q));
+      std::stable_sort(order.begin(), order.end(), [&](int a, int c) {
+        return from_me[env.sim().state().incidents[a].node] < from_me[env.sim().state().incidents[c].node];
+      });
+      double best_gain = -2;
+      const int stride = 8 + env.config().max_incidents;
+      for (int k = 0; k < env.config().max_moves; ++k, f += stride) {
         if (k >= static_cast<int>(o.moves.size())) {
-          for (int j = 0; j < 6; ++j) ASSERT_EQ(f[j], 0.0f) << "an empty slot is zeros";
+          for (int j = 0; j < stride; ++j) ASSERT_EQ(f[j], 0.0f) << "an empty slot is zeros";
           continue;
         }
         const Vec2 d = model->layout.gp.nodes[o.moves[k]].pos - me.pos;
@@ -418,7 +432,31 @@ TEST(Env, MoveSlotFeaturesSayWhereEachSlotLeads) {
           EXPECT_NEAR(f[2], model->layout.gp.edges[e].length / (fs.x + fs.y), 1e-5) << "the edge's length";
         }
         EXPECT_EQ(f[4], env.sim().state().node_blocked[o.moves[k]] ? 1.0f : 0.0f);
+        for (int j = 0; j < env.config().max_incidents; ++j) {
+          const float gain = f[8 + j];
+          EXPECT_GE(gain, -1.0f);
+          EXPECT_LE(gain, 1.0f);
+          if (j >= static_cast<int>(order.size())) EXPECT_EQ(gain, 0.0f) << "no incident listed there";
+        }
+        if (!order.empty() && me.place.at_node()) {
+          // The progress toward the nearest incident, from distances computed here.
+          const Incident& nearest = env.sim().state().incidents[order[0]];
+          const NodeId goal = responder_node_near(model->context, incident_position(model->context, env.sim().state(), nearest));
+          const NodeDistances to = gp.distances_from(goal, reachable);
+          const double len = model->layout.gp.edges[model->context.edge_between(me.place.from, o.moves[k])].length;
+          const double want = std::clamp((to[me.place.from] - to[o.moves[k]]) / len, -1.0, 1.0);
+          EXPECT_NEAR(f[8], want, 1e-5);
+          const NodeDistances depot = gp.distances_from(model->context.depot_node, reachable);
+          EXPECT_NEAR(f[7], std::clamp((depot[me.place.from] - depot[o.moves[k]]) / len, -1.0, 1.0), 1e-5) << "toward the depot";
+          best_gain = std::max(best_gain, static_cast<double>(f[8]));
+          ++progress_checked;
+        }
         ++checked;
+      }
+      if (!order.empty() && me.place.at_node() && !o.moves.empty() &&
+          responder_node_near(model->context, incident_position(model->context, env.sim().state(),
+                                                                env.sim().state().incidents[order[0]])) != me.place.from) {
+        EXPECT_NEAR(best_gain, 1.0, 1e-5) << "some move lies on a shortest path to the nearest incident";
       }
       // The mask is still the tail.
       const float* tail = b.vector.data() + (i + 1) * env.vector_size() - env.n_actions();
@@ -427,6 +465,7 @@ TEST(Env, MoveSlotFeaturesSayWhereEachSlotLeads) {
     env.step(greedy_actions(env, greedy), b.obs(), b.out());
   }
   EXPECT_GT(checked, 100);
+  EXPECT_GT(progress_checked, 20) << "incidents open while agents stood at nodes";
 }
 
 }  // namespace
