@@ -11,6 +11,7 @@ add_library(wire_learning STATIC
   qp.cpp
   replay.cpp
   safety_layer.cpp
+  shaping.cpp
   torch_info.cpp
   torch_ops.cpp
   train_config.cpp

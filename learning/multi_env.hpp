@@ -5,6 +5,7 @@
 // trainer proves itself on MPE before it meets the warehouse. No LibTorch here.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -56,6 +57,13 @@ class MultiEnv {
   // The metrics of the episode environment e finished in the last step
   // (valid only when that step ended it), episode_metric_names() order.
   virtual std::span<const double> finished_metrics(int e) const = 0;
+  // A shaping potential phi per environment from the agents' vector parts
+  // (envs x agents x vector_size): the trainer adds shaping x (gamma phi' -
+  // phi) to the reward. None (0) unless the task defines one.
+  virtual void potentials(std::span<const float> vectors, std::span<float> out) const {
+    (void)vectors;
+    std::fill(out.begin(), out.end(), 0.0f);
+  }
   // Episodes finished so far, per environment (resume restores them).
   virtual const std::vector<int>& episodes() const = 0;
   virtual void set_episodes(const std::vector<int>& done) = 0;

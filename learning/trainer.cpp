@@ -13,6 +13,7 @@
 #include "engine/base/output_file.hpp"
 #include "learning/maddpg.hpp"
 #include "learning/replay.hpp"
+#include "learning/shaping.hpp"
 #include "learning/safety_layer.hpp"
 
 namespace wire::learning {
@@ -22,11 +23,12 @@ using Clock = std::chrono::steady_clock;
 
 // The env's buffers of one step, the states and the joint relaxed actions.
 struct Buffers : engine::EnvStorage {
-  std::vector<float> state, probs;
+  std::vector<float> state, probs, phi;  // phi: shaping potentials, per environment
   explicit Buffers(const MultiEnvShapes& s)
       : engine::EnvStorage(env_shapes(s), s.envs), state(size_t(s.envs) * s.state_size),
-        probs(size_t(s.envs) * s.agents * s.actions) {}
+        probs(size_t(s.envs) * s.agents * s.actions), phi(s.envs) {}
 };
+
 
 template <class T>
 void put(std::string& out, const T& v) {
@@ -279,11 +281,14 @@ bool Trainer::run(const std::function<bool()>& stop, const std::function<void(co
   auto vb = s.buf.vec();
   int64_t stop_at = 0;  // env steps by which a requested stop happens, at the latest
   bool aligned = true;   // every episode so far ended together: checkpoints wait for such steps
+  const bool shaped = cfg.shaping > 0;
+  if (shaped) env_.potentials(s.buf.vector, s.buf.phi);
   while (s.episodes_done < spec_.episodes) {
     s.agent.act(s.buf.obs(), true, s.buf.probs);
     if (s.safe) s.layer.apply(env_, s.agent, s.buf.mask, s.buf.state, s.buf.probs);
     const auto& infos = env_.step_relaxed(s.buf.probs, vb);
     env_.state(s.buf.state);
+    if (shaped) shape_rewards(env_, cfg.shaping, cfg.gamma, vb, infos, s.buf.phi);
     s.replay.add(s.buf.probs, vb, s.buf.state);
     s.env_steps += sh.envs;
     s.transitions += sh.envs;

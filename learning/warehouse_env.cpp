@@ -42,6 +42,12 @@ const std::vector<engine::StepInfo>& WarehouseEnv::step_relaxed(std::span<const 
   return info;
 }
 
+void WarehouseEnv::potentials(std::span<const float> vectors, std::span<float> out) const {
+  const size_t per_env = static_cast<size_t>(shapes_.agents) * shapes_.vector_size;
+  for (int e = 0; e < shapes_.envs; ++e)
+    out[e] = static_cast<float>(vec_.env(e).shaping_potential(vectors.subspan(e * per_env, per_env)));
+}
+
 void WarehouseEnv::state_costs(std::span<float> out) {
   engine::check_size(out.size(), last_cost_.size(), "WarehouseEnv::state_costs", "out", "envs x agents x cost kinds");
   std::copy(last_cost_.begin(), last_cost_.end(), out.begin());

@@ -26,6 +26,8 @@ class WarehouseEnv : public MultiEnv {
   // warehouse's costs count events of a step, not a function of the state.
   void state_costs(std::span<float> out) override;
   void state(std::span<float> out) override { vec_.state(out); }
+  // engine::Env::shaping_potential: minus each responder's path distance to its nearest open incident.
+  void potentials(std::span<const float> vectors, std::span<float> out) const override;
   std::span<const double> finished_metrics(int e) const override;
   const std::vector<int>& episodes() const override { return vec_.episodes(); }
   void set_episodes(const std::vector<int>& done) override { first_ = done; }

@@ -96,6 +96,7 @@ wire_test_suite(learning_tests
     learning/qp_test.cpp
     learning/replay_test.cpp
     learning/safety_layer_test.cpp
+    learning/shaping_test.cpp
     learning/torch_info_test.cpp
     learning/train_config_test.cpp
     learning/trainer_test.cpp

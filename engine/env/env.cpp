@@ -439,6 +439,22 @@ void Env::observe_agent(int i, float* grid, float* v, uint8_t* mask, EnvWorkspac
   }
 }
 
+double Env::shaping_potential(std::span<const float> vectors) const {
+  check_span(vectors, static_cast<size_t>(n_agents()) * vector_size(), "shaping_potential", "vectors",
+             "agents x vector_size");
+  double phi = 0;
+  for (int i = 0; i < n_agents(); ++i) {
+    const float* iv = vectors.data() + static_cast<size_t>(i) * vector_size() + kAgentFeatures;
+    for (int k = 0; k < cfg_.max_incidents; ++k) {
+      const float* f = iv + static_cast<size_t>(k) * kIncidentFeatures;
+      if (f[0] != 1.0f) continue;  // absent, or failed (0.5)
+      phi -= f[4];                 // listed nearest first: the first open one is the nearest
+      break;
+    }
+  }
+  return phi;
+}
+
 void Env::compute_costs(float* costs) const {
   const SimState& st = sim_.state();
   const double d = s_.responders.safe_distance;

@@ -167,6 +167,12 @@ class Env {
   // S = {M_c, h_c, I_t, A_t} flattened: every agent's vector part, then
   // episode features (time, operation and incident status).
   void state(std::span<float> out, EnvWorkspace& ws) const;
+  // A shaping potential for learners (Ng et al. 1999: adding gamma phi(s') -
+  // phi(s) to the reward leaves the optimal policies as they are): minus the
+  // sum over agents of the path distance, as a share of floor x + y, to each
+  // one's nearest open incident (0 with none open). A function of the agents'
+  // vector parts (agents x vector_size) alone, so a final observation has one.
+  double shaping_potential(std::span<const float> vectors) const;
   // F_X: every agent's local grid, stacked (agents x grid_size()).
   void stacked_grids(std::span<float> out, EnvWorkspace& ws) const;
   // The G' snapshot: node features (nodes x kNodeFeatures); adjacency is

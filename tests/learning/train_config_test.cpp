@@ -8,8 +8,10 @@ namespace wire::learning {
 namespace {
 
 TEST(TrainConfig, ParsesKeysAndRoundTripsThroughYaml) {
-  const TrainConfig c = parse_train_config("lr_actor: 0.001\nbatch: 256\nshare_parameters: true\n", "c.yaml");
+  const TrainConfig c = parse_train_config("lr_actor: 0.001\nbatch: 256\nshare_parameters: true\nshaping: 10\n", "c.yaml");
   EXPECT_EQ(c.lr_actor, 0.001);
+  EXPECT_EQ(c.shaping, 10);
+  EXPECT_EQ(TrainConfig{}.shaping, 0) << "the env's reward as it is by default";
   EXPECT_EQ(c.batch, 256);
   EXPECT_TRUE(c.share_parameters);
   EXPECT_EQ(c.gamma, TrainConfig{}.gamma);
@@ -25,6 +27,8 @@ TEST(TrainConfig, BadKeysAndValuesAreLocatedErrors) {
   err = test::expect_input_error([] { parse_train_config("tau: 2\n", "c.yaml"); });
   EXPECT_EQ(err.key(), "tau");
   EXPECT_EQ(err.loc().line, 1);
+  err = test::expect_input_error([] { parse_train_config("shaping: -1\n", "c.yaml"); });
+  EXPECT_EQ(err.key(), "shaping");
   err = test::expect_input_error([] { parse_train_config("share_parameters: maybe\n", "c.yaml"); });
   EXPECT_EQ(err.key(), "share_parameters");
   err = test::expect_input_error([] { parse_train_config("- a list\n", "c.yaml"); });

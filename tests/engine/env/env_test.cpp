@@ -468,5 +468,33 @@ TEST(Env, MoveSlotFeaturesSayWhereEachSlotLeads) {
   EXPECT_GT(progress_checked, 20) << "incidents open while agents stood at nodes";
 }
 
+TEST(Env, ShapingPotentialIsMinusEachAgentsDistanceToItsNearestOpenIncident) {
+  const ModelPtr model = load_model("layout-a-3x6.yaml");
+  Env env(model);
+  EnvStorage b(env.shapes());
+  env.reset(4, b.obs());
+  EXPECT_EQ(env.shaping_potential(b.vector), 0.0) << "nothing open at the start";
+  HeuristicPolicy greedy(PolicyKind::greedy);
+  const OperationGraph& gp = model->layout.gp;
+  const Vec2 fs = model->scenario.floor.size;
+  const auto reachable = [&](NodeId x) { return model->layout.responder_reachable[x] != 0; };
+  int open_steps = 0;
+  for (int step = 0; step < 300 && !env.done(); ++step) {
+    double want = 0;
+    for (int i = 0; i < env.n_agents(); ++i) {
+      const NodeDistances d = gp.distances_from(nearest_node(model->context, env.sim().state().responders[i].place), reachable);
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const Incident& inc : env.sim().state().incidents)
+        if (inc.state == IncidentState::open) nearest = std::min(nearest, d[inc.node]);
+      if (std::isfinite(nearest)) want -= nearest / (fs.x + fs.y);
+    }
+    open_steps += want < 0;
+    EXPECT_NEAR(env.shaping_potential(b.vector), want, 1e-5) << "step " << step;
+    env.step(greedy_actions(env, greedy), b.obs(), b.out());
+  }
+  EXPECT_GT(open_steps, 20);
+  EXPECT_THROW(env.shaping_potential(std::span<const float>(b.vector).first(3)), ShapeError);
+}
+
 }  // namespace
 }  // namespace wire::engine
