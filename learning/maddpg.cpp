@@ -237,6 +237,7 @@ void Maddpg::act(const engine::ObsBuffers& obs, bool explore, std::span<float> p
   auto grid = m.G > 0 ? view(obs.grid.data(), {E, m.N, m.C, m.G, m.G}) : torch::Tensor();
   auto logits = m.all_logits(grid, vec, mask, false);
   auto a = explore ? gumbel_softmax(logits, m.cfg.temperature, m.gen) : one_hot_argmax(logits);
+  if (explore && m.cfg.explore_epsilon > 0) a = with_random_allowed(a, logits, m.cfg.explore_epsilon, m.gen);
   engine::check_size(probs.size(), size_t(E * m.N * m.A), "Maddpg::act", "probs", "envs x agents x actions");
   std::memcpy(probs.data(), a.contiguous().data_ptr<float>(), probs.size() * sizeof(float));
 }

@@ -14,6 +14,17 @@ torch::Tensor gumbel_softmax(const torch::Tensor& logits, double temperature, at
   return torch::softmax((logits - torch::log(-torch::log(u))) / temperature, -1);
 }
 
+torch::Tensor with_random_allowed(const torch::Tensor& actions, const torch::Tensor& logits, double epsilon,
+                                  at::Generator& gen) {
+  const auto rows = actions.sizes().slice(0, actions.dim() - 1);
+  const auto pick = torch::rand(rows, gen, actions.options()).lt(epsilon).unsqueeze(-1);
+  // Uniform over the allowed actions: the argmax of Gumbel noise on 0 (allowed) or -inf.
+  const auto u = torch::rand(logits.sizes(), gen, logits.options()).clamp(1e-10, 1.0 - 1e-7);
+  const auto noise = -torch::log(-torch::log(u));
+  const auto uniform = one_hot_argmax(torch::where(torch::isinf(logits), logits, torch::zeros_like(logits)) + noise);
+  return torch::where(pick, uniform, actions);
+}
+
 torch::Tensor one_hot_argmax(const torch::Tensor& logits) {
   return torch::one_hot(logits.argmax(-1), logits.size(-1)).to(logits.scalar_type());
 }

@@ -18,6 +18,11 @@ torch::Tensor masked_logits(const torch::Tensor& logits, const torch::Tensor& ma
 torch::Tensor gumbel_softmax(const torch::Tensor& logits, double temperature, at::Generator& gen);
 // One-hot of the largest logit per row.
 torch::Tensor one_hot_argmax(const torch::Tensor& logits);
+// Each row of `actions` (one-hot or relaxed) replaced, with probability
+// epsilon, by the one-hot of an action drawn uniformly among those `logits`
+// allows (masked ones are -inf).
+torch::Tensor with_random_allowed(const torch::Tensor& actions, const torch::Tensor& logits, double epsilon,
+                                  at::Generator& gen);
 // Mean entropy of softmax(logits) per row, masked actions counting 0.
 torch::Tensor masked_entropy(const torch::Tensor& logits);
 

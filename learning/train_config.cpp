@@ -18,7 +18,7 @@ std::string to_yaml(const TrainConfig& c) {
     << "\ntau: " << c.tau << "\nbatch: " << c.batch << "\nhidden: " << c.hidden
     << "\nreplay_capacity: " << c.replay_capacity << "\nwarmup: " << c.warmup
     << "\nupdate_every: " << c.update_every << "\ngrad_clip: " << c.grad_clip << "\nlogit_reg: " << c.logit_reg
-    << "\ntemperature: " << c.temperature << "\nshaping: " << c.shaping << "\nshare_parameters: " << (c.share_parameters ? "true" : "false")
+    << "\ntemperature: " << c.temperature << "\nexplore_epsilon: " << c.explore_epsilon << "\nshaping: " << c.shaping << "\nshare_parameters: " << (c.share_parameters ? "true" : "false")
     << "\ncheckpoint_every: " << c.checkpoint_every << "\neval_window: " << c.eval_window << "\ncost_limits: [";
   for (size_t k = 0; k < c.cost_limits.size(); ++k) o << (k ? ", " : "") << c.cost_limits[k];
   o << "]\nsafety_rho: " << c.safety_rho << "\ncost_pretrain_steps: " << c.cost_pretrain_steps
@@ -75,7 +75,7 @@ TrainConfig parse_train_config(const std::string& text, const std::string& file)
   if (!root || root.IsNull()) return c;
   const y::Field top{root, "", file};
   const y::Map m(top, {"lr_actor", "lr_critic", "gamma", "tau", "batch", "hidden", "replay_capacity", "warmup",
-                       "update_every", "grad_clip", "logit_reg", "temperature", "shaping", "share_parameters",
+                       "update_every", "grad_clip", "logit_reg", "temperature", "explore_epsilon", "shaping", "share_parameters",
                        "checkpoint_every", "eval_window", "cost_limits", "safety_rho", "cost_pretrain_steps",
                        "cost_pretrain_epochs", "cost_lr"});
   auto num = [&](const char* key, double& v, y::Range r) {
@@ -96,6 +96,7 @@ TrainConfig parse_train_config(const std::string& text, const std::string& file)
   num("grad_clip", c.grad_clip, y::above(0));
   num("logit_reg", c.logit_reg, y::at_least(0));
   num("temperature", c.temperature, y::above(0, 100));
+  num("explore_epsilon", c.explore_epsilon, y::between(0, 1));
   num("shaping", c.shaping, y::between(0, 1e6));
   whole("checkpoint_every", c.checkpoint_every, 1, 1 << 30);
   whole("eval_window", c.eval_window, 1, 1 << 30);

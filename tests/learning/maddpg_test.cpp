@@ -36,6 +36,21 @@ TEST(TorchOps, OneHotArgmaxAndEntropy) {
   EXPECT_NEAR(masked_entropy(u).item<float>(), std::log(2.0f), 1e-6);
 }
 
+TEST(TorchOps, EpsilonExplorationDrawsUniformlyAmongTheAllowedActions) {
+  auto gen = at::detail::createCPUGenerator(5);
+  auto mask = torch::ones({20000, 5}, torch::kBool);
+  mask.select(1, 2).fill_(false);
+  // The policy is sure of action 0; a quarter of the rows become uniform over 0, 1, 3, 4.
+  auto logits = masked_logits(torch::tensor({9.f, 0.f, 0.f, 0.f, 0.f}).repeat({20000, 1}), mask);
+  auto a = with_random_allowed(one_hot_argmax(logits), logits, 0.25, gen);
+  EXPECT_EQ(a.select(1, 2).abs().max().item<float>(), 0.0f) << "a masked action is never drawn";
+  EXPECT_TRUE(torch::equal(a.sum(1), torch::ones({20000}))) << "rows stay one-hot";
+  auto picks = a.argmax(1);
+  for (int k : {1, 3, 4}) EXPECT_NEAR((picks == k).to(torch::kFloat).mean().item<float>(), 0.25 / 4, 0.01) << k;
+  EXPECT_NEAR((picks == 0).to(torch::kFloat).mean().item<float>(), 0.75 + 0.25 / 4, 0.01);
+  EXPECT_TRUE(torch::equal(with_random_allowed(a, logits, 0.0, gen), a)) << "epsilon 0 changes nothing";
+}
+
 MultiEnvShapes small_shapes(int grid) {
   MultiEnvShapes s;
   s.envs = 2, s.agents = 2, s.actions = 4, s.vector_size = 3, s.state_size = 5, s.cost_kinds = 1;
