@@ -121,9 +121,10 @@ struct EnvWorkspace {
   NodeDistances node_dist;
   std::vector<int32_t> incident_order;
   std::vector<ConstraintEntity> entities;
-  // Path distances to incident nodes over the responders' reachable G' (static,
-  // so kept across steps): the move slots' progress features. Keyed by node,
-  // for the graph `fields_of`.
+  // Path distances to a goal node (an incident's, a drop station, the depot)
+  // over the responders' reachable G', for the move slots' progress
+  // features: static, so kept across steps. Keyed by node, for the graph
+  // `fields_of`.
   const void* fields_of = nullptr;
   std::vector<std::pair<NodeId, NodeDistances>> fields;
   std::vector<NodeId> drop_nodes;
