@@ -94,6 +94,7 @@ struct Maddpg::Impl {
   MultiEnvShapes sh;
   TrainConfig cfg;
   int nets = 0;  // 1 when shared, else one per agent
+  int64_t chosen_features = 0;  // F of the critics' chosen-move input (0: none)
   int64_t N, A, V, S, C, G;
   std::vector<Actor> actor, target_actor;
   std::vector<Critic> critic, target_critic;
@@ -108,7 +109,9 @@ struct Maddpg::Impl {
     const bool shared = c.share_parameters;
     nets = shared ? 1 : int(N);
     const int vec_in = int(V + (shared ? N : 0));
-    const int critic_in = int(S + N * A + (shared ? N : 0));
+    const engine::MoveSlotLayout& af = s.action_features;
+    chosen_features = c.action_features && af.slots > 0 ? af.features : 0;
+    const int critic_in = int(S + N * A + N * chosen_features + (shared ? N : 0));
     for (int k = 0; k < nets; ++k) {
       actor.emplace_back(int(C), int(G), vec_in, c.hidden, int(A));
       target_actor.emplace_back(int(C), int(G), vec_in, c.hidden, int(A));
@@ -151,14 +154,28 @@ struct Maddpg::Impl {
     for (int i = 0; i < N; ++i) out.push_back(logits_of(i, grid, vec, mask, target));
     return torch::stack(out, 1);
   }
+  // What each agent's (relaxed) action chooses, in the env's own terms: the
+  // action-weighted sum of the move slots' features, [B, N * F]. Linear in
+  // the action, so the actors' gradients flow through it; it spares the
+  // critic learning products of action and state inputs.
+  torch::Tensor chosen(const torch::Tensor& state, const torch::Tensor& actions) const {
+    const engine::MoveSlotLayout& af = sh.action_features;
+    const int64_t B = state.size(0), M = af.slots, F = chosen_features;
+    auto slots = state.narrow(1, 0, N * V).reshape({B, N, V}).narrow(2, int64_t(af.offset), M * F).reshape({B, N, M, F});
+    auto pick = actions.reshape({B, N, A}).narrow(2, af.first_action, M).unsqueeze(-1);
+    return (slots * pick).sum(2).reshape({B, N * F});
+  }
   torch::Tensor q(int k, bool target, const torch::Tensor& state, const torch::Tensor& actions, int agent) {
     // state [B, S]; actions [B, N*A]; agent: whose Q (for the id when shared).
     Critic& net = target ? target_critic[k] : critic[k];
-    if (!cfg.share_parameters) return net->forward(torch::cat({state, actions}, 1));
-    const int64_t B = state.size(0);
-    auto id = torch::zeros({B, N});
-    id.select(1, agent).fill_(1.0f);
-    return net->forward(torch::cat({state, actions, id}, 1));
+    std::vector<torch::Tensor> in = {state, actions};
+    if (chosen_features > 0) in.push_back(chosen(state, actions));
+    if (cfg.share_parameters) {
+      auto id = torch::zeros({state.size(0), N});
+      id.select(1, agent).fill_(1.0f);
+      in.push_back(id);
+    }
+    return net->forward(torch::cat(in, 1));
   }
   void step(torch::optim::Adam& opt, nn::Module& net, const torch::Tensor& loss) {
     opt.zero_grad();
@@ -291,8 +308,12 @@ UpdateStats Maddpg::update(const ReplayBatch& b) {
     auto logits = m.logits_of(0, grid, vec, mask, false);                  // [B, N, A]
     auto own = gumbel_softmax(logits, m.cfg.temperature, m.gen);           // [B, N, A]
     auto joint = action.unsqueeze(1) * (1 - eye) + own.unsqueeze(2) * eye;  // [B, N(whose Q), N, A]
-    auto in = torch::cat({state.unsqueeze(1).expand({B, N, m.S}).reshape({B * N, m.S}),
-                          joint.reshape({B * N, N * A}), m.ids(B)}, 1);
+    const auto every_state = state.unsqueeze(1).expand({B, N, m.S}).reshape({B * N, m.S});
+    const auto every_joint = joint.reshape({B * N, N * A});
+    std::vector<torch::Tensor> parts = {every_state, every_joint};  // as q() lays them out
+    if (m.chosen_features > 0) parts.push_back(m.chosen(every_state, every_joint));
+    parts.push_back(m.ids(B));
+    auto in = torch::cat(parts, 1);
     auto reg = logits.masked_fill(mask.logical_not(), 0).pow(2).sum() / mask.sum().clamp_min(1);
     auto actor_loss = -m.critic[0]->forward(in).mean() + m.cfg.logit_reg * reg;
     m.step(*m.actor_opt[0], *m.actor[0], actor_loss);

@@ -25,6 +25,9 @@ struct MultiEnvShapes {
   size_t state_size = 0;       // the critics' global state, per environment
   int cost_kinds = 0;          // per agent
   int episode_steps = 0;       // decision steps of an episode (the time limit)
+  // Per-action features in the agents' vector parts (the warehouse's move
+  // slots; none on MPE). The state starts with every agent's vector part.
+  engine::MoveSlotLayout action_features;
 };
 
 // The engine's shape record for the same sizes (EnvStorage allocates from it).

@@ -28,6 +28,7 @@ struct TrainConfig {
   double grad_clip = 0.5;         // norm of each parameter tensor's gradient (openai/maddpg's clip_by_norm)
   double logit_reg = 1e-3;        // actor penalty on the mean squared logit
   double temperature = 1.0;       // Gumbel-softmax
+  bool action_features = false;   // critics also see the features of each agent's chosen move (see train.md)
   double explore_epsilon = 0;     // share of exploring actions drawn uniformly among the allowed ones
   double shaping = 0;             // weight of the env's potential-based shaping term (0: the env's reward as it is)
   bool share_parameters = false;  // one actor and one critic for all agents, agent id one-hot

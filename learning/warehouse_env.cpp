@@ -17,6 +17,7 @@ WarehouseEnv::WarehouseEnv(engine::ModelPtr model, int n_envs, int threads) : ve
   shapes_.cost_kinds = s.cost_kinds;
   const auto& ep = vec_.env(0).model()->scenario.episode;
   shapes_.episode_steps = int(std::ceil(ep.duration / ep.decision_interval));
+  shapes_.action_features = vec_.env(0).move_slots();
   first_.assign(n_envs, 0);
   last_cost_.assign(size_t(n_envs) * s.agents * s.cost_kinds, 0.0f);
   finished_.resize(n_envs);

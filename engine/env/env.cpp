@@ -379,8 +379,9 @@ void Env::observe_agent(int i, float* grid, float* v, uint8_t* mask, EnvWorkspac
   const int listed = std::min(cfg_.max_incidents, static_cast<int>(order.size()));
   std::array<NodeId, EnvLimits::max_incidents_max> goal;
   for (int j = 0; j < listed; ++j) goal[j] = responder_node_near(c, incident_position(c, st, st.incidents[order[j]]));
-  const size_t stride = static_cast<size_t>(kMoveFeatures + cfg_.max_incidents);
-  float* sv = iv + static_cast<size_t>(kIncidentFeatures) * cfg_.max_incidents;
+  const MoveSlotLayout slots = move_slots();
+  const size_t stride = static_cast<size_t>(slots.features);
+  float* sv = v + slots.offset;
   std::fill(sv, sv + stride * cfg_.max_moves, 0.0f);
   const ActionOptions& opt = options_[i];
   const double edge_full = me.place.at_node() ? 0.0 : c.edge_length(me.place.edge);
@@ -437,6 +438,11 @@ void Env::observe_agent(int i, float* grid, float* v, uint8_t* mask, EnvWorkspac
     mv[k] = ok ? 1.0f : 0.0f;
     if (mask) mask[k] = ok ? 1 : 0;
   }
+}
+
+MoveSlotLayout Env::move_slots() const {
+  return {kAgentFeatures + static_cast<size_t>(kIncidentFeatures) * cfg_.max_incidents, cfg_.max_moves,
+          kMoveFeatures + cfg_.max_incidents, act_.move0};
 }
 
 double Env::shaping_potential(std::span<const float> vectors) const {

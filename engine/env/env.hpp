@@ -116,6 +116,14 @@ struct ConstraintEntity {
 };
 
 // Scratch for the const observers, owned by the caller (one per thread).
+// Where the move slots' features sit in an agent's vector part: `slots`
+// blocks of `features` floats from `offset`, slot k describing action
+// `first_action` + k.
+struct MoveSlotLayout {
+  size_t offset = 0;
+  int slots = 0, features = 0, first_action = 0;
+};
+
 struct EnvWorkspace {
   SearchScratch search;
   NodeDistances node_dist;
@@ -174,6 +182,7 @@ class Env {
   // one's nearest open incident (0 with none open). A function of the agents'
   // vector parts (agents x vector_size) alone, so a final observation has one.
   double shaping_potential(std::span<const float> vectors) const;
+  MoveSlotLayout move_slots() const;
   // F_X: every agent's local grid, stacked (agents x grid_size()).
   void stacked_grids(std::span<float> out, EnvWorkspace& ws) const;
   // The G' snapshot: node features (nodes x kNodeFeatures); adjacency is

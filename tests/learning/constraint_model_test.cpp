@@ -82,7 +82,7 @@ TEST(S2vt, FitsTwoFixedTextsAndDecodesThemBackExactly) {
 }
 
 // Windows of K steps from a generated log, the last step's targets.
-ConstraintBatch windows(const std::vector<engine::LogStep>& ep, const engine::LogManifest& man, const ConstraintShapes& s,
+ConstraintBatch windows(const std::vector<engine::LogStep>& ep, const engine::LogManifest&, const ConstraintShapes& s,
                         int count) {
   ConstraintBatch b;
   b.size = count;
@@ -178,7 +178,9 @@ TEST(ConstraintModel, InferenceAgreesWithTheTrainingForward) {
     for (int i = 0; i < b.size; ++i) mse += std::pow(double(p.hc[size_t(i)]) - b.hc[size_t(i)], 2) / b.size;
     EXPECT_NEAR(bce, l.mc_bce, 1e-4 * std::max(1.0, l.mc_bce)) << "text " << text;
     EXPECT_NEAR(mse, l.hc_mse, 1e-4 * std::max(1.0, l.hc_mse)) << "text " << text;
-    if (!text) EXPECT_EQ(p.tokens, std::vector<int32_t>(size_t(b.size) * g.s.max_tokens, 0));
+    if (!text) {
+      EXPECT_EQ(p.tokens, std::vector<int32_t>(size_t(b.size) * g.s.max_tokens, 0));
+    }
   }
 }
 

@@ -118,6 +118,47 @@ TEST(Maddpg, UpdatesAreFiniteAndMoveTheCritic) {
   }
 }
 
+// A one-step task whose reward is the feature of the move chosen: slot k's
+// feature sits in the vector part (and the state), action 1 + k takes it,
+// action 0 earns 0. Critics that see the chosen move's features teach the
+// actor to take the best slot.
+TEST(Maddpg, CriticsThatSeeTheChosenMovesFeaturesTeachTheBestMove) {
+  MultiEnvShapes s;
+  s.envs = 1, s.agents = 1, s.actions = 3, s.vector_size = 2, s.state_size = 2, s.cost_kinds = 1;
+  s.action_features = {0, 2, 1, 1};
+  TrainConfig cfg;
+  cfg.action_features = true;
+  Maddpg m(s, cfg, 3);
+  engine::Rng rng(9);
+  const int B = 256;
+  ReplayBatch b;
+  b.size = B;
+  for (int update = 0; update < 300; ++update) {
+    b.vector.resize(B * 2), b.next_vector.resize(B * 2), b.reward.resize(B), b.cost.assign(B, 0);
+    b.action.assign(B * 3, 0.0f), b.mask.assign(B * 3, 1), b.next_mask = b.mask, b.not_done.assign(B, 0.0f);
+    for (int i = 0; i < B; ++i) {
+      for (int k = 0; k < 2; ++k) b.vector[i * 2 + k] = b.next_vector[i * 2 + k] = float(rng.uniform(-1, 1));
+      const int a = int(rng.uniform_int(0, 2));
+      b.action[i * 3 + a] = 1;
+      b.reward[i] = a == 0 ? 0.0f : b.vector[i * 2 + a - 1];
+    }
+    b.state = b.vector, b.next_state = b.next_vector;
+    m.update(b);
+  }
+  int best = 0;
+  const int tries = 200;
+  std::vector<float> v(2), probs(3);
+  std::vector<uint8_t> mask(3, 1);
+  for (int t = 0; t < tries; ++t) {
+    v = {float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1))};
+    m.act({{}, v, mask}, false, probs);
+    const int pick = int(std::max_element(probs.begin(), probs.end()) - probs.begin());
+    const float gain[3] = {0.0f, v[0], v[1]};
+    best += gain[pick] == *std::max_element(gain, gain + 3);
+  }
+  EXPECT_GT(best, tries * 85 / 100) << best << " of " << tries;
+}
+
 TEST(Maddpg, SavedBytesRestoreTheSameActionsAndOtherShapesAreRefused) {
   const auto s = small_shapes(0);
   TrainConfig cfg;
