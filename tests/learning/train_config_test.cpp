@@ -20,6 +20,13 @@ TEST(TrainConfig, ParsesKeysAndRoundTripsThroughYaml) {
   EXPECT_EQ(parse_train_config("", "empty.yaml").batch, TrainConfig{}.batch);
 }
 
+TEST(TrainConfig, TheShippedWarehouseConfigLoads) {
+  const TrainConfig c = load_train_config(test::source_dir() + "/configs/maddpg-warehouse.yaml");
+  EXPECT_TRUE(c.action_features);
+  EXPECT_GT(c.shaping, 0);
+  EXPECT_GT(c.explore_epsilon, 0);
+}
+
 TEST(TrainConfig, BadKeysAndValuesAreLocatedErrors) {
   auto err = test::expect_input_error([] { parse_train_config("gamma: 0.9\nbatchsize: 3\n", "c.yaml"); });
   EXPECT_EQ(err.loc().line, 2);
