@@ -161,7 +161,8 @@ struct Maddpg::Impl {
   torch::Tensor chosen(const torch::Tensor& state, const torch::Tensor& actions) const {
     const engine::MoveSlotLayout& af = sh.action_features;
     const int64_t B = state.size(0), M = af.slots, F = chosen_features;
-    auto slots = state.narrow(1, 0, N * V).reshape({B, N, V}).narrow(2, int64_t(af.offset), M * F).reshape({B, N, M, F});
+    auto agents = state.narrow(1, 0, N * V).reshape({B, N, V});
+    auto slots = agents.narrow(2, int64_t(af.offset), M * F).reshape({B, N, M, F});
     auto pick = actions.reshape({B, N, A}).narrow(2, af.first_action, M).unsqueeze(-1);
     return (slots * pick).sum(2).reshape({B, N * F});
   }

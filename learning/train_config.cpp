@@ -18,7 +18,8 @@ std::string to_yaml(const TrainConfig& c) {
     << "\ntau: " << c.tau << "\nbatch: " << c.batch << "\nhidden: " << c.hidden
     << "\nreplay_capacity: " << c.replay_capacity << "\nwarmup: " << c.warmup
     << "\nupdate_every: " << c.update_every << "\ngrad_clip: " << c.grad_clip << "\nlogit_reg: " << c.logit_reg
-    << "\ntemperature: " << c.temperature << "\nexplore_epsilon: " << c.explore_epsilon << "\nshaping: " << c.shaping << "\nshare_parameters: " << (c.share_parameters ? "true" : "false")
+    << "\ntemperature: " << c.temperature << "\nexplore_epsilon: " << c.explore_epsilon << "\nshaping: " << c.shaping
+    << "\nshare_parameters: " << (c.share_parameters ? "true" : "false")
     << "\naction_features: " << (c.action_features ? "true" : "false")
     << "\ncheckpoint_every: " << c.checkpoint_every << "\neval_window: " << c.eval_window << "\ncost_limits: [";
   for (size_t k = 0; k < c.cost_limits.size(); ++k) o << (k ? ", " : "") << c.cost_limits[k];
@@ -76,7 +77,8 @@ TrainConfig parse_train_config(const std::string& text, const std::string& file)
   if (!root || root.IsNull()) return c;
   const y::Field top{root, "", file};
   const y::Map m(top, {"lr_actor", "lr_critic", "gamma", "tau", "batch", "hidden", "replay_capacity", "warmup",
-                       "update_every", "grad_clip", "logit_reg", "temperature", "explore_epsilon", "shaping", "share_parameters", "action_features",
+                       "update_every", "grad_clip", "logit_reg", "temperature", "explore_epsilon", "shaping",
+                       "share_parameters", "action_features",
                        "checkpoint_every", "eval_window", "cost_limits", "safety_rho", "cost_pretrain_steps",
                        "cost_pretrain_epochs", "cost_lr"});
   auto num = [&](const char* key, double& v, y::Range r) {

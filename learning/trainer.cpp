@@ -13,8 +13,8 @@
 #include "engine/base/output_file.hpp"
 #include "learning/maddpg.hpp"
 #include "learning/replay.hpp"
-#include "learning/shaping.hpp"
 #include "learning/safety_layer.hpp"
+#include "learning/shaping.hpp"
 
 namespace wire::learning {
 namespace {
@@ -28,7 +28,6 @@ struct Buffers : engine::EnvStorage {
       : engine::EnvStorage(env_shapes(s), s.envs), state(size_t(s.envs) * s.state_size),
         probs(size_t(s.envs) * s.agents * s.actions), phi(s.envs) {}
 };
-
 
 template <class T>
 void put(std::string& out, const T& v) {

@@ -32,16 +32,21 @@ std::string without_speed(const std::string& csv) {
   return out;
 }
 
-TEST(Trainer, ResumeEqualsAnUninterruptedRun) {
+void expect_resume_equals_an_uninterrupted_run(double epsilon) {
   test::ScratchDir a, b;
+  const auto spec_of = [&](const std::string& dir) {
+    TrainSpec spec = small_spec(dir, 48);
+    spec.cfg.explore_epsilon = epsilon;  // its draws come from the saved generator too
+    return spec;
+  };
   {
     MpeSpread env(4);
-    Trainer t(env, small_spec(a.path().string(), 48));
+    Trainer t(env, spec_of(a.path().string()));
     EXPECT_TRUE(t.run(nullptr, nullptr));
   }
   {
     MpeSpread env(4);
-    Trainer t(env, small_spec(b.path().string(), 48));
+    Trainer t(env, spec_of(b.path().string()));
     int calls = 0;
     // Asked to stop at step 131, it stops where the episodes end together
     // next: step 150, 6 x 4 episodes.
@@ -50,7 +55,7 @@ TEST(Trainer, ResumeEqualsAnUninterruptedRun) {
   }
   {
     MpeSpread env(4);
-    auto spec = small_spec(b.path().string(), 48);
+    auto spec = spec_of(b.path().string());
     spec.resume = true;
     Trainer t(env, spec);
     EXPECT_EQ(t.episodes_done(), 24);
@@ -63,6 +68,11 @@ TEST(Trainer, ResumeEqualsAnUninterruptedRun) {
             without_speed(test::slurp(b.path().string() + "/metrics.csv")));
   EXPECT_EQ(read_checkpoint(a.path().string() + "/best").section("agent", "a"),
             read_checkpoint(b.path().string() + "/best").section("agent", "b"));
+}
+
+TEST(Trainer, ResumeEqualsAnUninterruptedRun) {
+  expect_resume_equals_an_uninterrupted_run(0.0);
+  expect_resume_equals_an_uninterrupted_run(0.3);
 }
 
 // Two environments whose episodes end at different steps (25 and 20): as
