@@ -126,8 +126,8 @@ Env::Env(ModelPtr model, const EnvConfig& cfg)
   shapes_.actions = act_.count;
   shapes_.grid = cfg_.grid;
   shapes_.grid_size = static_cast<size_t>(cfg_.grid) * cfg_.grid * kGridChannels;
-  shapes_.vector_size = kAgentFeatures + static_cast<size_t>(kIncidentFeatures) * cfg_.max_incidents +
-                        static_cast<size_t>(kMoveFeatures + cfg_.max_incidents) * cfg_.max_moves + act_.count;
+  const MoveSlotLayout slots = move_slots();  // the move slots come last but for the mask
+  shapes_.vector_size = slots.offset + static_cast<size_t>(slots.features) * slots.slots + act_.count;
   shapes_.state_size = shapes_.vector_size * na + kEpisodeFeatures;
   shapes_.nodes = L_.gp.nodes.size();
   actions_.resize(na);
@@ -136,6 +136,7 @@ Env::Env(ModelPtr model, const EnvConfig& cfg)
   tank_before_.resize(na);
   relaxed_.resize(na);
   violations_.assign(na, {0, 0, 0});
+  for (int d : sim_.context().drop_stations) drop_nodes_.push_back(L_.gp.station_node[d]);
 }
 
 void Env::check(const ObsBuffers& obs, const char* what) const {
@@ -400,9 +401,6 @@ void Env::observe_agent(int i, float* grid, float* v, uint8_t* mask, EnvWorkspac
     const double gain = now - next;
     return std::isfinite(gain) && path > 1e-9 ? static_cast<float>(std::clamp(gain / path, -1.0, 1.0)) : 0.0f;
   };
-  std::vector<NodeId>& drops = ws.drop_nodes;
-  drops.clear();
-  for (int d : c.drop_stations) drops.push_back(L_.gp.station_node[d]);
   for (int k = 0; k < cfg_.max_moves && k < static_cast<int>(opt.moves.size()); ++k) {
     const NodeId to = opt.moves[k];
     const Vec2 p = L_.gp.nodes[to].pos;
@@ -427,7 +425,7 @@ void Env::observe_agent(int i, float* grid, float* v, uint8_t* mask, EnvWorkspac
     f[3] = incident ? 1.0f : 0.0f;
     f[4] = st.node_blocked[to] ? 1.0f : 0.0f;
     f[5] = occupied ? 1.0f : 0.0f;
-    f[6] = progress(drops, to, path);
+    f[6] = progress(drop_nodes_, to, path);
     f[7] = progress({&c.depot_node, 1}, to, path);
     for (int j = 0; j < listed; ++j) f[kMoveFeatures + j] = progress({&goal[j], 1}, to, path);
   }

@@ -135,7 +135,6 @@ struct EnvWorkspace {
   // `fields_of`.
   const void* fields_of = nullptr;
   std::vector<std::pair<NodeId, NodeDistances>> fields;
-  std::vector<NodeId> drop_nodes;
 };
 
 // The random baseline: for every row of `masks` (rows of n_actions), an
@@ -230,6 +229,7 @@ class Env {
   ActionLayout act_;
   EnvShapes shapes_;
   EnvWorkspace ws_;  // step()'s own
+  std::vector<NodeId> drop_nodes_;  // the drop stations' G' nodes (the move slots' progress toward them)
   std::vector<ResponderAction> actions_;
   std::vector<ActionOptions> options_;
   std::vector<std::array<int, kCostKinds>> violations_;
