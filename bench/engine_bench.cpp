@@ -65,22 +65,31 @@ void BM_SimulationGreedy(benchmark::State& state) {
   uint64_t seed = 1;
   long decisions = 0;
   double plan_s = 0;  // the traffic planner's wall time, summed over episodes
+  TrafficStats ts;    // and its counts
+  const auto add = [&](const TrafficStats& x) {
+    plan_s += x.seconds;
+    ts.plans += x.plans, ts.searches += x.searches, ts.expansions += x.expansions, ts.agents += x.agents;
+  };
   const auto t0 = std::chrono::steady_clock::now();
   for (auto _ : state) {
     if (sim.done()) {
-      plan_s += sim.state().traffic.stats().seconds;
+      add(sim.state().traffic.stats());
       sim.reset(++seed);
       policy.reset();
     }
     sim.step(policy.act(sim));
     ++decisions;
   }
-  plan_s += sim.state().traffic.stats().seconds;
+  add(sim.state().traffic.stats());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double sim_seconds = decisions * fx().s.episode.decision_interval;
   state.counters["sim_s/s"] = benchmark::Counter(sim_seconds, benchmark::Counter::kIsRate);
   state.counters["steps/s"] = benchmark::Counter(static_cast<double>(decisions * sim.substeps()), benchmark::Counter::kIsRate);
   state.counters["traffic_share"] = wall > 0 ? plan_s / wall : 0;  // layout A 3x6: 10 AGVs
+  state.counters["plans/sim_s"] = sim_seconds > 0 ? static_cast<double>(ts.plans) / sim_seconds : 0;
+  state.counters["searches/plan"] = ts.plans > 0 ? static_cast<double>(ts.searches) / static_cast<double>(ts.plans) : 0;
+  state.counters["expansions/search"] =
+      ts.searches > 0 ? static_cast<double>(ts.expansions) / static_cast<double>(ts.searches) : 0;
 }
 BENCHMARK(BM_SimulationGreedy)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 

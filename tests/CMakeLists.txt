@@ -57,6 +57,7 @@ wire_test_suite(engine_sim_tests
     engine/sim/incidents_test.cpp
     engine/sim/lane_index_test.cpp
     engine/sim/metrics_test.cpp
+    engine/sim/reservation_table_test.cpp
     engine/sim/responders_test.cpp
     engine/sim/simulation_test.cpp
     engine/sim/traffic_test.cpp

@@ -13,6 +13,7 @@ add_library(wire_sim STATIC
   sim_context.cpp
   simulation.cpp
   trace.cpp
+  reservation_table.cpp
   traffic.cpp
 )
 target_link_libraries(wire_sim PUBLIC wire_layout wire_physics)

@@ -1,7 +1,6 @@
 #include "engine/sim/traffic.hpp"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -12,74 +11,6 @@ namespace {
 constexpr int kFar = std::numeric_limits<int>::max() / 4;
 constexpr int32_t kNearFlag = 1 << 30;  // an at_node_ entry for passing near a node, not visiting it
 }  // namespace
-
-ReservationConflicts reservation_conflicts(const OperationGraph& g, double clearance) {
-  ReservationConflicts rc;
-  const size_t nn = g.nodes.size(), ne = g.edges.size();
-  // Nodes without edges (G' nodes inside two-lane corridors) are nowhere an
-  // AGV can be: they conflict with nothing.
-  const auto placed = [&](size_t n) { return g.degree(NodeId(n)) > 0; };
-  rc.node_conflicts.resize(nn);
-  for (size_t a = 0; a < nn; ++a)
-    for (size_t b = a + 1; b < nn; ++b)
-      if (placed(a) && placed(b) && distance(g.nodes[a].pos, g.nodes[b].pos) < clearance) {
-        rc.node_conflicts[a].push_back(static_cast<NodeId>(b));
-        rc.node_conflicts[b].push_back(static_cast<NodeId>(a));
-      }
-  rc.edge_near_nodes.resize(ne);
-  for (size_t e = 0; e < ne; ++e) {
-    const OpEdge& ed = g.edges[e];
-    for (size_t n = 0; n < nn; ++n) {
-      if (static_cast<NodeId>(n) == ed.a || static_cast<NodeId>(n) == ed.b || !placed(n)) continue;
-      const Vec2 p = g.nodes[n].pos;
-      double d = 1e300;
-      for (size_t i = 1; i < ed.path.size(); ++i) d = std::min(d, point_segment_distance(p, ed.path[i - 1], ed.path[i]));
-      if (d < clearance) rc.edge_near_nodes[e].push_back(static_cast<NodeId>(n));
-    }
-  }
-  rc.node_near_edges.resize(nn);
-  for (size_t e = 0; e < ne; ++e)
-    for (NodeId n : rc.edge_near_nodes[e]) rc.node_near_edges[n].push_back(static_cast<EdgeId>(e));
-  // Edge pairs: sample both paths every 0.1 m, boxes first.
-  std::vector<std::vector<Vec2>> samples(ne);
-  std::vector<std::array<double, 4>> box(ne);
-  for (size_t e = 0; e < ne; ++e) {
-    const auto& path = g.edges[e].path;
-    box[e] = {1e300, 1e300, -1e300, -1e300};
-    for (size_t i = 0; i + 1 < path.size(); ++i) {
-      const int n = std::max(1, static_cast<int>(std::ceil(distance(path[i], path[i + 1]) / 0.1)));
-      for (int k = 0; k < n; ++k) samples[e].push_back(path[i] + (static_cast<double>(k) / n) * (path[i + 1] - path[i]));
-    }
-    samples[e].push_back(path.back());
-    for (const Vec2& p : samples[e])
-      box[e] = {std::min(box[e][0], p.x), std::min(box[e][1], p.y), std::max(box[e][2], p.x), std::max(box[e][3], p.y)};
-  }
-  rc.edge_conflicts.resize(ne);
-  for (size_t e = 0; e < ne; ++e)
-    for (size_t f = e + 1; f < ne; ++f) {
-      if (box[e][0] > box[f][2] + clearance || box[f][0] > box[e][2] + clearance || box[e][1] > box[f][3] + clearance ||
-          box[f][1] > box[e][3] + clearance)
-        continue;
-      const OpEdge &x = g.edges[e], &y = g.edges[f];
-      NodeId shared;
-      if (x.a == y.a || x.a == y.b) shared = x.a;
-      if (x.b == y.a || x.b == y.b) shared = x.b;
-      const Vec2 j = shared.valid() ? g.nodes[shared].pos : Vec2{1e300, 1e300};
-      bool close = false;
-      for (const Vec2& p : samples[e]) {
-        for (const Vec2& q : samples[f])
-          if (distance(p, q) < clearance && !(distance(p, j) < clearance && distance(q, j) < clearance)) {
-            close = true;
-            break;
-          }
-        if (close) break;
-      }
-      if (!close) continue;
-      rc.edge_conflicts[e].push_back(EdgeId(f));
-      rc.edge_conflicts[f].push_back(EdgeId(e));
-    }
-  return rc;
-}
 
 TrafficMap make_traffic_map(const OperationGraph& g, const ReservationConflicts& rc, const std::vector<uint8_t>* one_way,
                             const std::vector<uint8_t>* junctions, double speed, double step, int window) {
@@ -149,40 +80,33 @@ const std::vector<int>& TrafficPlanner::field(const TrafficMap& m, NodeId goal) 
   return d;
 }
 
-bool TrafficPlanner::free_at(const TrafficMap& m, NodeId n, int t, int me) const {
-  const size_t nn = m.g->nodes.size();
+bool TrafficPlanner::free_at(const TrafficMap&, NodeId n, int t, int me) const {
   if (closed_node_[n.index()]) return false;
   if (yield_node_ && t >= kYieldFrom && (*yield_node_)[n.index()]) return false;
   if (forbid_)
     for (const Forbid& f : *forbid_)
       if (f.node == n && t >= f.t0 && t <= f.t1) return false;
   if (ignore_reservations_) return true;
-  const int32_t* row = res_.data() + static_cast<size_t>(t) * nn;
-  const auto ok = [&](NodeId x) { return row[x.index()] == 0 || row[x.index()] == me + 1; };
-  if (!ok(n)) return false;
-  for (NodeId x : m.conflicts->node_conflicts[n])
-    if (!ok(x)) return false;
-  return true;
+  return table_.node_free(static_cast<size_t>(t), n, me + 1);
 }
 
+// The same as free_at for both ends and every node near the edge at every
+// step t0..t1, and the edge and those too close to it not driven by another.
 bool TrafficPlanner::edge_free(const TrafficMap& m, NodeId from, NodeId to, EdgeId e, int t0, int t1, int me) const {
   if (closed_edge_[e.index()] || closed_node_[to.index()] || !m.drivable(e, from)) return false;
-  const size_t ne = m.g->edges.size();
-  for (int t = t0; t <= t1; ++t) {
-    if (!free_at(m, from, t, me) || !free_at(m, to, t, me)) return false;
-    if (yield_edge_ && t >= kYieldFrom && (*yield_edge_)[e.index()]) return false;
-    if (forbid_)
-      for (const Forbid& f : *forbid_)
-        if (f.edge == e && t >= f.t0 && t <= f.t1) return false;
-    if (!ignore_reservations_) {
-      const int32_t* row = res_edge_.data() + static_cast<size_t>(t) * ne;
-      if (row[e.index()] != 0 && row[e.index()] != me + 1) return false;
-      for (EdgeId x : m.conflicts->edge_conflicts[e])
-        if (row[x.index()] != 0 && row[x.index()] != me + 1) return false;
+  const uint8_t s = edge_static_[e.index()];
+  if (s & kClosed) return false;
+  if (t1 >= kYieldFrom && ((yield_node_ && (s & kYield)) || (yield_edge_ && (*yield_edge_)[e.index()]))) return false;
+  if (forbid_)
+    for (const Forbid& f : *forbid_) {
+      if (std::max(t0, f.t0) > std::min(t1, f.t1)) continue;
+      if (f.edge == e || f.node == from || f.node == to) return false;
+      const auto& near = m.conflicts->edge_near_nodes[e];
+      if (f.node.valid() && std::find(near.begin(), near.end(), f.node) != near.end()) return false;
     }
-    for (NodeId x : m.conflicts->edge_near_nodes[e])
-      if (!free_at(m, x, t, me)) return false;
-  }
+  if (ignore_reservations_) return true;
+  for (int t = t0; t <= t1; ++t)
+    if (!table_.edge_free(static_cast<size_t>(t), e, me + 1)) return false;
   return true;
 }
 
@@ -292,35 +216,32 @@ bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& 
 }
 
 void TrafficPlanner::reserve(const TrafficMap& m, size_t me) {
-  const size_t nn = m.g->nodes.size();
   const int32_t v = static_cast<int32_t>(me) + 1;
   const auto put = [&](NodeId n, int t0, int t1) {
-    for (int t = std::max(t0, 0); t <= std::min(t1, m.window); ++t) res_[static_cast<size_t>(t) * nn + n.index()] = v;
+    for (int t = std::max(t0, 0); t <= std::min(t1, m.window); ++t) table_.hold_node(static_cast<size_t>(t), n, v);
   };
-  const size_t ne = m.g->edges.size();
   for (const Visit& x : plans_[me]) {
     put(x.node, x.start, x.end);
     if (!x.via.valid()) continue;
     for (NodeId near : m.conflicts->edge_near_nodes[x.via]) put(near, x.start, x.arrive);
-    for (int t = std::max(x.start, 0); t <= std::min(x.arrive, m.window); ++t) res_edge_[static_cast<size_t>(t) * ne + x.via.index()] = v;
+    for (int t = std::max(x.start, 0); t <= std::min(x.arrive, m.window); ++t)
+      table_.hold_edge(static_cast<size_t>(t), x.via, v);
   }
 }
 
 void TrafficPlanner::reserve_committed(const TrafficMap& m) {
-  const size_t nn = m.g->nodes.size();
   for (size_t i = 0; i < agents_->size(); ++i) {
     const TrafficAgent& a = (*agents_)[i];
     if (a.fixed) continue;
     const int32_t v = static_cast<int32_t>(i) + 1;
-    for (int t = 0; t <= std::min(a.arrive + a.busy, m.window); ++t) res_[static_cast<size_t>(t) * nn + a.at.index()] = v;
+    for (int t = 0; t <= std::min(a.arrive + a.busy, m.window); ++t) table_.hold_node(static_cast<size_t>(t), a.at, v);
     if (a.left.valid())
-      for (int t = 0; t <= std::min(a.arrive, m.window); ++t) res_[static_cast<size_t>(t) * nn + a.left.index()] = v;
+      for (int t = 0; t <= std::min(a.arrive, m.window); ++t) table_.hold_node(static_cast<size_t>(t), a.left, v);
   }
 }
 
 void TrafficPlanner::reserve_all(const TrafficMap& m, const std::vector<uint8_t>& planned) {
-  std::fill(res_.begin(), res_.end(), 0);
-  std::fill(res_edge_.begin(), res_edge_.end(), 0);
+  table_.reset(*m.conflicts, static_cast<size_t>(m.window) + 1);
   reserve_committed(m);
   for (size_t i = 0; i < planned.size(); ++i)
     if (planned[i]) reserve(m, i);
@@ -591,6 +512,17 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
     closed_edge_.swap(ce);
     ++version_;
   }
+  edge_static_.assign(ne, 0);
+  for (size_t e = 0; e < ne; ++e) {
+    uint8_t& s = edge_static_[e];
+    const auto mark = [&](NodeId x) {
+      if (closed_node_[x.index()]) s |= kClosed;
+      if (yield_node && (*yield_node)[x.index()]) s |= kYield;
+    };
+    mark(g.edges[e].a);
+    mark(g.edges[e].b);
+    for (NodeId x : m.conflicts->edge_near_nodes[EdgeId(e)]) mark(x);
+  }
   plans_.resize(na);
   for (auto& p : plans_) p.clear();
   // Who plans: every AGV not stopped for good.
@@ -611,8 +543,7 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
     return agents[x].rank < agents[y].rank;
   });
   agents_ = &agents;
-  res_.assign(nn * static_cast<size_t>(W + 1), 0);
-  res_edge_.assign(ne * static_cast<size_t>(W + 1), 0);
+  table_.reset(*m.conflicts, static_cast<size_t>(W) + 1);
   reserve_committed(m);
   std::vector<uint8_t>& planned = planned_;
   planned.assign(na, 0);

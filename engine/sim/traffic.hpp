@@ -14,22 +14,9 @@
 #include "engine/base/fn_ref.hpp"
 #include "engine/base/ids.hpp"
 #include "engine/layout/op_graph.hpp"
+#include "engine/sim/reservation_table.hpp"
 
 namespace wire::engine {
-
-// Which places two AGVs may not hold at once (one rule, shared with the
-// reservations that keep bodies apart): nodes closer than `clearance`, and
-// nodes within it of an edge's inner part.
-struct ReservationConflicts {
-  IdVec<NodeId, std::vector<NodeId>> node_conflicts;
-  IdVec<EdgeId, std::vector<NodeId>> edge_near_nodes;
-  IdVec<NodeId, std::vector<EdgeId>> node_near_edges;  // the inverse of edge_near_nodes
-  // Edges two AGVs may not drive at once: somewhere closer than the
-  // clearance, other than where both are that close to an end they share
-  // (that end's node keeps them apart there).
-  IdVec<EdgeId, std::vector<EdgeId>> edge_conflicts;
-};
-ReservationConflicts reservation_conflicts(const OperationGraph& g, double clearance);
 
 // The graph as the planner sees it: time steps per edge at the fleet's speed.
 struct TrafficMap {
@@ -152,10 +139,13 @@ class TrafficPlanner {
   std::vector<Span> spans_a_, spans_b_;
 
   std::vector<std::vector<Visit>> plans_;
-  std::vector<int32_t> res_;       // (step, node) -> agent + 1 holding it, 0 free
-  std::vector<int32_t> res_edge_;  // (step, edge) -> agent + 1 driving it, 0 free
+  ReservationTable table_;         // who holds each node and edge at each step (agent + 1)
   std::vector<uint8_t> closed_node_;  // static: cargo, fire, stopped AGVs (and what touches them)
   std::vector<uint8_t> closed_edge_;
+  // Per edge, this round: an end or a node near it closed (kClosed), or to
+  // be left to a responder (kYield); edge_free's static part, gathered once.
+  static constexpr uint8_t kClosed = 1, kYield = 2;
+  std::vector<uint8_t> edge_static_;
   uint64_t version_ = 0;           // of the static closures
   static constexpr size_t kFields = 256;
   std::vector<Field> fields_;      // distance fields per goal, reused while closures last
