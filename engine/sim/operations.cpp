@@ -156,7 +156,17 @@ void set_route(const SimContext& c, SimState& st, SimScratch& sc, AgvId id, Node
   }
   a.goal = goal;
   const NodeId from = agv_node(a);
-  if (a.route_from == from && a.route_goal == goal && a.route_version == st.blocking_version) return;  // found already
+  if (a.route_goal == goal && a.route_version == st.blocking_version) {
+    if (a.route_from == from) return;  // found already
+    // Moved on along a way round everything: the rest of a shortest way is
+    // a shortest way from here (a search each round and node cost the hall
+    // 40 % of its time).
+    if (a.route_clear && !a.route.empty() && a.route.front() == from) {
+      a.route.erase(a.route.begin());
+      a.route_from = from;
+      return;
+    }
+  }
   a.route_from = from, a.route_goal = goal, a.route_version = st.blocking_version;
   auto hard = [&](NodeId n) {
     if (st.lane_node_blocked[n]) return false;
@@ -170,6 +180,7 @@ void set_route(const SimContext& c, SimState& st, SimScratch& sc, AgvId id, Node
   };
   std::vector<NodeId>& path = sc.path;
   drive_path(c.L.lanes, from, goal, path, sc.search, hard, hard_edge);
+  a.route_clear = !path.empty();
   if (path.empty()) drive_path(c.L.lanes, from, goal, path, sc.search);
   a.route.assign(path.begin() + (path.empty() ? 0 : 1), path.end());
 }
@@ -562,7 +573,11 @@ void drive_agvs(const SimContext& c, SimState& st, SimScratch& sc, PhysicsWorld&
       const double over = a.place.along - len;
       a.held_from = false;
       a.reached = true;
-      if (!a.route.empty() && a.route.front() == to) a.route.erase(a.route.begin()), a.route_version = 0;  // no longer as found
+      if (!a.route.empty() && a.route.front() == to) {
+        a.route.erase(a.route.begin());
+        if (a.route_clear) a.route_from = to;  // still a shortest way, from here
+        else a.route_version = 0;               // through what blocks it: search again
+      }
       if (next && !(to == a.goal && a.mode != AgvMode::idle)) {
         a.place = {to, next->node, next->via, over};
         ++a.visit;

@@ -69,6 +69,7 @@ struct Agv {
   // again is not searched.
   NodeId route_from, route_goal;
   uint64_t route_version = 0;
+  bool route_clear = false;   // `route` keeps off everything that blocks (not the way through it)
   NodeId goal = kNoNode;
   AgvMode mode = AgvMode::idle;
   TaskId task;
