@@ -23,8 +23,10 @@ TrafficMap make_traffic_map(const OperationGraph& g, const ReservationConflicts&
   m.steps.resize(g.edges.size());
   // At cruising speed; an AGV that stops and starts again is late by
   // speed/accel on the plan, which the dependency graph absorbs.
-  for (size_t e = 0; e < g.edges.size(); ++e)
+  for (size_t e = 0; e < g.edges.size(); ++e) {
     m.steps[e] = std::max(1, static_cast<int>(std::ceil(g.edges[e].length / (speed * step) - 1e-9)));
+    m.max_steps = std::max(m.max_steps, m.steps[e]);
+  }
   m.clear.assign(g.nodes.size(), 0);
   for (size_t n = 0; n < g.nodes.size(); ++n)
     if (junctions && (*junctions)[n]) {
@@ -59,23 +61,29 @@ const std::vector<int>& TrafficPlanner::field(const TrafficMap& m, NodeId goal) 
   d.assign(g.nodes.size(), kFar);
   if (closed_node_[goal.index()]) return d;
   d[goal.index()] = 0;
-  std::vector<std::pair<int, int32_t>>& heap = field_heap_;
-  heap.assign(1, {0, goal.value()});
-  const auto later = [](const std::pair<int, int32_t>& a, const std::pair<int, int32_t>& b) { return a > b; };
-  while (!heap.empty()) {
-    std::pop_heap(heap.begin(), heap.end(), later);
-    const auto [dn, n] = heap.back();
-    heap.pop_back();
-    if (dn > d[static_cast<size_t>(n)]) continue;
-    for (auto l = g.links_begin(NodeId(n)); l != g.links_end(NodeId(n)); ++l) {
-      if (closed_node_[l->node.index()] || closed_edge_[l->edge.index()] || !m.drivable(l->edge, l->node)) continue;
-      const int nd = dn + m.steps[l->edge];
-      if (nd < d[l->node.index()]) {
-        d[l->node.index()] = nd;
-        heap.push_back({nd, l->node.value()});
-        std::push_heap(heap.begin(), heap.end(), later);
+  // Dijkstra with a bucket per distance (Dial 1969): steps are small whole
+  // numbers, so a ring of max_steps + 1 buckets orders the nodes.
+  const size_t ring = static_cast<size_t>(m.max_steps) + 1;
+  if (field_buckets_.size() < ring) field_buckets_.resize(ring);
+  for (auto& b : field_buckets_) b.clear();
+  field_buckets_[0].push_back(goal.value());
+  size_t waiting = 1;
+  for (int dn = 0; waiting > 0; ++dn) {
+    std::vector<int32_t>& bucket = field_buckets_[static_cast<size_t>(dn) % ring];
+    waiting -= bucket.size();
+    for (const int32_t n : bucket) {  // a bucket only grows by more than max_steps ahead of it: never itself
+      if (d[static_cast<size_t>(n)] != dn) continue;
+      for (auto l = g.links_begin(NodeId(n)); l != g.links_end(NodeId(n)); ++l) {
+        if (closed_node_[l->node.index()] || closed_edge_[l->edge.index()] || !m.drivable(l->edge, l->node)) continue;
+        const int nd = dn + m.steps[l->edge];
+        if (nd < d[l->node.index()]) {
+          d[l->node.index()] = nd;
+          field_buckets_[static_cast<size_t>(nd) % ring].push_back(l->node.value());
+          ++waiting;
+        }
       }
     }
+    bucket.clear();
   }
   return d;
 }

@@ -27,6 +27,7 @@ struct TrafficMap {
   double step = 0.5;        // s per time step
   int window = 24;          // steps planned ahead (W)
   IdVec<EdgeId, int> steps; // time steps to drive each edge
+  int max_steps = 1;        // the most of them
   std::vector<uint8_t> clear;  // per node: a junction or touching one (keep clear)
   bool keep_clear(NodeId n) const { return clear[n.index()] != 0; }
 };
@@ -150,7 +151,7 @@ class TrafficPlanner {
   static constexpr size_t kFields = 256;
   std::vector<Field> fields_;      // distance fields per goal, reused while closures last
   size_t next_field_ = 0;
-  std::vector<std::pair<int, int32_t>> field_heap_;
+  std::vector<std::vector<int32_t>> field_buckets_;
   // Per round, reused: the next closures, who plans first, who is planned,
   // the inheritance's stack, and each of its levels' way and constraints.
   std::vector<uint8_t> next_closed_node_, next_closed_edge_, promoted_, planned_, on_stack_;
