@@ -72,27 +72,36 @@ ReservationConflicts reservation_conflicts(const OperationGraph& g, double clear
       rc.edge_conflicts[e].push_back(EdgeId(f));
       rc.edge_conflicts[f].push_back(EdgeId(e));
     }
-  // What keeps an AGV off an edge: its ends, the nodes near it, and what
-  // touches any of those (TrafficPlanner::edge_free's rule, gathered once).
+  // What keeps an AGV off an edge (the rule in the header), gathered once.
   rc.edge_blockers.resize(ne);
   rc.node_blocks.resize(nn);
-  std::vector<uint8_t> in(nn, 0);
+  rc.edge_blocking_edges.resize(ne);
+  rc.edge_blocks.resize(ne);
+  std::vector<uint8_t> in(nn, 0), in_edge(ne, 0);
   for (size_t e = 0; e < ne; ++e) {
+    const OpEdge& ed = g.edges[e];
     std::vector<NodeId>& b = rc.edge_blockers[EdgeId(e)];
     const auto add = [&](NodeId x) {
       if (!in[x.index()]) in[x.index()] = 1, b.push_back(x);
     };
-    const auto add_touching = [&](NodeId x) {
-      add(x);
-      for (NodeId y : rc.node_conflicts[x]) add(y);
+    std::vector<EdgeId>& be = rc.edge_blocking_edges[EdgeId(e)];
+    const auto add_edge = [&](EdgeId f) {
+      if (!in_edge[f.index()]) in_edge[f.index()] = 1, be.push_back(f);
     };
-    add_touching(g.edges[e].a);
-    add_touching(g.edges[e].b);
-    for (NodeId x : rc.edge_near_nodes[EdgeId(e)]) add_touching(x);
+    for (NodeId end : {ed.a, ed.b}) {
+      add(end);
+      for (NodeId y : rc.node_conflicts[end]) add(y);
+      for (EdgeId f : rc.node_near_edges[end]) add_edge(f);
+    }
+    for (NodeId x : rc.edge_near_nodes[EdgeId(e)]) add(x);
+    add_edge(EdgeId(e));
+    for (EdgeId f : rc.edge_conflicts[EdgeId(e)]) add_edge(f);
     std::sort(b.begin(), b.end());
+    std::sort(be.begin(), be.end());
     for (NodeId x : b) in[x.index()] = 0, rc.node_blocks[x].push_back(EdgeId(e));
+    for (EdgeId f : be) in_edge[f.index()] = 0, rc.edge_blocks[f].push_back(EdgeId(e));
     // A summary counts its sources in 16 bits.
-    if (b.size() + rc.edge_conflicts[EdgeId(e)].size() + 1 >= 0xffff)
+    if (b.size() + be.size() >= 0xffff)
       throw std::length_error("lane graph: too many places within the AGVs' clearance of one edge");
   }
   return rc;
@@ -134,8 +143,8 @@ void ReservationTable::reset(const ReservationConflicts& rc, size_t steps) {
     edge_[i] = 0;
     const size_t t = i / ne_;
     const EdgeId e(static_cast<int32_t>(i % ne_));
-    edge_sum_[i] = Summary{};
-    for (EdgeId f : rc_->edge_conflicts[e]) edge_sum_[t * ne_ + f.index()] = Summary{};
+    for (NodeId x : rc_->edge_near_nodes[e]) node_sum_[t * nn_ + x.index()] = Summary{};
+    for (EdgeId f : rc_->edge_blocks[e]) edge_sum_[t * ne_ + f.index()] = Summary{};
   }
   held_nodes_.clear();
   held_edges_.clear();
@@ -166,12 +175,12 @@ void ReservationTable::hold_edge(size_t t, EdgeId e, int32_t who) {
   edge_[i] = who;
   if (was == 0) {
     held_edges_.push_back(static_cast<uint32_t>(i));
-    edge_sum_[i].add(who);
-    for (EdgeId f : rc_->edge_conflicts[e]) edge_sum_[t * ne_ + f.index()].add(who);
+    for (NodeId x : rc_->edge_near_nodes[e]) node_sum_[t * nn_ + x.index()].add(who);
+    for (EdgeId f : rc_->edge_blocks[e]) edge_sum_[t * ne_ + f.index()].add(who);
     return;
   }
-  recount_edge(t, e);
-  for (EdgeId f : rc_->edge_conflicts[e]) recount_edge(t, f);
+  for (NodeId x : rc_->edge_near_nodes[e]) recount_node(t, x);
+  for (EdgeId f : rc_->edge_blocks[e]) recount_edge(t, f);
 }
 
 void ReservationTable::recount_node(size_t t, NodeId n) {
@@ -180,6 +189,9 @@ void ReservationTable::recount_node(size_t t, NodeId n) {
   if (row[n.index()] != 0) s.add(row[n.index()]);
   for (NodeId x : rc_->node_conflicts[n])
     if (row[x.index()] != 0) s.add(row[x.index()]);
+  const int32_t* edges = edge_.data() + t * ne_;
+  for (EdgeId e : rc_->node_near_edges[n])
+    if (edges[e.index()] != 0) s.add(edges[e.index()]);
   node_sum_[t * nn_ + n.index()] = s;
 }
 
@@ -189,8 +201,7 @@ void ReservationTable::recount_edge(size_t t, EdgeId e) {
   const int32_t* edges = edge_.data() + t * ne_;
   for (NodeId x : rc_->edge_blockers[e])
     if (nodes[x.index()] != 0) s.add(nodes[x.index()]);
-  if (edges[e.index()] != 0) s.add(edges[e.index()]);
-  for (EdgeId f : rc_->edge_conflicts[e])
+  for (EdgeId f : rc_->edge_blocking_edges[e])
     if (edges[f.index()] != 0) s.add(edges[f.index()]);
   edge_sum_[t * ne_ + e.index()] = s;
 }

@@ -22,10 +22,15 @@ struct ReservationConflicts {
   // clearance, other than where both are that close to an end they share
   // (that end's node keeps them apart there).
   IdVec<EdgeId, std::vector<EdgeId>> edge_conflicts;
-  // Per edge, every node whose holder keeps others off it: its ends and the
-  // nodes near it, with what touches each; and per node, the inverse.
-  IdVec<EdgeId, std::vector<NodeId>> edge_blockers;
-  IdVec<NodeId, std::vector<EdgeId>> node_blocks;
+  // The rule the AGVs' execution applies (operations.cpp: node_available,
+  // edge_available), gathered per place. Standing on a node is kept off by
+  // one standing on it or touching it and by one driving an edge near it;
+  // driving an edge, by what keeps one off both its ends, one standing near
+  // it, and one driving it or an edge too close to it.
+  IdVec<EdgeId, std::vector<NodeId>> edge_blockers;        // nodes whose holder keeps others off the edge
+  IdVec<NodeId, std::vector<EdgeId>> node_blocks;          // the inverse
+  IdVec<EdgeId, std::vector<EdgeId>> edge_blocking_edges;  // edges whose driver keeps others off the edge
+  IdVec<EdgeId, std::vector<EdgeId>> edge_blocks;          // the inverse
 };
 ReservationConflicts reservation_conflicts(const OperationGraph& g, double clearance);
 
@@ -38,13 +43,13 @@ class ReservationTable {
  public:
   // Everything free, for `steps` steps (0..steps-1) of `rc`'s graph.
   void reset(const ReservationConflicts& rc, size_t steps);
-  // `who` (agent + 1, never 0) holds node n (edge e) at step t.
+  // `who` (agent + 1, never 0) stands on (or is bound for) node n, or drives
+  // edge e, at step t.
   void hold_node(size_t t, NodeId n, int32_t who);
   void hold_edge(size_t t, EdgeId e, int32_t who);
-  // Nothing that touches node n at step t is held by anyone but `who`.
+  // No one but `who` stands on or touches node n, or drives near it, at step t.
   bool node_free(size_t t, NodeId n, int32_t who) const { return node_sum_[t * nn_ + n.index()].free_for(who); }
-  // Nothing that keeps an AGV off edge e at step t (its ends, the nodes near
-  // it, what touches those, the edges too close to it) is held by anyone but `who`.
+  // No one but `who` keeps an AGV off edge e at step t (the rule above).
   bool edge_free(size_t t, EdgeId e, int32_t who) const { return edge_sum_[t * ne_ + e.index()].free_for(who); }
 
  private:

@@ -10,6 +10,7 @@ namespace wire::engine {
 namespace {
 constexpr int kFar = std::numeric_limits<int>::max() / 4;
 constexpr int32_t kNearFlag = 1 << 30;  // an at_node_ entry for passing near a node, not visiting it
+constexpr int32_t kLeftFlag = 1 << 29;  // for the node an AGV is leaving: still there until it arrives
 }  // namespace
 
 TrafficMap make_traffic_map(const OperationGraph& g, const ReservationConflicts& rc, const std::vector<uint8_t>* one_way,
@@ -231,7 +232,6 @@ void TrafficPlanner::reserve(const TrafficMap& m, size_t me) {
   for (const Visit& x : plans_[me]) {
     put(x.node, x.start, x.end);
     if (!x.via.valid()) continue;
-    for (NodeId near : m.conflicts->edge_near_nodes[x.via]) put(near, x.start, x.arrive);
     for (int t = std::max(x.start, 0); t <= std::min(x.arrive, m.window); ++t)
       table_.hold_edge(static_cast<size_t>(t), x.via, v);
   }
@@ -263,9 +263,7 @@ void spans_of(const TrafficMap& m, const std::vector<Visit>& plan, std::vector<S
   out.clear();
   for (const Visit& v : plan) {
     out.push_back({v.node, kNoEdge, v.start, v.end});
-    if (!v.via.valid()) continue;
-    for (NodeId x : m.conflicts->edge_near_nodes[v.via]) out.push_back({x, kNoEdge, v.start, v.arrive});
-    out.push_back({kNoNode, v.via, v.start, v.arrive});
+    if (v.via.valid()) out.push_back({kNoNode, v.via, v.start, v.arrive});
   }
 }
 
@@ -281,6 +279,12 @@ bool touching(const TrafficMap& m, EdgeId a, EdgeId b) {
   return std::find(c.begin(), c.end(), b) != c.end();
 }
 
+// One stands near the edge the other drives.
+bool touching(const TrafficMap& m, NodeId n, EdgeId e) {
+  const auto& c = m.conflicts->edge_near_nodes[e];
+  return std::find(c.begin(), c.end(), n) != c.end();
+}
+
 }  // namespace
 
 // The earliest step at which the plans of x and y occupy touching places,
@@ -292,8 +296,10 @@ bool TrafficPlanner::first_conflict(const TrafficMap& m, size_t x, size_t y, int
   for (const Span& a : spans_a_)
     for (const Span& b : spans_b_) {
       const int lo = std::max(a.t0, b.t0), hi = std::min(a.t1, b.t1);
-      if (lo > hi || lo >= t || a.node.valid() != b.node.valid()) continue;
-      if (a.node.valid() ? !touching(m, a.node, b.node) : !touching(m, a.edge, b.edge)) continue;
+      if (lo > hi || lo >= t) continue;
+      const bool touch = a.node.valid() ? (b.node.valid() ? touching(m, a.node, b.node) : touching(m, a.node, b.edge))
+                                        : (b.node.valid() ? touching(m, b.node, a.edge) : touching(m, a.edge, b.edge));
+      if (!touch) continue;
       t = lo;
       t_end = hi;
       px = a;
@@ -621,7 +627,7 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
   for (auto& v : at_edge_) v.clear();
   for (size_t i = 0; i < na; ++i) {
     const int32_t who = static_cast<int32_t>(i);
-    if (agents[i].left.valid()) at_node_[agents[i].left.index()].push_back({who, kNearFlag | 0});
+    if (agents[i].left.valid()) at_node_[agents[i].left.index()].push_back({who, kLeftFlag | 0});
     for (size_t k = 0; k < plans_[i].size(); ++k) {
       const Visit& x = plans_[i][k];
       const int32_t visit = static_cast<int32_t>(k);
@@ -645,23 +651,29 @@ bool TrafficPlanner::may_start(const TrafficMap& m, size_t agent, size_t k, cons
     if ((l == 0) != (k == 0)) return l == 0;
     return rank_pos_[j] < rank_pos_[agent];
   };
-  const auto clear = [&](NodeId n) {
+  // Earlier visits to n, and with `drives` earlier drives near it, done.
+  const auto clear = [&](NodeId n, bool drives) {
     for (const auto& [j32, code] : at_node_[n.index()]) {
       const size_t j = static_cast<size_t>(j32);
       if (j == agent) continue;
-      const bool near = (code & kNearFlag) != 0;
-      const int l = code & ~kNearFlag;
+      const bool near = (code & kNearFlag) != 0, left = (code & kLeftFlag) != 0;
+      if (near && !drives) continue;
+      const int l = code & ~(kNearFlag | kLeftFlag);
       const Visit& w = plans_[j][static_cast<size_t>(l)];
       if (!before(j, l, w)) continue;
-      // Done: past the node (arrived at its next visit), or past the edge it drove near it.
-      const bool done = near ? progress[j] >= l : progress[j] > l;
+      // Done: past the node (arrived at its next visit), or past the edge it
+      // drove near it or left it by.
+      const bool done = near || left ? progress[j] >= l : progress[j] > l;
       if (!done) return false;
     }
     return true;
   };
-  if (!clear(v.node)) return false;
+  // The rule of the reservations (reservation_table.hpp): its node, what
+  // touches it and the drives near it; the edge, the edges too close to it
+  // and what stands near it.
+  if (!clear(v.node, true)) return false;
   for (NodeId x : m.conflicts->node_conflicts[v.node])
-    if (!clear(x)) return false;
+    if (!clear(x, false)) return false;
   // Edges that come close to the one it drives in over: those driven first must be driven.
   const auto edge_clear = [&](EdgeId e) {
     for (const auto& [j32, l] : at_edge_[e.index()]) {
@@ -675,7 +687,7 @@ bool TrafficPlanner::may_start(const TrafficMap& m, size_t agent, size_t k, cons
   for (EdgeId x : m.conflicts->edge_conflicts[v.via])
     if (!edge_clear(x)) return false;
   for (NodeId x : m.conflicts->edge_near_nodes[v.via])
-    if (!clear(x)) return false;
+    if (!clear(x, false)) return false;
   return true;
 }
 

@@ -34,23 +34,28 @@ OperationGraph grid_graph(int w, int h, double spacing) {
   return g;
 }
 
-// The rule as TrafficPlanner applied it before the table: every place that
-// touches, held by nobody or by `who`.
+// The rule as the AGVs' execution applies it (operations.cpp:
+// node_available, edge_available), walked out over the conflict lists.
 struct Plain {
   const ReservationConflicts& rc;
   size_t nn, ne;
   std::vector<int32_t> node, edge;
   bool ok(int32_t h, int32_t who) const { return h == 0 || h == who; }
+  // Standing on n: nobody else on it or touching it, nor driving near it.
   bool node_free(size_t t, NodeId n, int32_t who) const {
     if (!ok(node[t * nn + n.index()], who)) return false;
     for (NodeId x : rc.node_conflicts[n])
       if (!ok(node[t * nn + x.index()], who)) return false;
+    for (EdgeId f : rc.node_near_edges[n])
+      if (!ok(edge[t * ne + f.index()], who)) return false;
     return true;
   }
+  // Driving e: both ends free to stand on, nobody else standing near it,
+  // nor driving it or an edge too close to it.
   bool edge_free(const OperationGraph& g, size_t t, EdgeId e, int32_t who) const {
     if (!node_free(t, g.edges[e].a, who) || !node_free(t, g.edges[e].b, who)) return false;
     for (NodeId x : rc.edge_near_nodes[e])
-      if (!node_free(t, x, who)) return false;
+      if (!ok(node[t * nn + x.index()], who)) return false;
     if (!ok(edge[t * ne + e.index()], who)) return false;
     for (EdgeId f : rc.edge_conflicts[e])
       if (!ok(edge[t * ne + f.index()], who)) return false;
