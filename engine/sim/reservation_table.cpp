@@ -107,7 +107,6 @@ ReservationConflicts reservation_conflicts(const OperationGraph& g, double clear
   return rc;
 }
 
-
 void ReservationTable::Summary::add(int32_t v) {
   if (held++ == 0) {
     holder = v;
