@@ -99,8 +99,9 @@ bool TrafficPlanner::free_at(const TrafficMap&, NodeId n, int t, int me) const {
   return table_.node_free(static_cast<size_t>(t), n, me + 1);
 }
 
-// The same as free_at for both ends and every node near the edge at every
-// step t0..t1, and the edge and those too close to it not driven by another.
+// May `me` drive e from `from` over steps t0..t1: nothing closed at its ends
+// or near it, no responder's way, no constraint, and by the reservations'
+// rule (reservation_table.hpp) no one else keeping it off at any of those steps.
 bool TrafficPlanner::edge_free(const TrafficMap& m, NodeId from, NodeId to, EdgeId e, int t0, int t1, int me) const {
   if (closed_edge_[e.index()] || closed_node_[to.index()] || !m.drivable(e, from)) return false;
   const uint8_t s = edge_static_[e.index()];
@@ -257,9 +258,10 @@ void TrafficPlanner::reserve_all(const TrafficMap& m, const std::vector<uint8_t>
 
 namespace {
 
-// Where and when a plan occupies places: (node, first step, last step).
+// Where and when a plan occupies places: the nodes it visits and the edges
+// it drives, each with its first and last step.
 template <class Span>
-void spans_of(const TrafficMap& m, const std::vector<Visit>& plan, std::vector<Span>& out) {
+void spans_of(const std::vector<Visit>& plan, std::vector<Span>& out) {
   out.clear();
   for (const Visit& v : plan) {
     out.push_back({v.node, kNoEdge, v.start, v.end});
@@ -290,8 +292,8 @@ bool touching(const TrafficMap& m, NodeId n, EdgeId e) {
 // The earliest step at which the plans of x and y occupy touching places,
 // and those places; false when they never do.
 bool TrafficPlanner::first_conflict(const TrafficMap& m, size_t x, size_t y, int& t, int& t_end, Span& px, Span& py) {
-  spans_of(m, plans_[x], spans_a_);
-  spans_of(m, plans_[y], spans_b_);
+  spans_of(plans_[x], spans_a_);
+  spans_of(plans_[y], spans_b_);
   t = kFar;
   for (const Span& a : spans_a_)
     for (const Span& b : spans_b_) {
