@@ -55,6 +55,30 @@ struct PhysicsWorld::Impl {
   std::map<const TriMesh*, MeshData> meshes;
   std::vector<std::shared_ptr<const TriMesh>> mesh_owners;
 
+  // Static scenery (shelves, obstacles) as children of one compound body per
+  // tile of the floor. Bullet walks every object in its world at every step
+  // (activation, islands, kinematic state, bounds): 3,200 shelves as bodies
+  // of their own were 40 % of a busy hall's episode, for bodies that never
+  // move. A tile's compound finds its children under a falling box through
+  // its own bounding-volume tree.
+  static constexpr double kTile = 8.0;  // m
+  std::map<std::pair<int64_t, int64_t>, std::pair<btCompoundShape*, btRigidBody*>> tiles;
+  void add_static(btCollisionShape* shape, const btTransform& where, Vec2 pos) {
+    const std::pair<int64_t, int64_t> key{static_cast<int64_t>(std::floor(pos.x / kTile)),
+                                          static_cast<int64_t>(std::floor(pos.y / kTile))};
+    auto& tile = tiles[key];
+    if (!tile.first) {
+      auto compound = std::make_unique<btCompoundShape>(true);
+      tile.first = compound.get();
+      shapes.push_back(std::move(compound));
+      tile.first->addChildShape(where, shape);
+      tile.second = &get(add(tile.first, 0, btTransform::getIdentity()));
+      return;
+    }
+    tile.first->addChildShape(where, shape);
+    world.updateSingleAabb(tile.second);
+  }
+
   btBoxShape* box(Vec3 size) {
     const std::array<float, 3> key{static_cast<float>(size.x), static_cast<float>(size.y), static_cast<float>(size.z)};
     auto& s = boxes[key];
@@ -141,15 +165,12 @@ BodyId PhysicsWorld::add_floor(Vec2 size) {
   return impl_->add(shape, 0, pose({0.5 * size.x, 0.5 * size.y, -0.5 * t}, 0));
 }
 
-BodyId PhysicsWorld::add_static_parts(const std::vector<BoxPart>& parts, Vec2 pos, double yaw_deg) {
-  auto compound = std::make_unique<btCompoundShape>(false, static_cast<int>(parts.size()));
-  for (const BoxPart& p : parts) compound->addChildShape(pose(p.centre, 0), impl_->box(p.size));
-  btCompoundShape* raw = compound.get();
-  impl_->shapes.push_back(std::move(compound));
-  return impl_->add(raw, 0, pose({pos.x, pos.y, 0}, deg_to_rad(yaw_deg)));
+void PhysicsWorld::add_static_parts(const std::vector<BoxPart>& parts, Vec2 pos, double yaw_deg) {
+  const btTransform at = pose({pos.x, pos.y, 0}, deg_to_rad(yaw_deg));
+  for (const BoxPart& p : parts) impl_->add_static(impl_->box(p.size), at * pose(p.centre, 0), pos);
 }
 
-BodyId PhysicsWorld::add_static_mesh(std::shared_ptr<const TriMesh> mesh, Vec2 pos, double yaw_deg) {
+void PhysicsWorld::add_static_mesh(std::shared_ptr<const TriMesh> mesh, Vec2 pos, double yaw_deg) {
   Impl::MeshData& md = impl_->meshes[mesh.get()];
   if (!md.shape) {
     impl_->mesh_owners.push_back(mesh);
@@ -166,7 +187,7 @@ BodyId PhysicsWorld::add_static_mesh(std::shared_ptr<const TriMesh> mesh, Vec2 p
         static_cast<int>(mesh->vertices.size()), md.vertices.data(), 3 * static_cast<int>(sizeof(btScalar)));
     md.shape = std::make_unique<btBvhTriangleMeshShape>(md.array.get(), true);
   }
-  return impl_->add(md.shape.get(), 0, pose({pos.x, pos.y, 0}, deg_to_rad(yaw_deg)));
+  impl_->add_static(md.shape.get(), pose({pos.x, pos.y, 0}, deg_to_rad(yaw_deg)), pos);
 }
 
 BodyId PhysicsWorld::add_kinematic_box(Vec3 size, Vec3 centre, double yaw_rad) {

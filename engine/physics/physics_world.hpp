@@ -44,11 +44,12 @@ class PhysicsWorld {
 
   // A thin static slab whose top is the plane z = 0, covering [0, size].
   BodyId add_floor(Vec2 size);
-  // Static boxes grouped as one body standing at pos, turned by yaw_deg.
-  BodyId add_static_parts(const std::vector<BoxPart>& parts, Vec2 pos, double yaw_deg);
-  // A static triangle mesh placed like a scenario mesh (footprint centre at
+  // Static scenery, never moved or removed (merged with what stands near it,
+  // so it has no body id): boxes standing at pos, turned by yaw_deg ...
+  void add_static_parts(const std::vector<BoxPart>& parts, Vec2 pos, double yaw_deg);
+  // ... or a triangle mesh placed like a scenario mesh (footprint centre at
   // pos, lowest point on the floor).
-  BodyId add_static_mesh(std::shared_ptr<const TriMesh> mesh, Vec2 pos, double yaw_deg);
+  void add_static_mesh(std::shared_ptr<const TriMesh> mesh, Vec2 pos, double yaw_deg);
   // A body moved by a controller (AGVs, responders): pushes, is never pushed.
   BodyId add_kinematic_box(Vec3 size, Vec3 centre, double yaw_rad);
   // A dynamic box; `asleep` ones cost nothing until something wakes them

@@ -55,6 +55,39 @@ TEST(PhysicsWorld, BoxFallingOnAShelfBoardStopsOnIt) {
   EXPECT_NEAR(w.state(b).pos.z, 0.9 + 0.125, 0.01);
 }
 
+// A block 1 x 1 x 0.9 m as a triangle mesh (its lowest point goes on the floor).
+std::shared_ptr<const TriMesh> block_mesh() {
+  auto m = std::make_shared<TriMesh>();
+  for (int i = 0; i < 8; ++i) m->vertices.push_back({(i & 1) ? 0.5 : -0.5, (i & 2) ? 0.5 : -0.5, (i & 4) ? 0.9 : 0.0});
+  m->triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                  {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  m->min = {-0.5, -0.5, 0};
+  m->max = {0.5, 0.5, 0.9};
+  return m;
+}
+
+TEST(PhysicsWorld, SceneryIsMergedYetEveryPieceStopsWhatFallsOnIt) {
+  PhysicsWorld w(PhysicsSettings{60, 10, 9.81});
+  w.add_floor({40, 40});
+  // 400 boards and 400 mesh blocks over the floor: a few bodies in Bullet's
+  // world, not 800, and each piece still where it was put.
+  const auto mesh = block_mesh();
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) {
+      w.add_static_parts({{{0, 0, 0.88}, {1.2, 1.0, 0.04}}}, {1.0 + 2 * i, 1.0 + 2 * j}, 0);
+      w.add_static_mesh(mesh, {1.5 + 2 * i, 1.5 + 2 * j}, 30);
+    }
+  EXPECT_LE(w.stepped_count(), 1u + 25u);  // the floor and one body per 8 m tile
+  std::vector<BodyId> on_board, on_block;
+  for (int k = 0; k < 5; ++k) {
+    on_board.push_back(w.add_dynamic_box({0.2, 0.2, 0.2}, 8.0, {0.8 + 8 * k, 1.0 + 8 * k, 2.0}, 0, false));
+    on_block.push_back(w.add_dynamic_box({0.2, 0.2, 0.2}, 8.0, {1.5 + 8 * k, 1.7 + 8 * k, 2.0}, 0, false));
+  }
+  for (int i = 0; i < 60 * 4; ++i) w.step();
+  for (BodyId b : on_board) EXPECT_NEAR(w.state(b).pos.z, 0.9 + 0.1, 0.01);
+  for (BodyId b : on_block) EXPECT_NEAR(w.state(b).pos.z, 0.9 + 0.1, 0.01);
+}
+
 TEST(PhysicsWorld, BodiesAddedAsleepStayPutUntilWoken) {
   PhysicsWorld w(PhysicsSettings{60, 10, 9.81});
   w.add_floor({10, 10});
