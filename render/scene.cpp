@@ -186,7 +186,7 @@ struct SceneRenderer::Impl {
     uint64_t key = 0xcbf29ce484222325ULL;
     for (const auto& slots : st.shelf_cargo) {
       key = fnv(key, slots.size());
-      for (const auto& sb : slots) key = fnv(key, static_cast<uint64_t>(sb.body.value()));
+      for (const auto& sb : slots) key = fnv(fnv(key, static_cast<uint64_t>(sb.slot)), static_cast<uint64_t>(sb.body.value()));
     }
     if (goods_built && key == goods_key) return;
     TriangleBatch& b = scratch;
@@ -195,10 +195,16 @@ struct SceneRenderer::Impl {
     for (size_t i = 0; i < st.shelf_cargo.size(); ++i) {
       const int type = s.shelves[i].shelf_type;
       const Rgba c = shade(col::goods, 0.9 + 0.1 * (type % 3));
+      const double yaw = engine::deg_to_rad(s.shelves[i].yaw);
       for (const auto& sb : st.shelf_cargo[i]) {
-        if (!sim.world().exists(sb.body)) continue;
-        const engine::BodyState bs = sim.world().state(sb.body);
-        b.box(Placement{bs.pos, bs.rot, {1, 1, 1}}, ctx.cargo_size[type], c, false);
+        if (sb.body.valid()) {  // a disturbed shelf's: where Bullet has it
+          if (!sim.world().exists(sb.body)) continue;
+          const engine::BodyState bs = sim.world().state(sb.body);
+          b.box(Placement{bs.pos, bs.rot, {1, 1, 1}}, ctx.cargo_size[type], c, false);
+        } else {  // in its slot
+          const Vec3 p = engine::cargo_slot_position(ctx, static_cast<int>(i), sb.slot);
+          b.box(Placement::yawed(p, yaw), ctx.cargo_size[type], c, false);
+        }
       }
     }
     goods.upload(b, GL_STATIC_DRAW);

@@ -39,7 +39,7 @@ void build_shelves(const SimContext& c, SimState& st, PhysicsWorld& world) {
     } else {
       world.add_static_parts(shelf_parts(c, sh.shelf_type, true), sh.pos, sh.yaw);
     }
-    put_shelf_goods(c, st, world, static_cast<int>(i), t.goods());
+    put_shelf_goods(c, st, static_cast<int>(i), t.goods());
   }
 }
 
@@ -49,7 +49,7 @@ int take_shelf_goods(SimState& st, PhysicsWorld& world, int shelf, int n) {
   int taken = 0;
   while (taken < n && st.shelf_goods[shelf] > 0) {
     if (!slots.empty()) {
-      world.remove(slots.back().body);
+      if (slots.back().body.valid()) world.remove(slots.back().body);
       slots.pop_back();
     }
     --st.shelf_goods[shelf];
@@ -80,7 +80,7 @@ int take_level_goods(const SimContext& c, SimState& st, PhysicsWorld& world, int
   }
   for (size_t k = slots.size(); k-- > 0 && taken < n;) {
     if (slots[k].slot / per != level) continue;
-    world.remove(slots[k].body);
+    if (slots[k].body.valid()) world.remove(slots[k].body);
     slots.erase(slots.begin() + static_cast<std::ptrdiff_t>(k));
     --st.shelf_goods[shelf];
     ++taken;
@@ -88,23 +88,29 @@ int take_level_goods(const SimContext& c, SimState& st, PhysicsWorld& world, int
   return taken;
 }
 
-void put_shelf_goods(const SimContext& c, SimState& st, PhysicsWorld& world, int shelf, int n) {
-  const Shelf& sh = c.s.shelves[shelf];
-  const int type = sh.shelf_type;
-  const int capacity = static_cast<int>(c.cargo_slots[type].size());
+void put_shelf_goods(const SimContext& c, SimState& st, int shelf, int n) {
+  const int capacity = static_cast<int>(c.cargo_slots[c.s.shelves[shelf].shelf_type].size());
   auto& slots = st.shelf_cargo[shelf];
   std::vector<uint8_t> used(capacity, 0);
   for (const auto& sb : slots) used[sb.slot] = 1;
-  const ShelfType& t = c.s.shelf_types[type];
   for (int k = 0; k < n; ++k) {
     ++st.shelf_goods[shelf];
     const auto free = std::find(used.begin(), used.end(), 0);
-    if (free == used.end()) continue;  // over capacity: stored without a body
+    if (free == used.end()) continue;  // over capacity: stored without a slot
     const int slot = static_cast<int>(free - used.begin());
     used[slot] = 1;
-    const BodyId b = world.add_dynamic_box(c.cargo_size[type], t.good_mass, cargo_slot_position(c, shelf, slot),
-                                           deg_to_rad(sh.yaw), true);
-    slots.push_back({slot, b});
+    slots.push_back({slot, kNoBody});
+  }
+}
+
+void materialise_shelf(const SimContext& c, SimState& st, PhysicsWorld& world, int shelf) {
+  const Shelf& sh = c.s.shelves[shelf];
+  const int type = sh.shelf_type;
+  for (auto& sb : st.shelf_cargo[shelf]) {
+    if (!sb.body.valid())
+      sb.body = world.add_dynamic_box(c.cargo_size[type], c.s.shelf_types[type].good_mass,
+                                      cargo_slot_position(c, shelf, sb.slot), deg_to_rad(sh.yaw), true);
+    world.materialise(sb.body);
   }
 }
 

@@ -1,5 +1,7 @@
-// Goods as Bullet bodies: asleep on their shelf's level boards until an
-// operation takes them, a fire destroys them or a shelf anomaly throws them.
+// Goods on shelves: data (a slot each) until a shelf anomaly disturbs their
+// shelf, then Bullet bodies: static on the level boards, and those thrown
+// moving. 54,000 goods as bodies made a hall's reset cost a third of its
+// episode, for goods nothing touches.
 #pragma once
 
 #include "engine/physics/physics_world.hpp"
@@ -11,7 +13,7 @@ namespace wire::engine {
 // Where slot `slot` of shelf `shelf` holds its box (floor coordinates).
 Vec3 cargo_slot_position(const SimContext& c, int shelf, int slot);
 
-// Static shelf bodies and their goods (asleep), for a fresh world.
+// Static shelf bodies and their goods (as data), for a fresh world.
 void build_shelves(const SimContext& c, SimState& st, PhysicsWorld& world);
 
 // Takes up to n goods off a shelf (top levels first); returns how many.
@@ -23,7 +25,10 @@ int level_goods(const SimContext& c, const SimState& st, int shelf, int level);
 int take_level_goods(const SimContext& c, SimState& st, PhysicsWorld& world, int shelf, int level, int n);
 
 // Puts n goods on a shelf, in free slots while there are any.
-void put_shelf_goods(const SimContext& c, SimState& st, PhysicsWorld& world, int shelf, int n);
+void put_shelf_goods(const SimContext& c, SimState& st, int shelf, int n);
+// Gives every good in a slot of the shelf a static body (disturbed: what is
+// thrown off knocks against the rest).
+void materialise_shelf(const SimContext& c, SimState& st, PhysicsWorld& world, int shelf);
 
 // The static boxes a shelf is built of in its own frame: one board per level
 // and four posts (also used where a mesh gives the shelf its look).

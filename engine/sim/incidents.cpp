@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/sim/cargo.hpp"
 #include "engine/sim/fire.hpp"
 #include "engine/sim/operations.hpp"
 #include "engine/sim/trace.hpp"
@@ -312,7 +313,7 @@ void start_due_incidents(const SimContext& c, SimState& st, PhysicsWorld& world,
         // the aisle its access point is in, and Bullet does the rest.
         auto& slots = st.shelf_cargo[inc.shelf];
         // The shelf's goods become bodies, so those thrown knock against the rest.
-        for (const auto& slot : slots) world.materialise(slot.body);
+        materialise_shelf(c, st, world, inc.shelf);
         const int k = falling;
         Vec2 normal;
         shelf_front(c, inc.shelf, &normal);

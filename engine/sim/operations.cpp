@@ -335,10 +335,10 @@ void plan_traffic(const SimContext& c, SimState& st, SimScratch& sc) {
   st.next_replan = st.time + c.k.replan_period;
 }
 
-void finish_task(const SimContext& c, SimState& st, SimScratch& sc, PhysicsWorld& world, AgvId id) {
+void finish_task(const SimContext& c, SimState& st, SimScratch& sc, AgvId id) {
   Agv& a = st.agvs[id];
   Task& t = st.tasks[a.task];
-  if (t.inbound) put_shelf_goods(c, st, world, t.shelf, a.carrying);
+  if (t.inbound) put_shelf_goods(c, st, t.shelf, a.carrying);
   a.carrying = 0;
   t.finished = st.time;
   const bool on_time = st.time <= t.deadline;
@@ -375,13 +375,13 @@ void arrive(const SimContext& c, SimState& st, PhysicsWorld& world, AgvId id) {
   }
 }
 
-void after_dwell(const SimContext& c, SimState& st, SimScratch& sc, PhysicsWorld& world, AgvId id) {
+void after_dwell(const SimContext& c, SimState& st, SimScratch& sc, AgvId id) {
   Agv& a = st.agvs[id];
   if (a.mode == AgvMode::loading) {
     a.mode = AgvMode::to_dropoff;
     set_route(c, st, sc, id, dropoff_node(st.tasks[a.task]));
   } else if (a.mode == AgvMode::unloading) {
-    finish_task(c, st, sc, world, id);
+    finish_task(c, st, sc, id);
   }
 }
 
@@ -521,7 +521,7 @@ void drive_agvs(const SimContext& c, SimState& st, SimScratch& sc, PhysicsWorld&
       a.dwell -= dt;
       if (a.dwell <= 0) {
         a.dwell = 0;
-        after_dwell(c, st, sc, world, id);
+        after_dwell(c, st, sc, id);
       }
       continue;
     }

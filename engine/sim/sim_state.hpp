@@ -294,9 +294,9 @@ struct SimState {
   bool replan = false;                 // plan again at the next step (a new goal, a new obstacle)
   struct SlotBody {
     int slot;
-    BodyId body;
+    BodyId body;  // none until the shelf is disturbed (cargo.hpp)
   };
-  std::vector<std::vector<SlotBody>> shelf_cargo;  // cargo bodies still on each shelf, by slot
+  std::vector<std::vector<SlotBody>> shelf_cargo;  // goods still in each shelf's slots
   struct FloorCargo {
     BodyId body;
     int type;  // shelf type it came from (size, mass)

@@ -10,6 +10,7 @@
 
 #include "engine/layout/graph_io.hpp"
 #include "engine/policy/policy.hpp"
+#include "engine/sim/cargo.hpp"
 #include "support/test_files.hpp"
 
 namespace wire::engine {
@@ -185,6 +186,7 @@ TEST(Simulation, NonFinitePhysicsEndsTheEpisodeWithAReport) {
   Simulation sim(Model::make(s, L));
   sim.step({});
   // Throw a good off its shelf with a NaN velocity.
+  materialise_shelf(sim.context(), sim.state_for_testing(), sim.physics_for_testing(), 0);
   const BodyId b = sim.state().shelf_cargo[0].front().body;
   sim.physics_for_testing().set_velocity(b, {std::nan(""), 0, 0}, {0, 0, 0});
   for (int i = 0; i < 5 && !sim.done(); ++i) sim.step({});
