@@ -152,11 +152,29 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
       add_edge(L, ahead[i], ahead[i + 1], true);
       add_edge(L, back[i + 1], back[i], true);
     }
-    // Crossings from lane to lane at every node (an AGV turns in place), so
-    // a shelf on the far side is a crossing away, not a lap round the block.
-    // Where the footprint crossing over would touch a solid, there is none.
-    for (size_t i = 1; i + 1 < k; ++i)
-      if (agv.drive(L.g.nodes[ahead[i]].pos, L.g.nodes[back[i]].pos).clear()) add_edge(L, ahead[i], back[i], false);
+    // Crossings from lane to lane at every node, so a shelf on the far side
+    // is a crossing away, not a lap round the block. An AGV turns in place
+    // onto a crossing and off it (backing out where that is the shorter way
+    // round): where turning square across would swing its corners into a
+    // rack, the crossing runs on a slant to the other lane's next node but
+    // one, or the one after; where none fits, there is none.
+    const auto crossing_fits = [&](size_t i, size_t j) {
+      const Vec2 a = L.g.nodes[ahead[i]].pos, b = L.g.nodes[back[j]].pos;
+      const double across = heading(a, b);
+      return agv.drive(a, b).clear() && agv.turn(a, heading(L.g.nodes[ahead[i - 1]].pos, a), across).clear() &&
+             agv.turn(b, heading(L.g.nodes[back[j + 1]].pos, b), across).clear();
+    };
+    for (size_t i = 1; i + 1 < k; ++i) {
+      bool crossed = false;
+      for (size_t d = 0; d <= 3 && !crossed; ++d)
+        for (int sign : {1, -1}) {
+          if ((d == 0 && sign < 0) || (sign < 0 && i < d + 1)) continue;
+          const size_t j = sign > 0 ? i + d : i - d;
+          if (j + 1 >= k || !crossing_fits(i, j)) continue;
+          add_edge(L, ahead[i], back[j], false);
+          crossed = true;
+        }
+    }
   }
   // What stays of G': its edges outside two-lane corridors, two-way, where
   // the AGV's footprint, aligned with each piece of the way and turning

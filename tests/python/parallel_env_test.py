@@ -96,7 +96,7 @@ def test_a_masked_action_means_stay(scenario):
 
 @pytest.mark.parametrize("policy", ["greedy", "assign"])
 def test_a_heuristic_episode_through_python_equals_wire_simulate(scenario, wire_bin, tmp_path, policy):
-    seed = 42
+    seed = 43  # a 40 s episode with incidents and an operation done
     out = tmp_path / "sim"
     subprocess.run([wire_bin, "simulate", str(scenario), "--policy", policy, "-n", "1", "--seed", str(seed),
                     "--out", str(out)], check=True, capture_output=True)

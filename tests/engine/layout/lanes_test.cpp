@@ -51,14 +51,32 @@ TEST_P(ShippedLanes, DrivableEverywhereApartAndOnTheFloor) {
       const SweepHit h = agv.drive(ed.path[k], ed.path[k + 1]);
       EXPECT_TRUE(h.clear()) << GetParam() << ": " << h.depth << " m into solid " << h.solid << " at " << h.at.x << ", " << h.at.y;
     }
-  // A lane's edges are one-way; what is left of G' is not.
+  // A lane's edges are one-way and join the lane copies of two G' nodes; a
+  // crossing from lane to lane is two-way, and an AGV turning in place onto
+  // it and off it at either end keeps its corners off the racks.
+  const auto lane_heading_at = [&](NodeId n) {
+    for (auto l = lanes.g.links_begin(n); l != lanes.g.links_end(n); ++l)
+      if (lanes.one_way[l->edge.index()]) return heading(lanes.g.nodes[lanes.g.edges[l->edge].a].pos, lanes.g.nodes[lanes.g.edges[l->edge].b].pos);
+    return 0.0;
+  };
+  int crossings = 0;
   for (size_t e = 0; e < lanes.g.edges.size(); ++e) {
     const OpEdge& ed = lanes.g.edges[e];
     const bool lane = ed.a.index() >= first_lane && ed.b.index() >= first_lane;
     if (!lane) continue;
-    const bool crossing = lanes.gp_node[ed.a] == lanes.gp_node[ed.b];
-    EXPECT_EQ(lanes.one_way[e] != 0, !crossing) << GetParam() << ": edge " << e;
+    if (lanes.one_way[e]) {
+      EXPECT_NE(lanes.gp_node[ed.a], lanes.gp_node[ed.b]) << GetParam() << ": edge " << e;
+      continue;
+    }
+    ++crossings;
+    const Vec2 a = lanes.g.nodes[ed.a].pos, b = lanes.g.nodes[ed.b].pos;
+    for (const auto& [at, lane_yaw] : {std::pair{a, lane_heading_at(ed.a)}, std::pair{b, lane_heading_at(ed.b)}}) {
+      const SweepHit h = agv.turn(at, lane_yaw, heading(a, b));
+      EXPECT_TRUE(h.clear()) << GetParam() << ": crossing " << e << " turns " << h.depth << " m into solid " << h.solid << " at "
+                             << at.x << ", " << at.y;
+    }
   }
+  EXPECT_GT(crossings, 0) << GetParam();
   // A shelf inside a two-lane corridor is served from the lane on its side.
   for (size_t i = 0; i < s.shelves.size(); ++i) {
     const NodeId n = lanes.shelf_node[i], g = lanes.gp_node[n];
