@@ -156,8 +156,9 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
     // is a crossing away, not a lap round the block. An AGV turns in place
     // onto a crossing and off it (backing out where that is the shorter way
     // round): where turning square across would swing its corners into a
-    // rack, the crossing runs on a slant to the other lane's next node but
-    // one, or the one after; where none fits, there is none.
+    // rack, the crossing runs on a slant to a node of the other lane one to
+    // three on (the nearest that fits; in layout A's inner aisles two or three);
+    // where none fits, there is none.
     const auto crossing_fits = [&](size_t i, size_t j) {
       const Vec2 a = L.g.nodes[ahead[i]].pos, b = L.g.nodes[back[j]].pos;
       const double across = heading(a, b);
