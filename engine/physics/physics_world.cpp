@@ -62,21 +62,36 @@ struct PhysicsWorld::Impl {
   // move. A tile's compound finds its children under a falling box through
   // its own bounding-volume tree.
   static constexpr double kTile = 8.0;  // m
-  std::map<std::pair<int64_t, int64_t>, std::pair<btCompoundShape*, btRigidBody*>> tiles;
+  struct Tile {
+    btCompoundShape* shape = nullptr;
+    btRigidBody* body = nullptr;
+    bool grown = false;  // children added since its bounds were last given to the broadphase
+  };
+  std::vector<Tile> tiles;  // in the order they were made
+  std::map<std::pair<int64_t, int64_t>, size_t> tile_at;
+  bool tiles_grown = false;
   void add_static(btCollisionShape* shape, const btTransform& where, Vec2 pos) {
     const std::pair<int64_t, int64_t> key{static_cast<int64_t>(std::floor(pos.x / kTile)),
                                           static_cast<int64_t>(std::floor(pos.y / kTile))};
-    auto& tile = tiles[key];
-    if (!tile.first) {
+    const auto [it, made] = tile_at.try_emplace(key, tiles.size());
+    if (made) {
       auto compound = std::make_unique<btCompoundShape>(true);
-      tile.first = compound.get();
+      Tile t;
+      t.shape = compound.get();
       shapes.push_back(std::move(compound));
-      tile.first->addChildShape(where, shape);
-      tile.second = &get(add(tile.first, 0, btTransform::getIdentity()));
+      t.shape->addChildShape(where, shape);
+      t.body = &get(add(t.shape, 0, btTransform::getIdentity()));
+      tiles.push_back(t);
       return;
     }
-    tile.first->addChildShape(where, shape);
-    world.updateSingleAabb(tile.second);
+    Tile& t = tiles[it->second];
+    t.shape->addChildShape(where, shape);
+    t.grown = tiles_grown = true;  // bounds updated once, before the next step
+  }
+  void update_grown_tiles() {
+    for (Tile& t : tiles)
+      if (t.grown) world.updateSingleAabb(t.body), t.grown = false;
+    tiles_grown = false;
   }
 
   btBoxShape* box(Vec3 size) {
@@ -281,6 +296,7 @@ void PhysicsWorld::set_velocity(BodyId id, Vec3 lin, Vec3 ang) {
 }
 
 void PhysicsWorld::step() {
+  if (impl_->tiles_grown) impl_->update_grown_tiles();
   impl_->world.stepSimulation(static_cast<btScalar>(dt_), 1, static_cast<btScalar>(dt_));
   ++steps_;
 }
