@@ -1,7 +1,7 @@
 // Goods on shelves: data (a slot each) until a shelf anomaly disturbs their
 // shelf, then Bullet bodies: static on the level boards, and those thrown
-// moving. 54,000 goods as bodies made a hall's reset cost a third of its
-// episode, for goods nothing touches.
+// moving. 51,200 goods kept as bodies made a quiet hall's episode a third
+// slower than the same hall without goods, for goods nothing touches.
 #pragma once
 
 #include "engine/physics/physics_world.hpp"
