@@ -84,11 +84,23 @@ void release_node(SimState& st, NodeId n, AgvId me) {
   if (n.valid() && st.node_holder[n] == me) st.node_holder[n] = kNone;
 }
 
+// Every reservation an AGV takes is taken here, and noted for tidy_holds.
+void hold_node(SimState& st, NodeId n, AgvId id) {
+  st.node_holder[n] = id;
+  auto& taken = st.agvs[id].taken_nodes;
+  if (std::find(taken.begin(), taken.end(), n) == taken.end()) taken.push_back(n);
+}
+void hold_edge(SimState& st, EdgeId e, AgvId id) {
+  st.edge_holder[e] = id;
+  auto& taken = st.agvs[id].taken_edges;
+  if (std::find(taken.begin(), taken.end(), e) == taken.end()) taken.push_back(e);
+}
+
 // Lets go of every reservation an AGV no longer needs: it keeps the node it
 // stands on (or the edge it drives and its end, and the node it left while
 // still close to it) and, driving through, its next visit.
 void tidy_holds(SimState& st, AgvId id) {
-  const Agv& a = st.agvs[id];
+  Agv& a = st.agvs[id];
   if (a.failed) return;
   const Visit* next = nullptr;
   if (a.next_ready) {
@@ -99,10 +111,12 @@ void tidy_holds(SimState& st, AgvId id) {
     return n == a.place.to || (n == a.place.from && (a.place.at_node() || a.held_from)) || (next && n == next->node);
   };
   const auto keep_edge = [&](EdgeId e) { return e == a.place.edge || (next && e == next->via); };
-  for (size_t n = 0; n < st.node_holder.size(); ++n)
-    if (st.node_holder[n] == id && !keep_node(NodeId(n))) st.node_holder[n] = kNone;
-  for (size_t e = 0; e < st.edge_holder.size(); ++e)
-    if (st.edge_holder[e] == id && !keep_edge(EdgeId(e))) st.edge_holder[e] = kNone;
+  for (NodeId n : a.taken_nodes)
+    if (st.node_holder[n] == id && !keep_node(n)) st.node_holder[n] = kNone;
+  for (EdgeId e : a.taken_edges)
+    if (st.edge_holder[e] == id && !keep_edge(e)) st.edge_holder[e] = kNone;
+  std::erase_if(a.taken_nodes, [&](NodeId n) { return st.node_holder[n] != id; });
+  std::erase_if(a.taken_edges, [&](EdgeId e) { return st.edge_holder[e] != id; });
 }
 
 // An AGV stopping in a lane turns to face along it (it may have come in by a
@@ -141,8 +155,8 @@ bool take_next(const SimContext& c, SimState& st, SimScratch& sc, AgvId id) {
     st.counters.agv_held_seconds += 1.0 / c.s.episode.physics_rate;
     return false;
   }
-  st.edge_holder[v.via] = id;
-  st.node_holder[v.node] = id;
+  hold_edge(st, v.via, id);
+  hold_node(st, v.node, id);
   return true;
 }
 
@@ -411,12 +425,12 @@ void hand_over(const SimContext& c, SimState& st, AgvId id) {
   a.route.clear();
   a.route_version = 0;
   if (a.place.at_node()) {
-    st.node_holder[a.place.from] = id;
+    hold_node(st, a.place.from, id);
     a.held_from = false;
   } else {
-    st.edge_holder[a.place.edge] = id;  // repaired, it drives the edge to its end and stops
-    st.node_holder[a.place.to] = id;
-    st.node_holder[a.place.from] = id;  // it may still stand within touching distance of it
+    hold_edge(st, a.place.edge, id);  // repaired, it drives the edge to its end and stops
+    hold_node(st, a.place.to, id);
+    hold_node(st, a.place.from, id);  // it may still stand within touching distance of it
     a.held_from = true;
     a.route.push_back(a.place.to);
   }
@@ -467,7 +481,7 @@ void place_agvs(const SimContext& c, SimState& st, PhysicsWorld& world) {
     a.place = {a.home, a.home, kNoEdge, 0};
     a.pos = c.L.lanes.g.nodes[a.home].pos;
     a.body = world.add_kinematic_box(c.s.fleet.size, {a.pos.x, a.pos.y, 0.5 * c.s.fleet.size.z + 0.01}, 0);
-    if (!st.node_holder[a.home].valid()) st.node_holder[a.home] = AgvId(i);
+    if (!st.node_holder[a.home].valid()) hold_node(st, a.home, AgvId(i));
   }
 }
 

@@ -80,6 +80,10 @@ struct Agv {
   bool reached = true;        // it is at that visit's node
   bool failed = false;        // a device failure or fire stopped it (incident type a/c)
   bool held_from = false;     // still holds the node it left
+  // Every node and edge it has taken and may still hold (some let go since):
+  // what tidy_holds looks at, instead of every place of the lane graph.
+  std::vector<NodeId> taken_nodes;
+  std::vector<EdgeId> taken_edges;
   bool moving = false;        // on its way (holds the edge it drives)
   double goal_since = 0;      // s: when it set out for its goal (its traffic priority)
   bool next_ready = false;    // holds its next visit past this edge: drive through
