@@ -165,16 +165,17 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
       return agv.drive(a, b).clear() && agv.turn(a, heading(L.g.nodes[ahead[i - 1]].pos, a), across).clear() &&
              agv.turn(b, heading(L.g.nodes[back[j + 1]].pos, b), across).clear();
     };
+    const auto cross = [&](size_t i, size_t j) {  // j: an inner node of the other lane
+      if (j + 1 >= k || !crossing_fits(i, j)) return false;
+      add_edge(L, ahead[i], back[j], false);
+      return true;
+    };
     for (size_t i = 1; i + 1 < k; ++i) {
       bool crossed = false;
-      for (size_t d = 0; d <= 3 && !crossed; ++d)
-        for (int sign : {1, -1}) {
-          if ((d == 0 && sign < 0) || (sign < 0 && i < d + 1)) continue;
-          const size_t j = sign > 0 ? i + d : i - d;
-          if (j + 1 >= k || !crossing_fits(i, j)) continue;
-          add_edge(L, ahead[i], back[j], false);
-          crossed = true;
-        }
+      for (size_t d = 0; d <= 3 && !crossed; ++d) {
+        crossed = cross(i, i + d);
+        if (d > 0 && i > d) crossed = cross(i, i - d) || crossed;
+      }
     }
   }
   // What stays of G': its edges outside two-lane corridors, two-way, where
