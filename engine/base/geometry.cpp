@@ -127,6 +127,28 @@ double point_segment_distance(Vec2 p, Vec2 a, Vec2 b) {
   return distance(p, a + t * d);
 }
 
+double rect_distance(Vec2 ca, Vec2 sa, double ya, Vec2 cb, Vec2 sb, double yb) {
+  const std::array<Vec2, 4> a = rect_corners(ca, sa, ya), b = rect_corners(cb, sb, yb);
+  // Apart along one of the four sides' directions, or overlapping.
+  const auto apart = [&](Vec2 axis) {
+    double lo_a = 1e300, hi_a = -1e300, lo_b = 1e300, hi_b = -1e300;
+    for (int i = 0; i < 4; ++i) {
+      lo_a = std::min(lo_a, dot(a[i], axis)), hi_a = std::max(hi_a, dot(a[i], axis));
+      lo_b = std::min(lo_b, dot(b[i], axis)), hi_b = std::max(hi_b, dot(b[i], axis));
+    }
+    return hi_a < lo_b || hi_b < lo_a;
+  };
+  const Vec2 ua = rotate({1, 0}, ya), ub = rotate({1, 0}, yb);
+  if (!apart(ua) && !apart({-ua.y, ua.x}) && !apart(ub) && !apart({-ub.y, ub.x})) return 0;
+  double d = 1e300;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) {
+      d = std::min(d, point_segment_distance(a[i], b[j], b[(j + 1) % 4]));
+      d = std::min(d, point_segment_distance(b[i], a[j], a[(j + 1) % 4]));
+    }
+  return d;
+}
+
 bool triangle_overlaps_box(const std::array<Vec2, 3>& tri, const Aabb2& box, double eps) {
   const std::vector<Vec2> t(tri.begin(), tri.end());
   const std::vector<Vec2> sq = {box.min, {box.max.x, box.min.y}, box.max, {box.min.x, box.max.y}};

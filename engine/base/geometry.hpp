@@ -75,6 +75,9 @@ double rect_penetration(Vec2 c, Vec2 s, double yaw, const ConvexPolygon& b);
 
 // Distance from p to the segment ab.
 double point_segment_distance(Vec2 p, Vec2 a, Vec2 b);
+// Distance between two oriented rectangles (centre, extent, yaw), 0 where
+// they overlap; an extent may be 0 (a segment, a point).
+double rect_distance(Vec2 ca, Vec2 sa, double ya, Vec2 cb, Vec2 sb, double yb);
 
 // Same test for a triangle against an axis-aligned square (for rasterising).
 bool triangle_overlaps_box(const std::array<Vec2, 3>& tri, const Aabb2& box, double eps);

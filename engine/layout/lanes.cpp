@@ -5,7 +5,7 @@
 
 namespace wire::engine {
 
-double agv_clearance(const Scenario& s) { return std::hypot(s.fleet.size.x, s.fleet.size.y) + 0.1; }
+double agv_clearance(const Scenario& s) { return std::hypot(s.fleet.size.x, s.fleet.size.y) + kAgvMargin; }
 
 namespace {
 

@@ -16,8 +16,10 @@
 
 namespace wire::engine {
 
-// Centres of two AGVs closer than this may touch: their footprints' diagonal
-// and a margin.
+// What two AGVs' footprints keep apart (the traffic's rule, reservation_table.hpp).
+inline constexpr double kAgvMargin = 0.1;
+// Centres of two AGVs closer than this may touch, whichever way they face:
+// their footprints' diagonal and the margin.
 double agv_clearance(const Scenario& s);
 // What an AGV's footprint keeps from solids and the floor's edge on the lanes.
 inline constexpr double kAgvSolidMargin = 0.01;

@@ -480,7 +480,11 @@ void place_agvs(const SimContext& c, SimState& st, PhysicsWorld& world) {
     a.home = c.parking[static_cast<size_t>(i) % c.parking.size()];
     a.place = {a.home, a.home, kNoEdge, 0};
     a.pos = c.L.lanes.g.nodes[a.home].pos;
-    a.body = world.add_kinematic_box(c.s.fleet.size, {a.pos.x, a.pos.y, 0.5 * c.s.fleet.size.z + 0.01}, 0);
+    // Along one of its node's edges, as the traffic's rule has it (reservation_table.hpp).
+    const OperationGraph& g = c.L.lanes.g;
+    if (g.links_begin(a.home) != g.links_end(a.home)) c.lane_point(g.links_begin(a.home)->edge, a.home, 0, &a.yaw);
+    a.yaw = lane_heading(c, a.home, a.yaw);
+    a.body = world.add_kinematic_box(c.s.fleet.size, {a.pos.x, a.pos.y, 0.5 * c.s.fleet.size.z + 0.01}, a.yaw);
     if (!st.node_holder[a.home].valid()) hold_node(st, a.home, AgvId(i));
   }
 }

@@ -7,70 +7,202 @@
 
 namespace wire::engine {
 
-ReservationConflicts reservation_conflicts(const OperationGraph& g, double clearance) {
+namespace {
+
+// Where an AGV may be: a rectangle of extent `ext` turned by `yaw`, grown by
+// `round` all round (a circle when the extent is 0).
+struct Shape {
+  Vec2 c, ext;
+  double yaw = 0, round = 0;
+  double reach() const { return 0.5 * norm(ext) + round; }  // from c, at most
+};
+using Shapes = std::vector<Shape>;
+
+double heading_of(Vec2 from, Vec2 to) { return std::atan2(to.y - from.y, to.x - from.x); }
+// A rectangle turned half round is itself, and an AGV may back out (as the
+// lanes' sweeps have it, sweep.cpp): the least turn between two headings'
+// footprints is at most a right angle.
+double turn_between(double from, double to) { return std::remainder(to - from, M_PI); }
+constexpr double kStraight = 1e-3;       // rad: less is no turn
+constexpr double kTurnStep = M_PI / 36;  // rad: a turn's footprints 5° apart (their corners' chords miss < 1 mm)
+
+// The footprints of the rule and the margin they keep.
+struct Footprints {
+  Vec2 size;            // the AGV's (0: a circle of `turn` everywhere)
+  double turn = 0;      // radius of what it sweeps turning in place
+  double margin = 0;
+
+  bool rect() const { return size.x > 0; }
+  Shape any_way(Vec2 p) const { return {p, {0, 0}, 0, turn}; }
+  Shape facing(Vec2 p, double heading) const { return rect() ? Shape{p, size, heading, 0} : any_way(p); }
+  // Driving from p to q, facing along.
+  Shape along(Vec2 p, Vec2 q) const {
+    const Vec2 d = q - p;
+    const double yaw = std::atan2(d.y, d.x);
+    if (!rect()) return {0.5 * (p + q), {norm(d), 0}, yaw, turn};
+    return {0.5 * (p + q), {norm(d) + size.x, size.y}, yaw, 0};
+  }
+  // Turning in place at p from one heading to another.
+  void turning(Vec2 p, double from, double to, Shapes& out) const {
+    if (!rect()) return out.push_back(any_way(p));
+    const double by = turn_between(from, to);
+    const int n = std::max(1, static_cast<int>(std::ceil(std::abs(by) / kTurnStep)));
+    for (int k = 0; k <= n; ++k) out.push_back(facing(p, from + by * k / n));
+  }
+  bool touch(const Shape& a, const Shape& b) const {
+    if (distance(a.c, b.c) >= a.reach() + b.reach() + margin) return false;
+    return rect_distance(a.c, a.ext, a.yaw, b.c, b.ext, b.yaw) - a.round - b.round < margin;
+  }
+  bool touch(const Shapes& a, const Shape& b) const {
+    return std::any_of(a.begin(), a.end(), [&](const Shape& x) { return touch(x, b); });
+  }
+  bool touch(const Shapes& a, const Shapes& b) const {
+    return std::any_of(b.begin(), b.end(), [&](const Shape& y) { return touch(a, y); });
+  }
+};
+
+// Every way an AGV may face on node n: along each edge there, and turning
+// from any of them to any other (in the way it came in to the way on, or to
+// the lane's heading when it stops: operations.cpp, lane_heading).
+Shapes node_shapes(const Footprints& f, const OperationGraph& g, NodeId n) {
+  const Vec2 p = g.nodes[n].pos;
+  if (!f.rect()) return {f.any_way(p)};
+  std::vector<double> ways;
+  for (auto l = g.links_begin(n); l != g.links_end(n); ++l) {
+    const auto& path = g.edges[l->edge].path;
+    ways.push_back(g.edges[l->edge].a == n ? heading_of(path[0], path[1]) : heading_of(path.back(), path[path.size() - 2]));
+  }
+  Shapes out;
+  for (size_t i = 0; i < ways.size(); ++i) {
+    out.push_back(f.facing(p, ways[i]));
+    for (size_t j = 0; j < i; ++j)
+      if (std::abs(turn_between(ways[j], ways[i])) > kStraight) f.turning(p, ways[j], ways[i], out);
+  }
+  return out;
+}
+
+// An edge's inner part: a piece per straight run of its path, the turn at
+// each bend.
+Shapes edge_sweep(const Footprints& f, const std::vector<Vec2>& path) {
+  Shapes out;
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    if (i > 0) {
+      const double a = heading_of(path[i - 1], path[i]), b = heading_of(path[i], path[i + 1]);
+      if (std::abs(turn_between(a, b)) > kStraight) f.turning(path[i], a, b, out);
+    }
+    out.push_back(f.along(path[i], path[i + 1]));
+  }
+  return out;
+}
+
+// The same as footprints along it every 0.1 m, each stretched over its step,
+// and the turns at the bends; `along` gets each one's distance from end a.
+Shapes edge_samples(const Footprints& f, const std::vector<Vec2>& path, std::vector<double>& along) {
+  Shapes out;
+  along.clear();
+  double run = 0;
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    if (i > 0) {
+      const double a = heading_of(path[i - 1], path[i]), b = heading_of(path[i], path[i + 1]);
+      if (std::abs(turn_between(a, b)) > kStraight) f.turning(path[i], a, b, out);
+      along.resize(out.size(), run);
+    }
+    const double len = distance(path[i], path[i + 1]);
+    const int n = std::max(1, static_cast<int>(std::ceil(len / 0.1)));
+    for (int k = 0; k < n; ++k) {
+      const Vec2 p = path[i] + (static_cast<double>(k) / n) * (path[i + 1] - path[i]);
+      Shape s = f.along(p, path[i] + (static_cast<double>(k + 1) / n) * (path[i + 1] - path[i]));
+      s.c = p;  // centred on the sample, reaching half a step either way
+      out.push_back(s);
+      along.push_back(run + len * k / n);
+    }
+    run += len;
+  }
+  out.push_back(f.facing(path.back(), heading_of(path[path.size() - 2], path.back())));
+  along.push_back(run);
+  return out;
+}
+
+std::array<double, 4> bounds(const Shapes& shapes) {
+  std::array<double, 4> b = {1e300, 1e300, -1e300, -1e300};
+  for (const Shape& s : shapes) {
+    const double r = s.reach();
+    b = {std::min(b[0], s.c.x - r), std::min(b[1], s.c.y - r), std::max(b[2], s.c.x + r), std::max(b[3], s.c.y + r)};
+  }
+  return b;
+}
+bool apart(const std::array<double, 4>& a, const std::array<double, 4>& b, double margin) {
+  return a[0] > b[2] + margin || b[0] > a[2] + margin || a[1] > b[3] + margin || b[1] > a[3] + margin;
+}
+
+ReservationConflicts conflicts_of(const OperationGraph& g, const Footprints& f) {
   ReservationConflicts rc;
   const size_t nn = g.nodes.size(), ne = g.edges.size();
   // Nodes without edges (G' nodes inside two-lane corridors) are nowhere an
   // AGV can be: they conflict with nothing.
   const auto placed = [&](size_t n) { return g.degree(NodeId(n)) > 0; };
+  std::vector<Shapes> node(nn);
+  std::vector<std::array<double, 4>> node_box(nn);
+  double node_reach = 0;
+  for (size_t n = 0; n < nn; ++n) {
+    if (!placed(n)) continue;
+    node[n] = node_shapes(f, g, NodeId(n));
+    node_box[n] = bounds(node[n]);
+    for (const Shape& s : node[n]) node_reach = std::max(node_reach, s.reach());
+  }
   rc.node_conflicts.resize(nn);
   for (size_t a = 0; a < nn; ++a)
     for (size_t b = a + 1; b < nn; ++b)
-      if (placed(a) && placed(b) && distance(g.nodes[a].pos, g.nodes[b].pos) < clearance) {
+      if (placed(a) && placed(b) && distance(g.nodes[a].pos, g.nodes[b].pos) < 2 * node_reach + f.margin &&
+          f.touch(node[a], node[b])) {
         rc.node_conflicts[a].push_back(static_cast<NodeId>(b));
         rc.node_conflicts[b].push_back(static_cast<NodeId>(a));
       }
+  std::vector<Shapes> sweep(ne), samples(ne);
+  std::vector<std::vector<double>> along(ne);
+  std::vector<std::array<double, 4>> box(ne);
+  for (size_t e = 0; e < ne; ++e) {
+    sweep[e] = edge_sweep(f, g.edges[e].path);
+    samples[e] = edge_samples(f, g.edges[e].path, along[e]);
+    box[e] = bounds(samples[e]);
+  }
   rc.edge_near_nodes.resize(ne);
   for (size_t e = 0; e < ne; ++e) {
     const OpEdge& ed = g.edges[e];
     for (size_t n = 0; n < nn; ++n) {
       if (static_cast<NodeId>(n) == ed.a || static_cast<NodeId>(n) == ed.b || !placed(n)) continue;
-      const Vec2 p = g.nodes[n].pos;
-      double d = 1e300;
-      for (size_t i = 1; i < ed.path.size(); ++i) d = std::min(d, point_segment_distance(p, ed.path[i - 1], ed.path[i]));
-      if (d < clearance) rc.edge_near_nodes[e].push_back(static_cast<NodeId>(n));
+      if (!apart(box[e], node_box[n], f.margin) && f.touch(sweep[e], node[n]))
+        rc.edge_near_nodes[e].push_back(static_cast<NodeId>(n));
     }
   }
   rc.node_near_edges.resize(nn);
   for (size_t e = 0; e < ne; ++e)
     for (NodeId n : rc.edge_near_nodes[e]) rc.node_near_edges[n].push_back(static_cast<EdgeId>(e));
-  // Edge pairs: sample both paths every 0.1 m, boxes first.
-  std::vector<std::vector<Vec2>> samples(ne);
-  std::vector<std::array<double, 4>> box(ne);
-  for (size_t e = 0; e < ne; ++e) {
-    const auto& path = g.edges[e].path;
-    box[e] = {1e300, 1e300, -1e300, -1e300};
-    for (size_t i = 0; i + 1 < path.size(); ++i) {
-      const int n = std::max(1, static_cast<int>(std::ceil(distance(path[i], path[i + 1]) / 0.1)));
-      for (int k = 0; k < n; ++k) samples[e].push_back(path[i] + (static_cast<double>(k) / n) * (path[i + 1] - path[i]));
-    }
-    samples[e].push_back(path.back());
-    for (const Vec2& p : samples[e])
-      box[e] = {std::min(box[e][0], p.x), std::min(box[e][1], p.y), std::max(box[e][2], p.x), std::max(box[e][3], p.y)};
-  }
+  // Edge pairs: sample against sample, boxes first. Two AGVs within
+  // `release` of an end both edges share both hold that node (one driving
+  // to it, one that left it: operations.cpp lets it go that far on), so the
+  // node keeps them apart there.
+  const double release = 2 * f.turn + f.margin;
   rc.edge_conflicts.resize(ne);
   for (size_t e = 0; e < ne; ++e)
-    for (size_t f = e + 1; f < ne; ++f) {
-      if (box[e][0] > box[f][2] + clearance || box[f][0] > box[e][2] + clearance || box[e][1] > box[f][3] + clearance ||
-          box[f][1] > box[e][3] + clearance)
-        continue;
-      const OpEdge &x = g.edges[e], &y = g.edges[f];
+    for (size_t o = e + 1; o < ne; ++o) {
+      if (apart(box[e], box[o], f.margin)) continue;
+      const OpEdge &x = g.edges[e], &y = g.edges[o];
       NodeId shared;
       if (x.a == y.a || x.a == y.b) shared = x.a;
       if (x.b == y.a || x.b == y.b) shared = x.b;
-      const Vec2 j = shared.valid() ? g.nodes[shared].pos : Vec2{1e300, 1e300};
+      const auto near_shared = [&](const OpEdge& ed, const std::vector<double>& at, size_t i) {
+        return shared.valid() && (ed.a == shared ? at[i] : at.back() - at[i]) <= release;
+      };
       bool close = false;
-      for (const Vec2& p : samples[e]) {
-        for (const Vec2& q : samples[f])
-          if (distance(p, q) < clearance && !(distance(p, j) < clearance && distance(q, j) < clearance)) {
-            close = true;
-            break;
-          }
-        if (close) break;
+      for (size_t i = 0; i < samples[e].size() && !close; ++i) {
+        const bool near_e = near_shared(x, along[e], i);
+        for (size_t k = 0; k < samples[o].size() && !close; ++k)
+          close = f.touch(samples[e][i], samples[o][k]) && !(near_e && near_shared(y, along[o], k));
       }
       if (!close) continue;
-      rc.edge_conflicts[e].push_back(EdgeId(f));
-      rc.edge_conflicts[f].push_back(EdgeId(e));
+      rc.edge_conflicts[e].push_back(EdgeId(o));
+      rc.edge_conflicts[o].push_back(EdgeId(e));
     }
   // What keeps an AGV off an edge (the rule in the header), gathered once.
   rc.edge_blockers.resize(ne);
@@ -105,6 +237,16 @@ ReservationConflicts reservation_conflicts(const OperationGraph& g, double clear
       throw std::length_error("lane graph: too many places within the AGVs' clearance of one edge");
   }
   return rc;
+}
+
+}  // namespace
+
+ReservationConflicts reservation_conflicts(const OperationGraph& g, Vec2 size, double margin) {
+  return conflicts_of(g, {size, 0.5 * norm(size), margin});
+}
+
+ReservationConflicts reservation_conflicts(const OperationGraph& g, double clearance) {
+  return conflicts_of(g, {{0, 0}, 0.5 * clearance, 0});
 }
 
 void ReservationTable::Summary::add(int32_t v) {

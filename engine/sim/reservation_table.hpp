@@ -12,8 +12,11 @@
 namespace wire::engine {
 
 // Which places two AGVs may not hold at once (one rule, shared with the
-// reservations that keep bodies apart): nodes closer than `clearance`, and
-// nodes within it of an edge's inner part.
+// reservations that keep bodies apart): places where their footprints could
+// come closer than a margin. An AGV faces along the edge it drives, and on a
+// node along one of the node's edges or turning in place between two of them
+// (the least turn: a rectangle turned half round is itself), so its
+// footprints there are those rectangles, not the circle of its diagonal.
 struct ReservationConflicts {
   IdVec<NodeId, std::vector<NodeId>> node_conflicts;
   IdVec<EdgeId, std::vector<NodeId>> edge_near_nodes;
@@ -32,6 +35,9 @@ struct ReservationConflicts {
   IdVec<EdgeId, std::vector<EdgeId>> edge_blocking_edges;  // edges whose driver keeps others off the edge
   IdVec<EdgeId, std::vector<EdgeId>> edge_blocks;          // the inverse
 };
+// For AGVs of footprint `size` (m), kept `margin` (m) apart.
+ReservationConflicts reservation_conflicts(const OperationGraph& g, Vec2 size, double margin);
+// For round AGVs: centres closer than `clearance` conflict.
 ReservationConflicts reservation_conflicts(const OperationGraph& g, double clearance);
 
 // Holders per (step, node) and (step, edge), plus, per place and step, a

@@ -38,7 +38,7 @@ SimContext::SimContext(const Scenario& sc, const Layout& lay) : s(sc), L(lay) {
   agv_clearance = engine::agv_clearance(s);
   agv_half_diagonal = 0.5 * std::hypot(s.fleet.size.x, s.fleet.size.y);
   responder_half_diagonal = 0.5 * std::hypot(s.responders.size.x, s.responders.size.y);
-  conflicts = reservation_conflicts(L.lanes.g, agv_clearance);
+  conflicts = reservation_conflicts(L.lanes.g, {s.fleet.size.x, s.fleet.size.y}, kAgvMargin);
   lane_index = LaneIndex(L.lanes.g);
   traffic = make_traffic_map(L.lanes.g, conflicts, &L.lanes.one_way, &L.lanes.junction, s.fleet.max_speed, k.plan_step,
                              k.plan_window);

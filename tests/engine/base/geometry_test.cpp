@@ -27,6 +27,20 @@ TEST(Geometry, PenetrationOfBoxes) {
   EXPECT_NEAR(penetration(a, d), 0.1, 1e-9);
 }
 
+TEST(Geometry, RectDistanceByHand) {
+  const Vec2 agv{0.9, 0.7};
+  // Nose to tail on one line, 0.3 m apart; side by side, 0.2 m apart.
+  EXPECT_NEAR(rect_distance({0, 0}, agv, 0, {1.2, 0}, agv, 0), 0.3, 1e-12);
+  EXPECT_NEAR(rect_distance({0, 0}, agv, 0, {0.3, 0.9}, agv, M_PI), 0.2, 1e-12);
+  EXPECT_EQ(rect_distance({0, 0}, agv, 0, {0.5, 0.2}, agv, 0.3), 0.0);  // overlapping
+  // A unit square turned 45 degrees, its corner 0.1 m off the other's face:
+  // centre at 0.5 + 0.1 + sqrt(0.5).
+  EXPECT_NEAR(rect_distance({0, 0}, {1, 1}, 0, {0.6 + std::sqrt(0.5), 0.3}, {1, 1}, M_PI / 4), 0.1, 1e-12);
+  // A segment (no width) and a point (no extent) 0.25 m beyond its end.
+  EXPECT_NEAR(rect_distance({0, 0}, {2, 0}, 0, {1.25, 0}, {0, 0}, 0), 0.25, 1e-12);
+  EXPECT_NEAR(rect_distance({0, 0}, {2, 0}, M_PI / 2, {0.3, 0.4}, {0, 0}, 0), 0.3, 1e-12);
+}
+
 TEST(Geometry, ConvexHullDropsInteriorAndCollinearPoints) {
   const ConvexPolygon h = convex_hull({{0, 0}, {1, 0}, {2, 0}, {2, 2}, {0, 2}, {1, 1}, {0, 1}});
   ASSERT_EQ(h.points.size(), 4u);
