@@ -72,6 +72,13 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
   // Per G' node inside a two-lane corridor: its lane nodes (toward the
   // corridor's higher end, and back).
   std::vector<std::pair<NodeId, NodeId>> lane_of(gp.nodes.size());
+  // Per G' node: the two-lane corridors ending there, each by the last node
+  // of its lane coming in and the first of its lane going out (with the
+  // nodes before and after them, for the headings).
+  struct LaneEnd {
+    NodeId in_from, in, out, out_to;
+  };
+  std::vector<std::vector<LaneEnd>> ends_at(gp.nodes.size());
   for (const Corridor& c : corridors(gp)) {
     const size_t k = c.nodes.size();
     if (k < 3 || c.nodes.front() == c.nodes.back()) {
@@ -152,6 +159,8 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
       add_edge(L, ahead[i], ahead[i + 1], true);
       add_edge(L, back[i + 1], back[i], true);
     }
+    ends_at[c.nodes[0].index()].push_back({back[2], back[1], ahead[1], ahead[2]});
+    ends_at[c.nodes[k - 1].index()].push_back({ahead[k - 3], ahead[k - 2], back[k - 2], back[k - 3]});
     // Crossings from lane to lane at every node, so a shelf on the far side
     // is a crossing away, not a lap round the block. An AGV turns in place
     // onto a crossing and off it (backing out where that is the shorter way
@@ -178,6 +187,22 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
       }
     }
   }
+  // Where two-lane corridors meet, each lane coming in runs on to each lane
+  // going out of another corridor by its own short cut, where the AGV's
+  // footprint fits it and its turns, so that AGVs turning different ways
+  // cross paths only where their footprints do, not all at one node (the
+  // lanes still meet there too, for the ways of G' that end there).
+  for (const std::vector<LaneEnd>& ends : ends_at)
+    for (const LaneEnd& from : ends)
+      for (const LaneEnd& to : ends) {
+        if (&from == &to) continue;
+        const Vec2 a = L.g.nodes[from.in].pos, b = L.g.nodes[to.out].pos;
+        const double across = heading(a, b);
+        if (segment_on_mask(r.grid, agv_free, a, b, 0.1) && agv.drive(a, b).clear() &&
+            agv.turn(a, heading(L.g.nodes[from.in_from].pos, a), across).clear() &&
+            agv.turn(b, across, heading(b, L.g.nodes[to.out_to].pos)).clear())
+          add_edge(L, from.in, to.out, true);
+      }
   // What stays of G': its edges outside two-lane corridors, two-way, where
   // the AGV's footprint, aligned with each piece of the way and turning
   // between them, stays clear (a spur to a face in a tight corner may fit

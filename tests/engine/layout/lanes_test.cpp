@@ -51,32 +51,44 @@ TEST_P(ShippedLanes, DrivableEverywhereApartAndOnTheFloor) {
       const SweepHit h = agv.drive(ed.path[k], ed.path[k + 1]);
       EXPECT_TRUE(h.clear()) << GetParam() << ": " << h.depth << " m into solid " << h.solid << " at " << h.at.x << ", " << h.at.y;
     }
-  // A lane's edges are one-way and join the lane copies of two G' nodes; a
-  // crossing from lane to lane is two-way, and an AGV turning in place onto
-  // it and off it at either end keeps its corners off the racks.
-  const auto lane_heading_at = [&](NodeId n) {
-    for (auto l = lanes.g.links_begin(n); l != lanes.g.links_end(n); ++l)
-      if (lanes.one_way[l->edge.index()]) return heading(lanes.g.nodes[lanes.g.edges[l->edge].a].pos, lanes.g.nodes[lanes.g.edges[l->edge].b].pos);
-    return 0.0;
-  };
-  int crossings = 0;
+  // A lane's edges are one-way and join the lane copies of two G' nodes
+  // (neighbours along a corridor, or where corridors meet, the end of a lane
+  // coming in and the start of one going out); a crossing from lane to lane
+  // is two-way.
+  int crossings = 0, short_cuts = 0;
   for (size_t e = 0; e < lanes.g.edges.size(); ++e) {
     const OpEdge& ed = lanes.g.edges[e];
-    const bool lane = ed.a.index() >= first_lane && ed.b.index() >= first_lane;
-    if (!lane) continue;
-    if (lanes.one_way[e]) {
-      EXPECT_NE(lanes.gp_node[ed.a], lanes.gp_node[ed.b]) << GetParam() << ": edge " << e;
+    if (ed.a.index() < first_lane || ed.b.index() < first_lane) continue;
+    if (!lanes.one_way[e]) {
+      ++crossings;
       continue;
     }
-    ++crossings;
-    const Vec2 a = lanes.g.nodes[ed.a].pos, b = lanes.g.nodes[ed.b].pos;
-    for (const auto& [at, lane_yaw] : {std::pair{a, lane_heading_at(ed.a)}, std::pair{b, lane_heading_at(ed.b)}}) {
-      const SweepHit h = agv.turn(at, lane_yaw, heading(a, b));
-      EXPECT_TRUE(h.clear()) << GetParam() << ": crossing " << e << " turns " << h.depth << " m into solid " << h.solid << " at "
-                             << at.x << ", " << at.y;
-    }
+    EXPECT_NE(lanes.gp_node[ed.a], lanes.gp_node[ed.b]) << GetParam() << ": edge " << e;
+    bool neighbours = false;
+    for (auto l = L.gp.links_begin(lanes.gp_node[ed.a]); l != L.gp.links_end(lanes.gp_node[ed.a]); ++l)
+      neighbours = neighbours || l->node == lanes.gp_node[ed.b];
+    short_cuts += !neighbours;
   }
   EXPECT_GT(crossings, 0) << GetParam();
+  EXPECT_GT(short_cuts, 0) << GetParam();
+  // An AGV turns in place from the way it came in to the way on (the least
+  // turn: it may back out) at every lane node, its corners off the racks.
+  const auto way = [&](EdgeId e, NodeId from) {
+    const auto& path = lanes.g.edges[e].path;
+    return lanes.g.edges[e].a == from ? heading(path[0], path[1]) : heading(path.back(), path[path.size() - 2]);
+  };
+  for (size_t n = first_lane; n < lanes.g.nodes.size(); ++n) {
+    const NodeId at(n);
+    for (auto in = lanes.g.links_begin(at); in != lanes.g.links_end(at); ++in) {
+      if (!lanes.drivable(in->edge, in->node)) continue;
+      for (auto on = lanes.g.links_begin(at); on != lanes.g.links_end(at); ++on) {
+        if (!lanes.drivable(on->edge, at) || on->edge == in->edge) continue;
+        const SweepHit h = agv.turn(lanes.g.nodes[at].pos, way(in->edge, at) + M_PI, way(on->edge, at));
+        EXPECT_TRUE(h.clear()) << GetParam() << ": node " << n << " turning from edge " << in->edge << " onto " << on->edge
+                               << " goes " << h.depth << " m into solid " << h.solid;
+      }
+    }
+  }
   // A shelf inside a two-lane corridor is served from the lane on its side.
   for (size_t i = 0; i < s.shelves.size(); ++i) {
     const NodeId n = lanes.shelf_node[i], g = lanes.gp_node[n];
