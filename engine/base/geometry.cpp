@@ -101,13 +101,11 @@ double penetration(const ConvexPolygon& a, const ConvexPolygon& b) {
                   min_overlap_on_edges(b.points, a.points, b.points));
 }
 
-namespace {
 // oriented_rect's corners without the heap: these run per pair per step.
 std::array<Vec2, 4> rect_corners(Vec2 c, Vec2 s, double yaw) {
   const double hx = 0.5 * s.x, hy = 0.5 * s.y;
   return {c + rotate({-hx, -hy}, yaw), c + rotate({hx, -hy}, yaw), c + rotate({hx, hy}, yaw), c + rotate({-hx, hy}, yaw)};
 }
-}  // namespace
 
 double rect_penetration(Vec2 ca, Vec2 sa, double ya, Vec2 cb, Vec2 sb, double yb) {
   const std::array<Vec2, 4> a = rect_corners(ca, sa, ya), b = rect_corners(cb, sb, yb);
@@ -127,19 +125,20 @@ double point_segment_distance(Vec2 p, Vec2 a, Vec2 b) {
   return distance(p, a + t * d);
 }
 
-double rect_distance(Vec2 ca, Vec2 sa, double ya, Vec2 cb, Vec2 sb, double yb) {
-  const std::array<Vec2, 4> a = rect_corners(ca, sa, ya), b = rect_corners(cb, sb, yb);
-  // Apart along one of the four sides' directions, or overlapping.
-  const auto apart = [&](Vec2 axis) {
+double rect_distance(const std::array<Vec2, 4>& a, Vec2 ua, const std::array<Vec2, 4>& b, Vec2 ub, double enough) {
+  // The widest gap along the four sides' directions: the distance if they
+  // overlap along none of them (0), else a lower bound of it.
+  double gap = -1e300;
+  for (const Vec2 axis : {ua, Vec2{-ua.y, ua.x}, ub, Vec2{-ub.y, ub.x}}) {
     double lo_a = 1e300, hi_a = -1e300, lo_b = 1e300, hi_b = -1e300;
     for (int i = 0; i < 4; ++i) {
       lo_a = std::min(lo_a, dot(a[i], axis)), hi_a = std::max(hi_a, dot(a[i], axis));
       lo_b = std::min(lo_b, dot(b[i], axis)), hi_b = std::max(hi_b, dot(b[i], axis));
     }
-    return hi_a < lo_b || hi_b < lo_a;
-  };
-  const Vec2 ua = rotate({1, 0}, ya), ub = rotate({1, 0}, yb);
-  if (!apart(ua) && !apart({-ua.y, ua.x}) && !apart(ub) && !apart({-ub.y, ub.x})) return 0;
+    gap = std::max(gap, std::max(lo_b - hi_a, lo_a - hi_b));
+    if (gap >= enough) return gap;
+  }
+  if (gap < 0) return 0;
   double d = 1e300;
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j) {
@@ -147,6 +146,10 @@ double rect_distance(Vec2 ca, Vec2 sa, double ya, Vec2 cb, Vec2 sb, double yb) {
       d = std::min(d, point_segment_distance(b[i], a[j], a[(j + 1) % 4]));
     }
   return d;
+}
+
+double rect_distance(Vec2 ca, Vec2 sa, double ya, Vec2 cb, Vec2 sb, double yb) {
+  return rect_distance(rect_corners(ca, sa, ya), rotate({1, 0}, ya), rect_corners(cb, sb, yb), rotate({1, 0}, yb));
 }
 
 bool triangle_overlaps_box(const std::array<Vec2, 3>& tri, const Aabb2& box, double eps) {

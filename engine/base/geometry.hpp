@@ -78,6 +78,12 @@ double point_segment_distance(Vec2 p, Vec2 a, Vec2 b);
 // Distance between two oriented rectangles (centre, extent, yaw), 0 where
 // they overlap; an extent may be 0 (a segment, a point).
 double rect_distance(Vec2 ca, Vec2 sa, double ya, Vec2 cb, Vec2 sb, double yb);
+// The same from their corners (rect_corners) and unit x axes, for rectangles
+// met many times; where they are `enough` apart or more it may stop there
+// and return a smaller distance that is still at least `enough`.
+std::array<Vec2, 4> rect_corners(Vec2 centre, Vec2 size, double yaw_rad);
+double rect_distance(const std::array<Vec2, 4>& a, Vec2 ua, const std::array<Vec2, 4>& b, Vec2 ub,
+                     double enough = 1e300);
 
 // Same test for a triangle against an axis-aligned square (for rasterising).
 bool triangle_overlaps_box(const std::array<Vec2, 3>& tri, const Aabb2& box, double eps);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "engine/sim/lane_index.hpp"
+
 namespace wire::engine {
 
 namespace {
@@ -12,9 +14,13 @@ namespace {
 // Where an AGV may be: a rectangle of extent `ext` turned by `yaw`, grown by
 // `round` all round (a circle when the extent is 0).
 struct Shape {
-  Vec2 c, ext;
-  double yaw = 0, round = 0;
-  double reach() const { return 0.5 * norm(ext) + round; }  // from c, at most
+  Vec2 c;
+  double reach = 0, round = 0;  // reach: from c, at most
+  std::array<Vec2, 4> corners;  // the rectangle's, kept: each is met many times
+  Vec2 axis;                    // its x axis
+  Shape(Vec2 centre, Vec2 ext, double yaw, double grown)
+      : c(centre), reach(0.5 * norm(ext) + grown), round(grown), corners(rect_corners(centre, ext, yaw)),
+        axis(rotate({1, 0}, yaw)) {}
 };
 using Shapes = std::vector<Shape>;
 
@@ -35,12 +41,13 @@ struct Footprints {
   bool rect() const { return size.x > 0; }
   Shape any_way(Vec2 p) const { return {p, {0, 0}, 0, turn}; }
   Shape facing(Vec2 p, double heading) const { return rect() ? Shape{p, size, heading, 0} : any_way(p); }
-  // Driving from p to q, facing along.
-  Shape along(Vec2 p, Vec2 q) const {
+  // Driving from p to q, facing along (centred on `at`, their middle unless told).
+  Shape along(Vec2 p, Vec2 q) const { return along(p, q, 0.5 * (p + q)); }
+  Shape along(Vec2 p, Vec2 q, Vec2 at) const {
     const Vec2 d = q - p;
     const double yaw = std::atan2(d.y, d.x);
-    if (!rect()) return {0.5 * (p + q), {norm(d), 0}, yaw, turn};
-    return {0.5 * (p + q), {norm(d) + size.x, size.y}, yaw, 0};
+    if (!rect()) return {at, {norm(d), 0}, yaw, turn};
+    return {at, {norm(d) + size.x, size.y}, yaw, 0};
   }
   // Turning in place at p from one heading to another.
   void turning(Vec2 p, double from, double to, Shapes& out) const {
@@ -50,8 +57,9 @@ struct Footprints {
     for (int k = 0; k <= n; ++k) out.push_back(facing(p, from + by * k / n));
   }
   bool touch(const Shape& a, const Shape& b) const {
-    if (distance(a.c, b.c) >= a.reach() + b.reach() + margin) return false;
-    return rect_distance(a.c, a.ext, a.yaw, b.c, b.ext, b.yaw) - a.round - b.round < margin;
+    if (distance(a.c, b.c) >= a.reach + b.reach + margin) return false;
+    const double apart = margin + a.round + b.round;
+    return rect_distance(a.corners, a.axis, b.corners, b.axis, apart) < apart;
   }
   bool touch(const Shapes& a, const Shape& b) const {
     return std::any_of(a.begin(), a.end(), [&](const Shape& x) { return touch(x, b); });
@@ -110,10 +118,9 @@ Shapes edge_samples(const Footprints& f, const std::vector<Vec2>& path, std::vec
     const double len = distance(path[i], path[i + 1]);
     const int n = std::max(1, static_cast<int>(std::ceil(len / 0.1)));
     for (int k = 0; k < n; ++k) {
+      // Centred on the sample, reaching half a step either way.
       const Vec2 p = path[i] + (static_cast<double>(k) / n) * (path[i + 1] - path[i]);
-      Shape s = f.along(p, path[i] + (static_cast<double>(k + 1) / n) * (path[i + 1] - path[i]));
-      s.c = p;  // centred on the sample, reaching half a step either way
-      out.push_back(s);
+      out.push_back(f.along(p, path[i] + (static_cast<double>(k + 1) / n) * (path[i + 1] - path[i]), p));
       along.push_back(run + len * k / n);
     }
     run += len;
@@ -126,7 +133,7 @@ Shapes edge_samples(const Footprints& f, const std::vector<Vec2>& path, std::vec
 std::array<double, 4> bounds(const Shapes& shapes) {
   std::array<double, 4> b = {1e300, 1e300, -1e300, -1e300};
   for (const Shape& s : shapes) {
-    const double r = s.reach();
+    const double r = s.reach;
     b = {std::min(b[0], s.c.x - r), std::min(b[1], s.c.y - r), std::max(b[2], s.c.x + r), std::max(b[3], s.c.y + r)};
   }
   return b;
@@ -148,31 +155,45 @@ ReservationConflicts conflicts_of(const OperationGraph& g, const Footprints& f) 
     if (!placed(n)) continue;
     node[n] = node_shapes(f, g, NodeId(n));
     node_box[n] = bounds(node[n]);
-    for (const Shape& s : node[n]) node_reach = std::max(node_reach, s.reach());
+    for (const Shape& s : node[n]) node_reach = std::max(node_reach, s.reach);
   }
-  rc.node_conflicts.resize(nn);
-  for (size_t a = 0; a < nn; ++a)
-    for (size_t b = a + 1; b < nn; ++b)
-      if (placed(a) && placed(b) && distance(g.nodes[a].pos, g.nodes[b].pos) < 2 * node_reach + f.margin &&
-          f.touch(node[a], node[b])) {
-        rc.node_conflicts[a].push_back(static_cast<NodeId>(b));
-        rc.node_conflicts[b].push_back(static_cast<NodeId>(a));
-      }
   std::vector<Shapes> sweep(ne), samples(ne);
   std::vector<std::vector<double>> along(ne);
   std::vector<std::array<double, 4>> box(ne);
+  double sample_reach = 0;
   for (size_t e = 0; e < ne; ++e) {
     sweep[e] = edge_sweep(f, g.edges[e].path);
     samples[e] = edge_samples(f, g.edges[e].path, along[e]);
     box[e] = bounds(samples[e]);
+    for (const Shape& s : samples[e]) sample_reach = std::max(sample_reach, s.reach);
   }
+  // Only what lies near can conflict: candidates from a grid, in id order
+  // (the lists come out as a walk over every pair would give them).
+  const LaneIndex index(g);
+  std::vector<NodeId> near_nodes;
+  std::vector<EdgeId> near_edges;
+  rc.node_conflicts.resize(nn);
+  for (size_t a = 0; a < nn; ++a) {
+    if (!placed(a)) continue;
+    index.query(g.nodes[a].pos, g.nodes[a].pos, 2 * node_reach + f.margin, near_nodes, near_edges);
+    for (NodeId b : near_nodes)
+      if (b.index() > a && placed(b.index()) && f.touch(node[a], node[b.index()])) {
+        rc.node_conflicts[a].push_back(b);
+        rc.node_conflicts[b].push_back(static_cast<NodeId>(a));
+      }
+  }
+  // And near an edge: nodes, and edges whose paths' boxes come within both
+  // footprints' reach.
+  std::vector<std::vector<EdgeId>> edge_candidates(ne);
   rc.edge_near_nodes.resize(ne);
   for (size_t e = 0; e < ne; ++e) {
     const OpEdge& ed = g.edges[e];
-    for (size_t n = 0; n < nn; ++n) {
-      if (static_cast<NodeId>(n) == ed.a || static_cast<NodeId>(n) == ed.b || !placed(n)) continue;
-      if (!apart(box[e], node_box[n], f.margin) && f.touch(sweep[e], node[n]))
-        rc.edge_near_nodes[e].push_back(static_cast<NodeId>(n));
+    index.query({box[e][0], box[e][1]}, {box[e][2], box[e][3]}, std::max(node_reach, sample_reach) + f.margin, near_nodes,
+                edge_candidates[e]);
+    for (NodeId n : near_nodes) {
+      if (n == ed.a || n == ed.b || !placed(n.index())) continue;
+      if (!apart(box[e], node_box[n.index()], f.margin) && f.touch(sweep[e], node[n.index()]))
+        rc.edge_near_nodes[e].push_back(n);
     }
   }
   rc.node_near_edges.resize(nn);
@@ -185,8 +206,9 @@ ReservationConflicts conflicts_of(const OperationGraph& g, const Footprints& f) 
   const double release = 2 * f.turn + f.margin;
   rc.edge_conflicts.resize(ne);
   for (size_t e = 0; e < ne; ++e)
-    for (size_t o = e + 1; o < ne; ++o) {
-      if (apart(box[e], box[o], f.margin)) continue;
+    for (EdgeId candidate : edge_candidates[e]) {
+      const size_t o = candidate.index();
+      if (o <= e || apart(box[e], box[o], f.margin)) continue;
       const OpEdge &x = g.edges[e], &y = g.edges[o];
       NodeId shared;
       if (x.a == y.a || x.a == y.b) shared = x.a;
