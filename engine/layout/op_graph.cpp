@@ -26,7 +26,7 @@ namespace {
 
 using Item = std::pair<double, NodeId>;
 
-void dijkstra(const OperationGraph& g, NodeId from, NodeId stop_at, OperationGraph::StepFilter step_ok,
+void dijkstra(const OperationGraph& g, NodeId from, OperationGraph::StepFilter step_ok,
               NodeDistances& dist, IdVec<NodeId, NodeId>& prev, std::vector<Item>& heap) {
   dist.assign(g.nodes.size(), std::numeric_limits<double>::infinity());
   prev.assign(g.nodes.size(), kNoNode);
@@ -43,7 +43,6 @@ void dijkstra(const OperationGraph& g, NodeId from, NodeId stop_at, OperationGra
     const auto [d, n] = heap.back();
     heap.pop_back();
     if (d > dist[n]) continue;
-    if (n == stop_at) return;
     for (auto l = g.links_begin(n); l != g.links_end(n); ++l) {
       if (step_ok && !step_ok(n, *l)) continue;
       const double nd = d + g.edges[l->edge].length;
@@ -56,10 +55,60 @@ void dijkstra(const OperationGraph& g, NodeId from, NodeId stop_at, OperationGra
   }
 }
 
+// The same toward one node, ordered by distance so far plus the straight
+// line on (A*: a path's length is never shorter than its chord), stopping
+// there; on a large floor it looks at a fraction of the graph.
+void shortest_to(const OperationGraph& g, NodeId from, NodeId to, OperationGraph::StepFilter step_ok,
+                 SearchScratch& scratch) {
+  NodeDistances& dist = scratch.dist;
+  IdVec<NodeId, NodeId>& prev = scratch.prev;
+  std::vector<Item>& heap = scratch.heap;
+  std::vector<NodeId>& touched = scratch.touched;
+  // Undo only what the last path search wrote (a full reset per search was
+  // a tenth of the 3,200-shelf hall's time); anything else starts afresh.
+  const double inf = std::numeric_limits<double>::infinity();
+  if (dist.size() == g.nodes.size() && prev.size() == g.nodes.size() && !touched.empty()) {
+    for (NodeId n : touched) dist[n] = inf, prev[n] = kNoNode;
+  } else {
+    dist.assign(g.nodes.size(), inf);
+    prev.assign(g.nodes.size(), kNoNode);
+  }
+  touched.clear();
+  heap.clear();
+  const Vec2 goal = g.nodes[to].pos;
+  const auto h = [&](NodeId n) { return distance(g.nodes[n].pos, goal); };
+  const auto cmp = std::greater<Item>();
+  const auto push = [&](Item it) {
+    heap.push_back(it);
+    std::push_heap(heap.begin(), heap.end(), cmp);
+  };
+  dist[from] = 0;
+  touched.push_back(from);
+  push({h(from), from});
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), cmp);
+    const auto [f, n] = heap.back();
+    heap.pop_back();
+    if (f > dist[n] + h(n)) continue;  // a shorter way here came since
+    if (n == to) return;
+    for (auto l = g.links_begin(n); l != g.links_end(n); ++l) {
+      if (step_ok && !step_ok(n, *l)) continue;
+      const double nd = dist[n] + g.edges[l->edge].length;
+      if (nd < dist[l->node] || (nd == dist[l->node] && n < prev[l->node])) {
+        if (dist[l->node] == inf) touched.push_back(l->node);
+        dist[l->node] = nd;
+        prev[l->node] = n;
+        push({nd + h(l->node), l->node});
+      }
+    }
+  }
+}
+
 }  // namespace
 
 void OperationGraph::distances_by(NodeId from, NodeDistances& out, SearchScratch& scratch, StepFilter step_ok) const {
-  dijkstra(*this, from, kNoNode, step_ok, out, scratch.prev, scratch.heap);
+  dijkstra(*this, from, step_ok, out, scratch.prev, scratch.heap);
+  scratch.touched.clear();  // `out` may be scratch.dist: the next path search starts afresh
 }
 
 void OperationGraph::distances_from(NodeId from, NodeDistances& out, SearchScratch& scratch,
@@ -88,9 +137,8 @@ void OperationGraph::shortest_path_by(NodeId from, NodeId to, std::vector<NodeId
     path.push_back(from);
     return;
   }
-  NodeDistances& dist = scratch.dist;
   IdVec<NodeId, NodeId>& prev = scratch.prev;
-  dijkstra(*this, from, to, step_ok, dist, prev, scratch.heap);
+  shortest_to(*this, from, to, step_ok, scratch);
   if (prev[to] == kNoNode) return;
   for (NodeId n = to; n != kNoNode; n = prev[n]) path.push_back(n);
   std::reverse(path.begin(), path.end());

@@ -54,6 +54,7 @@ struct SearchScratch {
   std::vector<std::pair<double, NodeId>> heap;
   IdVec<NodeId, double> dist;
   IdVec<NodeId, NodeId> prev;
+  std::vector<NodeId> touched;  // where a path search wrote dist and prev (the next one undoes only those)
 };
 
 // Path lengths from a node, per node (infinity when unreachable).
