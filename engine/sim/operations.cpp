@@ -294,6 +294,34 @@ void mark_responders(const SimContext& c, const SimState& st, SimScratch& sc, co
 }
 
 // One planning round for the whole fleet, from where each AGV is now.
+constexpr int kStationQueue = 4;
+
+// A station takes kStationQueue AGVs on their way to it at a time, the
+// nearest by route; the others stand where they are and give way (planned as
+// idle) until their turn. Unbounded, 24 of 30 AGVs in the 3,200-shelf hall
+// queued along one station's ways in, the AGV on it could not get out, and
+// nothing moved from t = 2,040 s of a 3,600 s episode (docs/model.md, "Traffic").
+void queue_for_stations(const SimContext& c, const SimState& st, std::vector<TrafficAgent>& agents) {
+  const OperationGraph& g = c.L.lanes.g;
+  const auto queued = [&](size_t i, NodeId s) {
+    return agents[i].goal == s && st.agvs[i].dwell <= 0 && agents[i].at != s && !st.agvs[i].failed;
+  };
+  for (size_t i = 0; i < agents.size(); ++i) {
+    const NodeId s = agents[i].goal;
+    if (!s.valid() || !(g.nodes[s].roles & kStation) || !queued(i, s)) continue;
+    int ahead = 0;
+    for (size_t j = 0; j < agents.size(); ++j) {
+      if (j == i || !queued(j, s)) continue;
+      const size_t ri = st.agvs[i].route.size(), rj = st.agvs[j].route.size();
+      ahead += rj < ri || (rj == ri && j < i);
+    }
+    if (ahead >= kStationQueue) {
+      agents[i].goal = agents[i].at;
+      agents[i].idle = true;
+    }
+  }
+}
+
 void plan_traffic(const SimContext& c, SimState& st, SimScratch& sc) {
   clear_the_ways(c, st, sc);
   const double step = c.traffic.step, v = c.s.fleet.max_speed;
@@ -317,6 +345,7 @@ void plan_traffic(const SimContext& c, SimState& st, SimScratch& sc) {
     t.rank = a.task.valid() ? a.goal_since : 1e12 + static_cast<double>(i);
     t.idle = !a.task.valid();
   }
+  queue_for_stations(c, st, agents);
   for (const Responder& r : st.responders)
     if (r.held_by.valid()) agents[r.held_by.index()].make_way = true;
   // What each AGV driving through already holds of its old plan's next visit.
