@@ -293,7 +293,6 @@ void mark_responders(const SimContext& c, const SimState& st, SimScratch& sc, co
   }
 }
 
-// One planning round for the whole fleet, from where each AGV is now.
 constexpr int kStationQueue = 4;
 
 // A station takes kStationQueue AGVs on their way to it at a time, the
@@ -322,6 +321,7 @@ void queue_for_stations(const SimContext& c, const SimState& st, std::vector<Tra
   }
 }
 
+// One planning round for the whole fleet, from where each AGV is now.
 void plan_traffic(const SimContext& c, SimState& st, SimScratch& sc) {
   clear_the_ways(c, st, sc);
   const double step = c.traffic.step, v = c.s.fleet.max_speed;
