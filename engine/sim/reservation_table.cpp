@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "engine/layout/sweep.hpp"
 #include "engine/sim/lane_index.hpp"
 
 namespace wire::engine {
@@ -24,7 +25,6 @@ struct Shape {
 };
 using Shapes = std::vector<Shape>;
 
-double heading_of(Vec2 from, Vec2 to) { return std::atan2(to.y - from.y, to.x - from.x); }
 // A rectangle turned half round is itself, and an AGV may back out (as the
 // lanes' sweeps have it, sweep.cpp): the least turn between two headings'
 // footprints is at most a right angle.
@@ -78,7 +78,7 @@ Shapes node_shapes(const Footprints& f, const OperationGraph& g, NodeId n) {
   std::vector<double> ways;
   for (auto l = g.links_begin(n); l != g.links_end(n); ++l) {
     const auto& path = g.edges[l->edge].path;
-    ways.push_back(g.edges[l->edge].a == n ? heading_of(path[0], path[1]) : heading_of(path.back(), path[path.size() - 2]));
+    ways.push_back(g.edges[l->edge].a == n ? heading(path[0], path[1]) : heading(path.back(), path[path.size() - 2]));
   }
   Shapes out;
   for (size_t i = 0; i < ways.size(); ++i) {
@@ -95,7 +95,7 @@ Shapes edge_sweep(const Footprints& f, const std::vector<Vec2>& path) {
   Shapes out;
   for (size_t i = 0; i + 1 < path.size(); ++i) {
     if (i > 0) {
-      const double a = heading_of(path[i - 1], path[i]), b = heading_of(path[i], path[i + 1]);
+      const double a = heading(path[i - 1], path[i]), b = heading(path[i], path[i + 1]);
       if (std::abs(turn_between(a, b)) > kStraight) f.turning(path[i], a, b, out);
     }
     out.push_back(f.along(path[i], path[i + 1]));
@@ -111,7 +111,7 @@ Shapes edge_samples(const Footprints& f, const std::vector<Vec2>& path, std::vec
   double run = 0;
   for (size_t i = 0; i + 1 < path.size(); ++i) {
     if (i > 0) {
-      const double a = heading_of(path[i - 1], path[i]), b = heading_of(path[i], path[i + 1]);
+      const double a = heading(path[i - 1], path[i]), b = heading(path[i], path[i + 1]);
       if (std::abs(turn_between(a, b)) > kStraight) f.turning(path[i], a, b, out);
       along.resize(out.size(), run);
     }
@@ -125,7 +125,7 @@ Shapes edge_samples(const Footprints& f, const std::vector<Vec2>& path, std::vec
     }
     run += len;
   }
-  out.push_back(f.facing(path.back(), heading_of(path[path.size() - 2], path.back())));
+  out.push_back(f.facing(path.back(), heading(path[path.size() - 2], path.back())));
   along.push_back(run);
   return out;
 }
