@@ -51,6 +51,7 @@ EpisodeMetrics compute_metrics(const SimContext& c, const SimState& st) {
   m.responder_held_seconds = k.responder_held_seconds;
   m.agv_held_seconds = k.agv_held_seconds;
   m.agv_wait_share = k.agv_task_seconds > 0 ? k.agv_wait_seconds / k.agv_task_seconds : 0;
+  m.agv_longest_stand = k.agv_longest_stand;
   m.agv_metres_per_op = k.ops_done > 0 ? k.agv_metres / k.ops_done : 0;
   m.sim_time = st.time;
   m.blew_up = st.blew_up ? 1 : 0;
@@ -83,6 +84,7 @@ std::vector<std::pair<std::string, double>> metric_list(const EpisodeMetrics& m)
           {"responder_held_seconds", m.responder_held_seconds},
           {"agv_held_seconds", m.agv_held_seconds},
           {"agv_wait_share", m.agv_wait_share},
+          {"agv_longest_stand", m.agv_longest_stand},
           {"agv_metres_per_op", m.agv_metres_per_op},
           {"sim_time", m.sim_time},
           {"blew_up", m.blew_up}};

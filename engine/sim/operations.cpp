@@ -577,14 +577,20 @@ void drive_agvs(const SimContext& c, SimState& st, SimScratch& sc, PhysicsWorld&
       if (a.place.from == a.goal && (a.mode == AgvMode::to_pickup || a.mode == AgvMode::to_dropoff || a.mode == AgvMode::parking)) {
         arrive(c, st, world, id);
         a.waited = 0;
+        a.stood = 0;
         continue;
       }
       if (!take_next(c, st, sc, id)) {
         if (a.mode != AgvMode::idle) a.waited += dt;
-        if (a.task.valid()) st.counters.agv_wait_seconds += dt;
+        if (a.task.valid()) {
+          st.counters.agv_wait_seconds += dt;
+          a.stood += dt;
+          st.counters.agv_longest_stand = std::max(st.counters.agv_longest_stand, a.stood);
+        }
         continue;
       }
       const Visit& v = st.traffic.visits(i)[static_cast<size_t>(a.visit) + 1];
+      a.stood = 0;
       ++a.visit;
       a.reached = false;
       a.moving = true;

@@ -86,6 +86,34 @@ TEST(Simulation, WithoutIncidentsEveryTaskFinishesAndAgvsNeverTouch) {
   }
 }
 
+// agv_longest_stand against what an observer sees: the longest run of
+// decision steps over which an AGV with work, not handling, kept its place.
+// Layout C's episode 7 of seed 42 (wire simulate's) holds a jam of about 100 s.
+TEST(Simulation, LongestStandIsTheLongestAnAgvWithWorkStoodStill) {
+  const char* file = "layout-c-3x6.yaml";
+  const Scenario s = test::parse(without_incidents(file, 40, 300), test::repo_path(std::string("scenarios/") + file));
+  Simulation sim(Model::make(s));
+  sim.reset(episode_seed(42, 0, 7));
+  HeuristicPolicy p(PolicyKind::idle);
+  std::vector<Vec2> last(sim.state().agvs.size());
+  std::vector<double> since(sim.state().agvs.size(), -1);
+  double longest = 0;
+  while (!sim.done()) {
+    sim.step(p.act(sim));
+    for (size_t i = 0; i < last.size(); ++i) {
+      const Agv& a = sim.state().agvs[i];
+      const bool standing = a.task.valid() && a.dwell <= 0 && distance(a.pos, last[i]) < 1e-9;
+      if (!standing) since[i] = -1;
+      else if (since[i] < 0) since[i] = sim.state().time - s.episode.decision_interval;
+      if (since[i] >= 0) longest = std::max(longest, sim.state().time - since[i]);
+      last[i] = a.pos;
+    }
+  }
+  const double reported = sim.metrics().agv_longest_stand;
+  EXPECT_GT(longest, 30.0) << "no long stand to measure";
+  EXPECT_NEAR(reported, longest, s.episode.decision_interval + 1e-6) << "observed " << longest;  // each end within a step
+}
+
 TEST(Simulation, RespondersAtWorkNeverTouchAnAgv) {
   for (const char* file : {"layout-a-3x6.yaml", "layout-b-3x6.yaml", "layout-c-2x4.yaml"}) {
     const Scenario s = load_scenario(test::repo_path(std::string("scenarios/") + file));
