@@ -32,7 +32,7 @@ struct EpisodeMetrics {
   double responder_held_seconds = 0;
   double agv_held_seconds = 0;
   double agv_wait_share = 0;      // of AGV time on operations, standing waiting for the way
-  double agv_longest_stand = 0;   // s: the longest one AGV with work stood for the way at a time (a jam shows here)
+  double agv_longest_stand = 0;   // s: the longest one AGV with work stood waiting (for the way, or its turn at a station) at a time: a jam shows here
   double agv_metres_per_op = 0;   // driven per operation done
   double sim_time = 0;
   double blew_up = 0;

@@ -76,7 +76,7 @@ struct Agv {
   int carrying = 0;           // goods on board
   double dwell = 0;           // s left loading/unloading
   double waited = 0;          // s waiting (for its plan's next visit or a reservation)
-  double stood = 0;           // s standing for the way with work, since it last set off
+  double stood = 0;           // s standing with work (for the way, or its turn at a station), since it last set off
   int visit = 0;              // its traffic plan's visit it is at or driving to
   bool reached = true;        // it is at that visit's node
   bool failed = false;        // a device failure or fire stopped it (incident type a/c)
@@ -249,7 +249,7 @@ struct EpisodeCounters {
   double min_agv_gap = 1e9;          // m between AGV footprints, smallest seen
   double agv_task_seconds = 0;       // AGV-seconds on an operation
   double agv_wait_seconds = 0;       // of those, standing and waiting for the way
-  double agv_longest_stand = 0;      // s: the longest an AGV with work stood for the way at one time
+  double agv_longest_stand = 0;      // s: the longest an AGV with work stood waiting at one time
   double agv_metres = 0;             // driven by the fleet
 };
 
