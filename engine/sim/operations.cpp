@@ -576,12 +576,10 @@ void drive_agvs(const SimContext& c, SimState& st, SimScratch& sc, PhysicsWorld&
       a.speed = 0;
       if (a.place.from == a.goal && (a.mode == AgvMode::to_pickup || a.mode == AgvMode::to_dropoff || a.mode == AgvMode::parking)) {
         arrive(c, st, world, id);
-        a.waited = 0;
         a.stood = 0;
         continue;
       }
       if (!take_next(c, st, sc, id)) {
-        if (a.mode != AgvMode::idle) a.waited += dt;
         if (a.task.valid()) {
           st.counters.agv_wait_seconds += dt;
           a.stood += dt;

@@ -75,7 +75,6 @@ struct Agv {
   TaskId task;
   int carrying = 0;           // goods on board
   double dwell = 0;           // s left loading/unloading
-  double waited = 0;          // s waiting (for its plan's next visit or a reservation)
   double stood = 0;           // s standing with work (for the way, or its turn at a station), since it last set off
   int visit = 0;              // its traffic plan's visit it is at or driving to
   bool reached = true;        // it is at that visit's node

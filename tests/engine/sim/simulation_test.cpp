@@ -74,7 +74,7 @@ TEST(Simulation, WithoutIncidentsEveryTaskFinishesAndAgvsNeverTouch) {
         const Agv& a = sim.state().agvs[i];
         if (!a.task.valid()) continue;
         stuck += " agv " + std::to_string(i) + " " + to_string(a.mode) + " at " + std::to_string(a.place.from.value()) + "->" +
-                 std::to_string(a.place.to.value()) + " goal " + std::to_string(a.goal.value()) + " waited " + std::to_string(a.waited) + ";";
+                 std::to_string(a.place.to.value()) + " goal " + std::to_string(a.goal.value()) + " stood " + std::to_string(a.stood) + ";";
       }
       EXPECT_EQ(m.ops_done, 20) << file << " seed " << seed << ":" << stuck;
       EXPECT_EQ(m.agv_contacts, 0) << file << " seed " << seed;
