@@ -295,11 +295,13 @@ void mark_responders(const SimContext& c, const SimState& st, SimScratch& sc, co
 
 constexpr int kStationQueue = 4;
 
-// A station takes kStationQueue AGVs on their way to it at a time, the
-// nearest by route; the others stand where they are and give way (planned as
-// idle) until their turn. Unbounded, 24 of 30 AGVs in the 3,200-shelf hall
-// queued along one station's ways in, the AGV on it could not get out, and
-// nothing moved from t = 2,040 s of a 3,600 s episode (docs/model.md, "Traffic").
+// A station takes kStationQueue AGVs on their way to it at a time, first come
+// first served (by when they set out for it); the others stand where they are
+// and give way (planned as idle) until their turn. Unbounded, 24 of 30 AGVs in
+// the 3,200-shelf hall queued along one station's ways in, the AGV on it could
+// not get out, and nothing moved from t = 2,040 s of a 3,600 s episode. The
+// nearest by route, as it was first, starved one AGV there for 1,380 s
+// (docs/model.md, "Traffic").
 void queue_for_stations(const SimContext& c, const SimState& st, std::vector<TrafficAgent>& agents) {
   const OperationGraph& g = c.L.lanes.g;
   const auto queued = [&](size_t i, NodeId s) {
@@ -311,8 +313,7 @@ void queue_for_stations(const SimContext& c, const SimState& st, std::vector<Tra
     int ahead = 0;
     for (size_t j = 0; j < agents.size(); ++j) {
       if (j == i || !queued(j, s)) continue;
-      const size_t ri = st.agvs[i].route.size(), rj = st.agvs[j].route.size();
-      ahead += rj < ri || (rj == ri && j < i);
+      ahead += agents[j].rank < agents[i].rank || (agents[j].rank == agents[i].rank && j < i);
     }
     if (ahead >= kStationQueue) {
       agents[i].goal = agents[i].at;
@@ -344,6 +345,7 @@ void plan_traffic(const SimContext& c, SimState& st, SimScratch& sc) {
     // Operations by when they set out (the longest under way first), idle AGVs last.
     t.rank = a.task.valid() ? a.goal_since : 1e12 + static_cast<double>(i);
     t.idle = !a.task.valid();
+    t.stood = a.stood;
   }
   queue_for_stations(c, st, agents);
   for (const Responder& r : st.responders)

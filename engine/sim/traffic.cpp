@@ -459,14 +459,14 @@ void TrafficPlanner::plan_alone(const TrafficMap& m, const std::vector<TrafficAg
   reserve(m, i);
 }
 
-// Its shortest way ahead within the window, as if it were alone.
-void TrafficPlanner::way_of(const TrafficMap& m, const TrafficAgent& a, std::vector<WayStep>& way) {
+// Its shortest way ahead, as if it were alone, as far as `limit` steps.
+void TrafficPlanner::way_of(const TrafficMap& m, const TrafficAgent& a, std::vector<WayStep>& way, int limit) {
   way.clear();
   if (!a.goal.valid()) return;
   const std::vector<int>& h = field(m, a.goal);
   NodeId cur = a.at;
   int steps = a.arrive + a.busy;
-  while (cur != a.goal && steps < m.window && h[cur.index()] < kFar) {
+  while (cur != a.goal && steps < limit && h[cur.index()] < kFar) {
     NodeId best;
     EdgeId via;
     int cost = 0;
@@ -484,7 +484,168 @@ void TrafficPlanner::way_of(const TrafficMap& m, const TrafficAgent& a, std::vec
   }
 }
 
-void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& agents, OperationGraph::NodeFilter open_node,
+// The nearest place `who` can drive to that is off the ways marked (on_way_),
+// clear of junctions and of where others stand or are sent, without passing
+// the rescued AGV or the one it makes way for (Dijkstra over steps); none
+// when there is no such place. esc_path_ gets the nodes it drives through.
+NodeId TrafficPlanner::escape_from(const TrafficMap& m, const std::vector<TrafficAgent>& agents, size_t who, size_t pusher) {
+  const OperationGraph& g = *m.g;
+  const size_t nn = g.nodes.size();
+  near_rescued_.assign(nn, 0);
+  for (size_t k : {static_cast<size_t>(rescued_), pusher})
+    for (NodeId x : {agents[k].at, agents[k].left})
+      if (x.valid()) {
+        near_rescued_[x.index()] = 1;
+        for (NodeId y : m.conflicts->node_conflicts[x]) near_rescued_[y.index()] = 1;
+      }
+  esc_dist_.assign(nn, kFar);
+  esc_parent_.assign(nn, -1);
+  esc_heap_.clear();
+  esc_path_.clear();
+  const NodeId from = agents[who].at;
+  const auto later = [](const std::pair<int32_t, int32_t>& x, const std::pair<int32_t, int32_t>& y) { return x > y; };
+  esc_dist_[from.index()] = 0;
+  esc_heap_.push_back({0, from.value()});
+  while (!esc_heap_.empty()) {
+    std::pop_heap(esc_heap_.begin(), esc_heap_.end(), later);
+    const auto [d, n32] = esc_heap_.back();
+    esc_heap_.pop_back();
+    const NodeId n(n32);
+    if (d != esc_dist_[n.index()]) continue;
+    if (!on_way_[n.index()] && !m.keep_clear(n) && !taken_[n.index()]) {
+      for (int32_t x = n.value(); x >= 0 && x != from.value(); x = esc_parent_[static_cast<size_t>(x)]) esc_path_.push_back(NodeId(x));
+      return n;
+    }
+    for (auto l = g.links_begin(n); l != g.links_end(n); ++l) {
+      const size_t x = l->node.index();
+      if (!m.drivable(l->edge, n) || closed_node_[x] || closed_edge_[l->edge.index()] || near_rescued_[x]) continue;
+      const int32_t nd = d + m.steps[l->edge];
+      if (nd >= esc_dist_[x]) continue;
+      esc_dist_[x] = nd;
+      esc_parent_[x] = n.value();
+      esc_heap_.push_back({nd, l->node.value()});
+      std::push_heap(esc_heap_.begin(), esc_heap_.end(), later);
+    }
+  }
+  return kNoNode;
+}
+
+// A jam the window cannot see out of (two AGVs head on in a one-lane piece
+// longer than the window, a cycle of AGVs each on the next one's way) is
+// ended by seeing one AGV to its goal: the most senior with work that has
+// stood kRescueAfter. Every AGV standing on its whole way (not bound where it
+// is) is sent to the nearest place off that way it can reach without passing
+// it, and those standing on that one's way out are sent on in turn (the push
+// of push and swap, Luna & Bekris 2011). Each waits there until the rescued
+// one has arrived. One that cannot get off the way (in a dead end beyond the
+// rescued one) is rescued instead, so it leaves first. The rescued one plans
+// first, then those it sends off.
+void TrafficPlanner::rescue(const TrafficMap& m, std::vector<TrafficAgent>& agents) {
+  const size_t na = agents.size(), nn = m.g->nodes.size();
+  if (escape_.size() != na) {
+    escape_.assign(na, kNoNode);
+    rescued_ = -1;
+  }
+  sent_.resize(na);
+  const auto end_rescue = [&] {
+    rescued_ = -1;
+    std::fill(escape_.begin(), escape_.end(), kNoNode);
+  };
+  if (rescued_ >= 0) {
+    const TrafficAgent& a = agents[static_cast<size_t>(rescued_)];
+    if (a.fixed || a.idle || a.goal != rescued_goal_ || (a.at == a.goal && a.arrive == 0)) end_rescue();
+  }
+  if (rescued_ < 0) {
+    for (size_t i = 0; i < na; ++i) {
+      const TrafficAgent& a = agents[i];
+      if (a.fixed || a.idle || a.stood < kRescueAfter || !a.goal.valid() || a.goal == a.at) continue;
+      if (rescued_ < 0 || a.rank < agents[static_cast<size_t>(rescued_)].rank) rescued_ = static_cast<int32_t>(i);
+    }
+    if (rescued_ < 0) return;
+    rescued_goal_ = agents[static_cast<size_t>(rescued_)].goal;
+    ++stats_.rescues;
+  }
+  const auto mark = [&](std::vector<uint8_t>& v, NodeId n) {
+    v[n.index()] = 1;
+    for (NodeId x : m.conflicts->node_conflicts[n]) v[x.index()] = 1;
+  };
+  const auto standing = [&](size_t j) { return !agents[j].fixed && agents[j].arrive == 0 && agents[j].busy == 0; };
+  for (int pass = 0; pass < 2; ++pass) {
+    const size_t r = static_cast<size_t>(rescued_);
+    const TrafficAgent& p = agents[r];
+    on_way_.assign(nn, 0);
+    for (NodeId x : {p.at, p.left})
+      if (x.valid()) mark(on_way_, x);
+    way_of(m, p, rescue_way_, kFar);
+    for (const WayStep& w : rescue_way_) {
+      mark(on_way_, w.node);
+      for (NodeId x : m.conflicts->edge_near_nodes[w.edge]) on_way_[x.index()] = 1;
+    }
+    taken_.assign(nn, 0);
+    for (size_t j = 0; j < na; ++j)
+      if (j != r && agents[j].arrive == 0) taken_[agents[j].at.index()] = 1;
+    // Those sent before who are there stay while it is off the way; the rest
+    // standing on the way, or still on their way out, are sent from where they are.
+    esc_queue_.clear();
+    for (size_t j = 0; j < na; ++j) {
+      NodeId& e = escape_[j];
+      sent_[j] = e.valid();
+      const bool there = e.valid() && agents[j].at == e && agents[j].arrive == 0;
+      if (e.valid() && (!there || j == r || agents[j].fixed || on_way_[e.index()] || closed_node_[e.index()])) e = kNoNode;
+      if (e.valid())
+        mark(taken_, e);
+      else if (j != r && standing(j) && (sent_[j] || on_way_[agents[j].at.index()]))
+        esc_queue_.push_back({j, r});
+    }
+    size_t swap = na;
+    std::vector<uint8_t>& queued = queued_;
+    queued.assign(na, 0);
+    for (const auto& q : esc_queue_) queued[q.first] = 1;
+    for (size_t k = 0; k < esc_queue_.size() && k < kEscapesAtMost; ++k) {
+      const auto [j, pusher] = esc_queue_[k];
+      const NodeId e = escape_from(m, agents, j, pusher);
+      if (!e.valid()) {
+        if (pusher == r && !agents[j].idle && swap == na) swap = j;
+        continue;
+      }
+      escape_[j] = e;
+      mark(taken_, e);
+      stats_.escapes += !sent_[j];
+      // Its way out is kept clear too: who stands on it goes on ahead.
+      const auto send_on = [&](NodeId x) {
+        const int32_t c = stander_[x.index()];
+        if (c >= 0 && static_cast<size_t>(c) != r && static_cast<size_t>(c) != j && !queued[static_cast<size_t>(c)] &&
+            standing(static_cast<size_t>(c))) {
+          queued[static_cast<size_t>(c)] = 1;
+          esc_queue_.push_back({static_cast<size_t>(c), j});
+        }
+      };
+      for (NodeId x : esc_path_) {
+        mark(on_way_, x);
+        send_on(x);
+        for (NodeId y : m.conflicts->node_conflicts[x]) send_on(y);
+      }
+    }
+    if (swap == na || pass == 1) break;
+    end_rescue();
+    rescued_ = static_cast<int32_t>(swap);
+    rescued_goal_ = agents[swap].goal;
+    ++stats_.rescues;
+  }
+  for (size_t j = 0; j < na; ++j)
+    if (escape_[j].valid()) {
+      agents[j].goal = escape_[j];
+      agents[j].idle = agents[j].at == escape_[j];
+    }
+  const auto key = [&](size_t i) {
+    if (agents[i].make_way) return 0;
+    if (static_cast<int32_t>(i) == rescued_) return 1;
+    return escape_[i].valid() && !agents[i].idle ? 2 : 3;
+  };
+  std::stable_sort(order_.begin(), order_.end(), [&](size_t x, size_t y) { return key(x) < key(y); });
+}
+
+void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& given, OperationGraph::NodeFilter open_node,
                           OperationGraph::EdgeFilter open_edge, const std::vector<uint8_t>* yield_node,
                           const std::vector<uint8_t>* yield_edge) {
   const auto start = std::chrono::steady_clock::now();
@@ -494,6 +655,9 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
     ~Timed() { st.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
   } timed{stats_, start};
   ++stats_.plans;
+  // The round's agents: as given, but for the goals a rescue sets.
+  round_ = given;
+  std::vector<TrafficAgent>& agents = round_;
   stats_.agents += static_cast<int64_t>(agents.size());
   yield_node_ = yield_node;
   yield_edge_ = yield_edge;
@@ -569,6 +733,7 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
   stander_.assign(nn, -1);
   for (size_t i : order_)
     if (agents[i].arrive == 0) stander_[agents[i].at.index()] = static_cast<int32_t>(i);
+  if (!ghosts) rescue(m, agents);
   std::vector<uint8_t>& on_stack = on_stack_;
   on_stack.assign(na, 0);
   if (ways_.size() < na + 1) ways_.resize(na + 1);
@@ -580,7 +745,7 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
     if (planned[i] || on_stack[i]) return;
     on_stack[i] = 1;
     std::vector<WayStep>& way = ways_[depth];
-    way_of(m, agents[i], way);
+    way_of(m, agents[i], way, m.window);
     ++depth;
     for (const WayStep& w : way) {
       const auto inherit = [&](NodeId x) {

@@ -47,6 +47,7 @@ struct TrafficAgent {
   bool idle = false;        // no work: it gives way (never planned ahead of those it is in the way of)
   bool make_way = false;    // a responder is held up by it: off where it stands, if it can
   double rank = 0;          // lower plans first
+  double stood = 0;         // s it has stood with work (past TrafficPlanner::kRescueAfter: rescued)
 };
 
 // One planned visit: the AGV occupies `node` over steps [start, end]; it
@@ -64,6 +65,8 @@ struct TrafficStats {
   int64_t expansions = 0;   // A* states expanded
   int64_t repairs = 0;      // conflicts solved by a group search
   int64_t fallbacks = 0;    // AGVs left standing with no conflict-free plan
+  int64_t rescues = 0;      // AGVs seen to their goal by a rescue
+  int64_t escapes = 0;      // AGVs sent off a rescued one's way
   int64_t agents = 0;       // agents planned, over every round
   double seconds = 0;       // wall time in plan() (for benchmarks; results never read it)
 };
@@ -80,6 +83,7 @@ class TrafficPlanner {
             const std::vector<uint8_t>* yield_edge = nullptr);
   static constexpr int kYieldFrom = 6;  // steps (3 s): time to drive off
   static constexpr int kMakeWayBy = 4;  // steps (2 s): an AGV asked to make way is off its node by then
+  static constexpr double kRescueAfter = 20;  // s an AGV with work stands before it is rescued
 
   const std::vector<Visit>& visits(size_t agent) const { return plans_[agent]; }
   // The action dependency graph: may `agent` start its visit k, given how
@@ -122,7 +126,9 @@ class TrafficPlanner {
   bool free_at(const TrafficMap& m, NodeId n, int t, int me) const;
   bool edge_free(const TrafficMap& m, NodeId from, NodeId to, EdgeId e, int t0, int t1, int me) const;
   const std::vector<int>& field(const TrafficMap& m, NodeId goal);
-  void way_of(const TrafficMap& m, const TrafficAgent& a, std::vector<WayStep>& way);
+  void way_of(const TrafficMap& m, const TrafficAgent& a, std::vector<WayStep>& way, int limit);
+  void rescue(const TrafficMap& m, std::vector<TrafficAgent>& agents);
+  NodeId escape_from(const TrafficMap& m, const std::vector<TrafficAgent>& agents, size_t who, size_t pusher);
   void plan_alone(const TrafficMap& m, const std::vector<TrafficAgent>& agents, size_t i, std::vector<uint8_t>& planned,
                   const std::vector<Forbid>* keep_off);
   bool first_conflict(const TrafficMap& m, size_t x, size_t y, int& t, int& t_end, Span& px, Span& py);
@@ -171,6 +177,20 @@ class TrafficPlanner {
   std::vector<int> rank_pos_;
   std::vector<uint8_t> stood_;       // per agent: found no way last round (plans first in the next)
   std::vector<size_t> sequence_;     // the order agents were planned in
+  // The rescue: whom it sees to which goal, and where each AGV sent off its
+  // way waits (none: not sent); the round's agents with those goals; the
+  // rescued one's way (places touching it marked) and the escapes' search.
+  int32_t rescued_ = -1;
+  NodeId rescued_goal_;
+  std::vector<NodeId> escape_;
+  std::vector<TrafficAgent> round_;
+  std::vector<WayStep> rescue_way_;
+  std::vector<uint8_t> on_way_, near_rescued_, taken_, sent_, queued_;
+  static constexpr size_t kEscapesAtMost = 32;  // AGVs sent off in one round
+  std::vector<int32_t> esc_dist_, esc_parent_;
+  std::vector<NodeId> esc_path_;
+  std::vector<std::pair<size_t, size_t>> esc_queue_;  // (who, for whom)
+  std::vector<std::pair<int32_t, int32_t>> esc_heap_;
   std::vector<int32_t> stander_;     // per node: the unplanned agent standing there       // place of each agent in the planning order
   // Per node, the visits planned there: (agent, visit index); per edge, the
   // visits driving in over it.

@@ -1,9 +1,10 @@
-# A generated hall where the AGVs' traffic jams: 60 x 40 m, two blocks of 12 x 6
+# A generated hall where the AGVs' traffic jammed: 60 x 40 m, two blocks of 12 x 6
 # double rows (the benchmarks' generator, engine/scenario/synthetic_layout.cpp), 20 AGVs,
 # 133 operations released over 480 s of a 600 s episode, no incidents. As ghosts
-# (`wire simulate --ghost-agvs`) the AGVs finish 133 of 133; with traffic 40-80, and
-# AGVs stand 3-9 minutes at a time (`agv_longest_stand`) in its one-lane pieces and
-# round its stations: the planner's open deadlocks (docs/model.md, "Traffic").
+# (`wire simulate --ghost-agvs`) the AGVs finish 133 of 133. Before the traffic planner's
+# rescue they finished 40-80 and stood 3-9 minutes at a time (`agv_longest_stand`) in its
+# one-lane pieces and round its stations; now 63-82, standing at most 65-91 s, waiting
+# for its stations' one-lane spurs (docs/model.md, "Traffic").
 version: 1
 name: jam-hall
 floor: {size: [60, 40], raster: 0.25}

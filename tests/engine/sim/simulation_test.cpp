@@ -88,12 +88,12 @@ TEST(Simulation, WithoutIncidentsEveryTaskFinishesAndAgvsNeverTouch) {
 
 // agv_longest_stand against what an observer sees: the longest run of
 // decision steps over which an AGV with work, not handling, kept its place.
-// Layout C's episode 7 of seed 42 (wire simulate's) holds a jam of about 100 s.
+// The jam hall's first episode of seed 42 (wire simulate's) holds a wait of
+// over a minute for a station.
 TEST(Simulation, LongestStandIsTheLongestAnAgvWithWorkStoodStill) {
-  const char* file = "layout-c-3x6.yaml";
-  const Scenario s = test::parse(without_incidents(file, 40, 300), test::repo_path(std::string("scenarios/") + file));
+  const Scenario s = load_scenario(test::repo_path("scenarios/examples/jam-hall.yaml"));
   Simulation sim(Model::make(s));
-  sim.reset(episode_seed(42, 0, 7));
+  sim.reset(episode_seed(42, 0, 0));
   HeuristicPolicy p(PolicyKind::idle);
   std::vector<Vec2> last(sim.state().agvs.size());
   std::vector<double> since(sim.state().agvs.size(), -1);

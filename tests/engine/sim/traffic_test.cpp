@@ -38,6 +38,7 @@ struct Runner {
     EdgeId edge;
     double along = 0, slow = 1.0;
     int progress = 0;   // last visit reached
+    double stood = 0;   // s standing with a goal to go to, since it last set off
     size_t k = 0;       // visit driving to
     std::vector<NodeId> goals;
     bool done() const { return goals.empty() && to == at; }
@@ -83,6 +84,7 @@ struct Runner {
       }
       a.goal = b.goals.empty() ? a.at : b.goals.front();
       a.rank = static_cast<double>(i);
+      a.stood = b.stood;
       agents.push_back(a);
     }
     planner.plan(map, agents, nullptr, [&](EdgeId e) { return !closed_edges[e.index()]; });
@@ -114,7 +116,9 @@ struct Runner {
             continue;
           }
           const auto& v = planner.visits(i);
+          b.stood += b.goals.empty() ? 0 : dt;
           if (b.k + 1 < v.size() && planner.may_start(map, i, b.k + 1, progress())) {
+            b.stood = 0;
             ++b.k;
             b.to = v[b.k].node;
             b.edge = v[b.k].via;
@@ -156,6 +160,28 @@ TEST(Traffic, HeadOnSwapInACorridorUsesTheBay) {
   EXPECT_GE(r.min_gap, kClearance - 1e-9);
   // 9 m each at 1.5 m/s, one of them waiting in the bay for the other.
   EXPECT_LT(r.time, 20.0);
+}
+
+// A one-lane corridor of 20 nodes (28.5 m, longer than the 12 s the planner
+// sees) with a bay by one end: two AGVs bound for each other's end meet head
+// on in the middle, past where either window reached the other. The rescue
+// sees one through: the other, which cannot get off its way on its own side,
+// is seen out first, backs to the bay, and then goes on.
+TEST(Traffic, HeadOnInACorridorLongerThanTheWindowIsRescued) {
+  Tiny t;
+  constexpr int kNodes = 20;
+  std::vector<NodeId> c;
+  for (int i = 0; i < kNodes; ++i) c.push_back(t.add(i * kSpacing, 0));
+  for (int i = 0; i + 1 < kNodes; ++i) t.link(c[i], c[i + 1]);
+  t.link(c[1], t.add(kSpacing, kSpacing));
+  Runner r(t);
+  ASSERT_GT(kNodes * kSpacing, r.map.window * r.map.step * kSpeed);
+  r.add(c[0], {c[kNodes - 1]});
+  r.add(c[kNodes - 1], {c[0]}, 0.8);
+  ASSERT_TRUE(r.run(180)) << "still head on after 180 s; rescues " << r.planner.stats().rescues;
+  EXPECT_GE(r.min_gap, kClearance - 1e-9);
+  EXPECT_GE(r.planner.stats().rescues, 1);
+  EXPECT_GE(r.planner.stats().escapes, 1);
 }
 
 // Four AGVs on a ring of eight, each bound for the node opposite: they must
