@@ -114,6 +114,22 @@ TEST(Simulation, LongestStandIsTheLongestAnAgvWithWorkStoodStill) {
   EXPECT_NEAR(reported, longest, s.episode.decision_interval + 1e-6) << "observed " << longest;  // each end within a step
 }
 
+// The jam hall (scenarios/examples/jam-hall.yaml): before the traffic
+// planner's rescue its episodes 1 and 5 of seed 42 stood for good, an AGV
+// with work waiting 525 s and 432 s, with 40 and 46 operations done of 133.
+// Now what an AGV waits longest is its turn at a station (65-91 s).
+TEST(Simulation, TheJamHallDoesNotJam) {
+  const Scenario s = load_scenario(test::repo_path("scenarios/examples/jam-hall.yaml"));
+  const Layout L = derive_layout(s);
+  for (int e : {1, 5}) {
+    const EpisodeMetrics m = run_episode(s, L, PolicyKind::idle, episode_seed(42, 0, e));
+    EXPECT_LT(m.agv_longest_stand, 150.0) << "episode " << e;
+    EXPECT_GE(m.ops_done, 60) << "episode " << e;
+    EXPECT_EQ(m.agv_contacts, 0) << "episode " << e;
+    EXPECT_EQ(m.agv_static_contacts, 0) << "episode " << e;
+  }
+}
+
 TEST(Simulation, RespondersAtWorkNeverTouchAnAgv) {
   for (const char* file : {"layout-a-3x6.yaml", "layout-b-3x6.yaml", "layout-c-2x4.yaml"}) {
     const Scenario s = load_scenario(test::repo_path(std::string("scenarios/") + file));
