@@ -5,7 +5,10 @@
 // through its action dependency graph (Hönig et al. 2019): an AGV starts a
 // visit only once every earlier planned visit to that place by another AGV is
 // over, so executed motion keeps the plan's order whatever the delays of
-// acceleration, and no two AGVs wait on each other.
+// acceleration, and no two AGVs wait on each other. What the window cannot
+// see out of (head on in a long one-lane piece, a cycle of AGVs) a rescue
+// ends: the most senior AGV that has stood kRescueAfter is seen to its goal,
+// those on its way sent off it (push and swap, Luna & Bekris 2011).
 #pragma once
 
 #include <cstdint>
@@ -65,8 +68,8 @@ struct TrafficStats {
   int64_t expansions = 0;   // A* states expanded
   int64_t repairs = 0;      // conflicts solved by a group search
   int64_t fallbacks = 0;    // AGVs left standing with no conflict-free plan
-  int64_t rescues = 0;      // AGVs seen to their goal by a rescue
-  int64_t escapes = 0;      // AGVs sent off a rescued one's way
+  int64_t rescues = 0;      // rescues begun (an AGV that stood too long seen to its goal)
+  int64_t escapes = 0;      // AGVs sent off a rescued one's way (once a rescue each)
   int64_t agents = 0;       // agents planned, over every round
   double seconds = 0;       // wall time in plan() (for benchmarks; results never read it)
 };
