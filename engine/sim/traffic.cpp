@@ -551,14 +551,17 @@ void TrafficPlanner::rescue(const TrafficMap& m, std::vector<TrafficAgent>& agen
     rescued_ = -1;
     std::fill(escape_.begin(), escape_.end(), kNoNode);
   };
+  // Its goal cut off (fallen cargo, a stopped AGV on the only way): no
+  // one's making way would get it there.
+  const auto cut_off = [&](const TrafficAgent& a) { return !a.goal.valid() || field(m, a.goal)[a.at.index()] >= kFar; };
   if (rescued_ >= 0) {
     const TrafficAgent& a = agents[static_cast<size_t>(rescued_)];
-    if (a.fixed || a.idle || a.goal != rescued_goal_ || (a.at == a.goal && a.arrive == 0)) end_rescue();
+    if (a.fixed || a.idle || a.goal != rescued_goal_ || (a.at == a.goal && a.arrive == 0) || cut_off(a)) end_rescue();
   }
   if (rescued_ < 0) {
     for (size_t i = 0; i < na; ++i) {
       const TrafficAgent& a = agents[i];
-      if (a.fixed || a.idle || a.stood < kRescueAfter || !a.goal.valid() || a.goal == a.at) continue;
+      if (a.fixed || a.idle || a.stood < kRescueAfter || !a.goal.valid() || a.goal == a.at || cut_off(a)) continue;
       if (rescued_ < 0 || a.rank < agents[static_cast<size_t>(rescued_)].rank) rescued_ = static_cast<int32_t>(i);
     }
     if (rescued_ < 0) return;
@@ -605,7 +608,7 @@ void TrafficPlanner::rescue(const TrafficMap& m, std::vector<TrafficAgent>& agen
       const auto [j, pusher] = esc_queue_[k];
       const NodeId e = escape_from(m, agents, j, pusher);
       if (!e.valid()) {
-        if (pusher == r && !agents[j].idle && swap == na) swap = j;
+        if (pusher == r && !agents[j].idle && swap == na && !cut_off(agents[j])) swap = j;
         continue;
       }
       escape_[j] = e;
