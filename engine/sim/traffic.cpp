@@ -491,20 +491,36 @@ void TrafficPlanner::way_of(const TrafficMap& m, const TrafficAgent& a, std::vec
 NodeId TrafficPlanner::escape_from(const TrafficMap& m, const std::vector<TrafficAgent>& agents, size_t who, size_t pusher) {
   const OperationGraph& g = *m.g;
   const size_t nn = g.nodes.size();
-  near_rescued_.assign(nn, 0);
+  // Only what the last search wrote is reset (a rescue sends up to 32 AGVs a
+  // round over a lane graph of up to ~20,000 nodes).
+  if (esc_dist_.size() != nn) {
+    esc_dist_.assign(nn, kFar);
+    esc_parent_.assign(nn, -1);
+    near_rescued_.assign(nn, 0);
+    esc_touched_.clear();
+  }
+  for (NodeId x : esc_touched_) {
+    esc_dist_[x.index()] = kFar;
+    esc_parent_[x.index()] = -1;
+    near_rescued_[x.index()] = 0;
+  }
+  esc_touched_.clear();
   for (size_t k : {static_cast<size_t>(rescued_), pusher})
     for (NodeId x : {agents[k].at, agents[k].left})
       if (x.valid()) {
         near_rescued_[x.index()] = 1;
-        for (NodeId y : m.conflicts->node_conflicts[x]) near_rescued_[y.index()] = 1;
+        esc_touched_.push_back(x);
+        for (NodeId y : m.conflicts->node_conflicts[x]) {
+          near_rescued_[y.index()] = 1;
+          esc_touched_.push_back(y);
+        }
       }
-  esc_dist_.assign(nn, kFar);
-  esc_parent_.assign(nn, -1);
   esc_heap_.clear();
   esc_path_.clear();
   const NodeId from = agents[who].at;
   const auto later = [](const std::pair<int32_t, int32_t>& x, const std::pair<int32_t, int32_t>& y) { return x > y; };
   esc_dist_[from.index()] = 0;
+  esc_touched_.push_back(from);
   esc_heap_.push_back({0, from.value()});
   while (!esc_heap_.empty()) {
     std::pop_heap(esc_heap_.begin(), esc_heap_.end(), later);
@@ -523,6 +539,7 @@ NodeId TrafficPlanner::escape_from(const TrafficMap& m, const std::vector<Traffi
       if (nd >= esc_dist_[x]) continue;
       esc_dist_[x] = nd;
       esc_parent_[x] = n.value();
+      esc_touched_.push_back(l->node);
       esc_heap_.push_back({nd, l->node.value()});
       std::push_heap(esc_heap_.begin(), esc_heap_.end(), later);
     }

@@ -191,7 +191,7 @@ class TrafficPlanner {
   std::vector<uint8_t> on_way_, near_rescued_, taken_, sent_, queued_;
   static constexpr size_t kEscapesAtMost = 32;  // AGVs sent off in one round
   std::vector<int32_t> esc_dist_, esc_parent_;
-  std::vector<NodeId> esc_path_;
+  std::vector<NodeId> esc_path_, esc_touched_;  // its way out; the entries the last search wrote
   std::vector<std::pair<size_t, size_t>> esc_queue_;  // (who, for whom)
   std::vector<std::pair<int32_t, int32_t>> esc_heap_;
   std::vector<int32_t> stander_;     // per node: the unplanned agent standing there       // place of each agent in the planning order
