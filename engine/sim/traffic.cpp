@@ -622,7 +622,9 @@ void TrafficPlanner::rescue(const TrafficMap& m, std::vector<TrafficAgent>& agen
     queued.assign(na, 0);
     for (const auto& q : esc_queue_) queued[q.first] = 1;
     for (size_t k = 0; k < esc_queue_.size() && k < kEscapesAtMost; ++k) {
-      const auto [j, pusher] = esc_queue_[k];
+      // Named copies, not a structured binding: clang 14 cannot capture one in a lambda.
+      const size_t j = esc_queue_[k].first;
+      const size_t pusher = esc_queue_[k].second;
       const NodeId e = escape_from(m, agents, j, pusher);
       if (!e.valid()) {
         if (pusher == r && !agents[j].idle && swap == na && !cut_off(agents[j])) swap = j;
