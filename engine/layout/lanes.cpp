@@ -9,19 +9,48 @@ double agv_clearance(const Scenario& s) { return std::hypot(s.fleet.size.x, s.fl
 
 namespace {
 
+// A station's spur: the one edge to a station that ends there.
+bool is_spur(const OperationGraph& g, const OperationGraph::Link& l) {
+  return (g.nodes[l.node].roles & kStation) && g.degree(l.node) == 1;
+}
+
+// A node's ways, its stations' spurs not counted: a corridor runs on
+// through a node where a station's spur leaves it.
+int through_degree(const OperationGraph& g, NodeId n) {
+  int d = 0;
+  for (auto l = g.links_begin(n); l != g.links_end(n); ++l) d += !is_spur(g, *l);
+  return d;
+}
+
+bool straight(const OpEdge& e) {
+  for (const Vec2& q : e.path)
+    if (point_segment_distance(q, e.path.front(), e.path.back()) >= 0.15) return false;
+  return true;
+}
+
 // A corridor of G': a chain of nodes of degree 2 between two ends (junctions,
-// dead ends), ends included.
+// dead ends), ends included, with the stations' spurs off its inner nodes.
 struct Corridor {
   std::vector<NodeId> nodes;
   std::vector<EdgeId> edges;
+  struct Spur {
+    size_t at;  // index into nodes
+    NodeId station;
+    EdgeId edge;
+  };
+  std::vector<Spur> spurs;
 };
 
 std::vector<Corridor> corridors(const OperationGraph& g) {
   std::vector<Corridor> out;
   std::vector<uint8_t> used(g.edges.size(), 0);
+  // Spurs belong to no corridor (a walk from a station would run on through).
+  for (size_t n = 0; n < g.nodes.size(); ++n)
+    for (auto l = g.links_begin(NodeId(n)); l != g.links_end(NodeId(n)); ++l)
+      if (is_spur(g, *l)) used[l->edge.index()] = 1;
   for (size_t n = 0; n < g.nodes.size(); ++n) {
     const NodeId start(n);
-    if (g.degree(start) == 2) continue;
+    if (through_degree(g, start) == 2) continue;
     for (auto l = g.links_begin(start); l != g.links_end(start); ++l) {
       if (used[l->edge.index()]) continue;
       Corridor c;
@@ -32,14 +61,35 @@ std::vector<Corridor> corridors(const OperationGraph& g) {
         used[via.index()] = 1;
         c.edges.push_back(via);
         c.nodes.push_back(next);
-        if (g.degree(next) != 2 || next == start) break;
-        const auto* o = g.links_begin(next);
-        const auto* on = o->edge == via ? o + 1 : o;
+        if (through_degree(g, next) != 2 || next == start) break;
+        const OperationGraph::Link* on = nullptr;
+        for (auto o = g.links_begin(next); o != g.links_end(next); ++o) {
+          if (is_spur(g, *o))
+            c.spurs.push_back({c.nodes.size() - 1, o->node, o->edge});
+          else if (o->edge != via)
+            on = o;
+        }
         via = on->edge;
         next = on->node;
       }
       out.push_back(std::move(c));
     }
+  }
+  return out;
+}
+
+// The pieces of a corridor between the nodes its stations' spurs leave
+// from: corridors ending there, each spur a way of G' off their ends.
+std::vector<Corridor> split_at_spurs(const Corridor& c) {
+  std::vector<Corridor> out(1);
+  out[0].nodes.push_back(c.nodes[0]);
+  size_t next_spur = 0;
+  for (size_t i = 1; i < c.nodes.size(); ++i) {
+    out.back().edges.push_back(c.edges[i - 1]);
+    out.back().nodes.push_back(c.nodes[i]);
+    bool spur = false;
+    for (; next_spur < c.spurs.size() && c.spurs[next_spur].at == i; ++next_spur) spur = true;
+    if (spur && i + 1 < c.nodes.size()) out.push_back(Corridor{{c.nodes[i]}, {}, {}});
   }
   return out;
 }
@@ -53,6 +103,34 @@ EdgeId add_edge(LaneGraph& L, NodeId a, NodeId b, bool one_way) {
   L.g.edges.push_back(std::move(e));
   L.one_way.push_back(one_way ? 1 : 0);
   return EdgeId(L.g.edges.size() - 1);
+}
+
+// Across a corridor at its inner node `at` (between `prev` and `next`): the
+// right-hand direction for travel from prev to next, and the middle of the
+// free floor (G' follows the raster's skeleton, up to a cell off it), where
+// the lanes sit `offset` either side.
+struct Across {
+  Vec2 right;
+  double middle = 0;
+  Vec2 lane(Vec2 at, double offset, double side) const { return at + (middle + side * offset) * right; }
+};
+
+Across across(const OperationGraph& gp, const OccupancyRaster& r, const std::vector<uint8_t>& agv_free, NodeId prev, NodeId at,
+              NodeId next, double offset) {
+  Across a;
+  Vec2 d = gp.nodes[next].pos - gp.nodes[prev].pos;
+  const double len = std::hypot(d.x, d.y);
+  if (len <= 0) return a;
+  d = (1.0 / len) * d;
+  a.right = {d.y, -d.x};
+  const Vec2 p = gp.nodes[at].pos;
+  const auto reach = [&](double dir) {
+    double t = 0;
+    while (t < offset + 0.5 && on_mask(r.grid, agv_free, p + (dir * (t + 0.02)) * a.right)) t += 0.02;
+    return t;
+  };
+  a.middle = std::clamp(0.5 * (reach(1.0) - reach(-1.0)), -0.25, 0.25);
+  return a;
 }
 
 }  // namespace
@@ -79,44 +157,44 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
     NodeId in_from, in, out, out_to;
   };
   std::vector<std::vector<LaneEnd>> ends_at(gp.nodes.size());
-  for (const Corridor& c : corridors(gp)) {
+  std::vector<NodeId> spur_lane;  // lane nodes a station's way leaves from
+  // A station's spur becomes a way from the station to each lane beside it
+  // that an AGV drives to and turns round on clear of solids (a corridor
+  // whose spurs fit neither lane is taken in its pieces, below).
+  const auto spur_fits = [&](NodeId station, Vec2 lane) {
+    const Vec2 a = gp.nodes[station].pos;
+    return segment_on_mask(r.grid, agv_free, a, lane, 0.1) && agv.drive(a, lane).clear() && agv.turn(lane, 0, 0.5 * M_PI).clear() &&
+           agv.turn(lane, 0.5 * M_PI, M_PI).clear();
+  };
+  std::vector<Corridor> work = corridors(gp);
+  // A corridor through stations' spurs that does not get two lanes is taken
+  // again in its pieces between them.
+  const auto one_lane = [&](const Corridor& c) {
+    if (c.spurs.empty()) {
+      ++L.one_lane_corridors;
+      return;
+    }
+    for (Corridor& piece : split_at_spurs(c)) work.push_back(std::move(piece));
+  };
+  for (size_t w = 0; w < work.size(); ++w) {
+    const Corridor c = work[w];  // (a copy: `work` may grow)
     const size_t k = c.nodes.size();
     if (k < 3 || c.nodes.front() == c.nodes.back()) {
-      ++L.one_lane_corridors;
+      one_lane(c);
       continue;
     }
-    // Right-hand offsets at each inner node, for travel from front to back.
-    std::vector<Vec2> right(k);
-    for (size_t i = 1; i + 1 < k; ++i) {
-      Vec2 d = gp.nodes[c.nodes[i + 1]].pos - gp.nodes[c.nodes[i - 1]].pos;
-      const double len = std::hypot(d.x, d.y);
-      if (len <= 0) continue;
-      d = (1.0 / len) * d;
-      right[i] = {d.y, -d.x};
-    }
-    // The lanes sit either side of the middle of the free floor across the
-    // corridor (G' follows the skeleton of the raster, up to a cell off it).
-    std::vector<double> middle(k, 0.0);
-    for (size_t i = 1; i + 1 < k; ++i) {
-      const Vec2 p = gp.nodes[c.nodes[i]].pos;
-      const auto reach = [&](double dir) {
-        double t = 0;
-        while (t < offset + 0.5 && on_mask(r.grid, agv_free, p + (dir * (t + 0.02)) * right[i])) t += 0.02;
-        return t;
-      };
-      middle[i] = std::clamp(0.5 * (reach(1.0) - reach(-1.0)), -0.25, 0.25);
-    }
+    std::vector<Across> at(k);
+    for (size_t i = 1; i + 1 < k; ++i) at[i] = across(gp, r, agv_free, c.nodes[i - 1], c.nodes[i], c.nodes[i + 1], offset);
     const auto lane_point = [&](size_t i, double side) {
       const Vec2 p = gp.nodes[c.nodes[i]].pos;
       if (i == 0 || i + 1 == k) return p;
-      return p + (middle[i] + side * offset) * right[i];
+      return at[i].lane(p, offset, side);
     };
     // Straight runs between inner nodes only (the lanes are chords; at the
     // ends both lanes run straight to the same end node).
     bool wide = true;
     for (size_t i = 1; i + 2 < k; ++i) {
-      const OpEdge& ed = gp.edges[c.edges[i]];
-      for (const Vec2& q : ed.path) wide = wide && point_segment_distance(q, ed.path.front(), ed.path.back()) < 0.15;
+      wide = wide && straight(gp.edges[c.edges[i]]);
     }
     for (size_t i = 1; i + 1 < k && wide; ++i) {
       const Vec2 a = gp.nodes[c.nodes[i - 1]].pos, b = gp.nodes[c.nodes[i]].pos, d = gp.nodes[c.nodes[i + 1]].pos;
@@ -132,8 +210,10 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
         wide = segment_on_mask(r.grid, agv_free, a, b, 0.1) && agv.drive(a, b).clear() &&
                (i == 0 || agv.turn(a, heading(lane_point(i - 1, side), a), heading(a, b)).clear());
       }
+    for (const Corridor::Spur& sp : c.spurs)
+      wide = wide && (spur_fits(sp.station, lane_point(sp.at, 1.0)) || spur_fits(sp.station, lane_point(sp.at, -1.0)));
     if (!wide) {
-      ++L.one_lane_corridors;
+      one_lane(c);
       continue;
     }
     ++L.two_lane_corridors;
@@ -158,6 +238,15 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
     for (size_t i = 0; i + 1 < k; ++i) {
       add_edge(L, ahead[i], ahead[i + 1], true);
       add_edge(L, back[i + 1], back[i], true);
+    }
+    for (const Corridor::Spur& sp : c.spurs) {
+      kept[sp.edge.index()] = 0;
+      for (int side = 0; side < 2; ++side)
+        if (spur_fits(sp.station, lane_point(sp.at, side == 0 ? 1.0 : -1.0))) {
+          const NodeId lane = (side == 0 ? ahead : back)[sp.at];
+          add_edge(L, sp.station, lane, false);
+          spur_lane.push_back(lane);
+        }
     }
     ends_at[c.nodes[0].index()].push_back({back[2], back[1], ahead[1], ahead[2]});
     ends_at[c.nodes[k - 1].index()].push_back({ahead[k - 3], ahead[k - 2], back[k - 2], back[k - 3]});
@@ -228,7 +317,10 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
   }
   L.g.build_adjacency();
   L.junction.assign(L.g.nodes.size(), 0);
-  for (size_t n = 0; n < gp.nodes.size(); ++n) L.junction[n] = gp.degree(NodeId(n)) >= 3;
+  // (A node inside a two-lane corridor is no longer driven; its lanes meet
+  // a station's ways where its spur left it.)
+  for (size_t n = 0; n < gp.nodes.size(); ++n) L.junction[n] = gp.degree(NodeId(n)) >= 3 && L.g.degree(NodeId(n)) > 0;
+  for (NodeId n : spur_lane) L.junction[n.index()] = 1;
   // Where AGVs serve shelves and stations: a shelf inside a two-lane
   // corridor from the lane on its side.
   const auto nearer = [&](NodeId n, Vec2 p) {

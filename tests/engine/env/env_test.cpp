@@ -399,7 +399,7 @@ TEST(Env, MoveSlotFeaturesSayWhereEachSlotLeads) {
   HeuristicPolicy greedy(PolicyKind::greedy);
   const Vec2 fs = model->scenario.floor.size;
   const size_t slots = 9 + 10 * env.config().max_incidents;  // after the agent's and the incidents' features
-  int checked = 0, progress_checked = 0;
+  int checked = 0, progress_checked = 0, shut = 0;
   for (int step = 0; step < 300 && !env.done(); ++step) {
     for (int i = 0; i < env.n_agents(); ++i) {
       const ActionOptions o = env.sim().options(ResponderId(i));
@@ -453,10 +453,18 @@ TEST(Env, MoveSlotFeaturesSayWhereEachSlotLeads) {
         }
         ++checked;
       }
-      if (!order.empty() && me.place.at_node() && !o.moves.empty() &&
-          responder_node_near(model->context, incident_position(model->context, env.sim().state(),
-                                                                env.sim().state().incidents[order[0]])) != me.place.from) {
-        EXPECT_NEAR(best_gain, 1.0, 1e-5) << "some move lies on a shortest path to the nearest incident";
+      // Where a shortest way to the nearest incident is open (fallen cargo or
+      // fire may shut its first node), a move slot says so.
+      if (!order.empty() && me.place.at_node()) {
+        const NodeId goal = responder_node_near(model->context, incident_position(model->context, env.sim().state(),
+                                                                                   env.sim().state().incidents[order[0]]));
+        const NodeDistances to = gp.distances_from(goal, reachable);
+        bool open = false;
+        for (auto l = gp.links_begin(me.place.from); l != gp.links_end(me.place.from); ++l)
+          open = open || (std::abs(to[me.place.from] - to[l->node] - gp.edges[l->edge].length) < 1e-9 &&
+                          std::find(o.moves.begin(), o.moves.end(), l->node) != o.moves.end());
+        if (goal != me.place.from && open) EXPECT_NEAR(best_gain, 1.0, 1e-5) << "a move on a shortest way to the nearest incident";
+        shut += goal != me.place.from && !open;
       }
       // The mask is still the tail.
       const float* tail = b.vector.data() + (i + 1) * env.vector_size() - env.n_actions();
@@ -466,6 +474,7 @@ TEST(Env, MoveSlotFeaturesSayWhereEachSlotLeads) {
   }
   EXPECT_GT(checked, 100);
   EXPECT_GT(progress_checked, 20) << "incidents open while agents stood at nodes";
+  EXPECT_LT(shut, progress_checked / 4) << "mostly a shortest way was open";
 }
 
 TEST(Env, ShapingPotentialIsMinusEachAgentsDistanceToItsNearestOpenIncident) {

@@ -126,6 +126,37 @@ TEST(Lanes, LayoutAAislesHaveALaneEachWay) {
   EXPECT_GE(west, 15);
 }
 
+// A station beside a corridor (layout A's in-2 on the west side, off G' node
+// (2.375, 13.875)) does not cut it: the corridor keeps its two lanes through
+// the spur's node, and the station is a short way off each lane, so AGVs
+// queue for it in their lane while the other lane and the station's way out
+// stay open. Before, the corridor ended there and the piece beside the
+// station was one lane through a junction AGVs could not wait on.
+TEST(Lanes, AStationBesideACorridorIsReachedFromBothItsLanes) {
+  const Scenario s = load_scenario(test::repo_path("scenarios/layout-a-3x6.yaml"));
+  const Layout L = derive_layout(s);
+  const LaneGraph& lanes = L.lanes;
+  int in2 = -1;
+  for (size_t i = 0; i < s.stations.size(); ++i)
+    if (s.stations[i].id == "in-2") in2 = static_cast<int>(i);
+  ASSERT_GE(in2, 0);
+  const NodeId st = lanes.station_node[static_cast<size_t>(in2)], spur = L.gp.links_begin(L.gp.station_node[static_cast<size_t>(in2)])->node;
+  ASSERT_EQ(L.gp.degree(L.gp.station_node[static_cast<size_t>(in2)]), 1);
+  EXPECT_EQ(lanes.g.degree(spur), 0) << "the corridor's own node is no longer driven";
+  const size_t first_lane = L.gp.nodes.size();
+  std::vector<NodeId> ways;
+  for (auto l = lanes.g.links_begin(st); l != lanes.g.links_end(st); ++l) {
+    EXPECT_GE(l->node.index(), first_lane) << "a way to a lane node";
+    EXPECT_EQ(lanes.gp_node[l->node], spur);
+    EXPECT_FALSE(lanes.one_way[l->edge.index()]) << "driven in and out";
+    EXPECT_TRUE(lanes.junction[l->node.index()]) << "where ways meet: kept clear";
+    ways.push_back(l->node);
+  }
+  ASSERT_EQ(ways.size(), 2u) << "one way to each lane";
+  EXPECT_GE(distance(lanes.g.nodes[ways[0]].pos, lanes.g.nodes[ways[1]].pos), agv_clearance(s));
+  expect_both_ways(lanes, st, "in-2");
+}
+
 // An aisle that fits one AGV stays one two-way lane.
 TEST(Lanes, ANarrowAisleStaysOneLane) {
   const Scenario s = test::parse(test::scenario_with(R"(floor:

@@ -111,7 +111,9 @@ TEST(Simulation, LongestStandIsTheLongestAnAgvWithWorkStoodStill) {
   }
   const double reported = sim.metrics().agv_longest_stand;
   EXPECT_GT(longest, 30.0) << "no long stand to measure";
-  EXPECT_NEAR(reported, longest, s.episode.decision_interval + 1e-6) << "observed " << longest;  // each end within a step
+  // Each end within a step: seen at decisions, a stand's start is known to a
+  // step (since: the step before it was first seen) and its end to a step.
+  EXPECT_NEAR(reported, longest, 2 * s.episode.decision_interval + 1e-6) << "observed " << longest;
 }
 
 // The jam hall (scenarios/examples/jam-hall.yaml): before the traffic
