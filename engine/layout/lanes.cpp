@@ -22,6 +22,7 @@ int through_degree(const OperationGraph& g, NodeId n) {
   return d;
 }
 
+// Within 0.15 m of its chord all along.
 bool straight(const OpEdge& e) {
   for (const Vec2& q : e.path)
     if (point_segment_distance(q, e.path.front(), e.path.back()) >= 0.15) return false;
@@ -193,9 +194,7 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
     // Straight runs between inner nodes only (the lanes are chords; at the
     // ends both lanes run straight to the same end node).
     bool wide = true;
-    for (size_t i = 1; i + 2 < k; ++i) {
-      wide = wide && straight(gp.edges[c.edges[i]]);
-    }
+    for (size_t i = 1; i + 2 < k; ++i) wide = wide && straight(gp.edges[c.edges[i]]);
     for (size_t i = 1; i + 1 < k && wide; ++i) {
       const Vec2 a = gp.nodes[c.nodes[i - 1]].pos, b = gp.nodes[c.nodes[i]].pos, d = gp.nodes[c.nodes[i + 1]].pos;
       const double turn = std::abs(std::atan2((b - a).x * (d - b).y - (b - a).y * (d - b).x, (b - a).x * (d - b).x + (b - a).y * (d - b).y));

@@ -140,8 +140,9 @@ TEST(Lanes, AStationBesideACorridorIsReachedFromBothItsLanes) {
   for (size_t i = 0; i < s.stations.size(); ++i)
     if (s.stations[i].id == "in-2") in2 = static_cast<int>(i);
   ASSERT_GE(in2, 0);
-  const NodeId st = lanes.station_node[static_cast<size_t>(in2)], spur = L.gp.links_begin(L.gp.station_node[static_cast<size_t>(in2)])->node;
-  ASSERT_EQ(L.gp.degree(L.gp.station_node[static_cast<size_t>(in2)]), 1);
+  const NodeId st = lanes.station_node[static_cast<size_t>(in2)], gp_station = L.gp.station_node[static_cast<size_t>(in2)];
+  ASSERT_EQ(L.gp.degree(gp_station), 1);
+  const NodeId spur = L.gp.links_begin(gp_station)->node;
   EXPECT_EQ(lanes.g.degree(spur), 0) << "the corridor's own node is no longer driven";
   const size_t first_lane = L.gp.nodes.size();
   std::vector<NodeId> ways;
