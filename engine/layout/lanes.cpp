@@ -70,6 +70,7 @@ std::vector<Corridor> corridors(const OperationGraph& g) {
           else if (o->edge != via)
             on = o;
         }
+        if (!on) break;  // (a loop back onto its own edge: the corridor ends)
         via = on->edge;
         next = on->node;
       }
