@@ -463,7 +463,9 @@ TEST(Env, MoveSlotFeaturesSayWhereEachSlotLeads) {
         for (auto l = gp.links_begin(me.place.from); l != gp.links_end(me.place.from); ++l)
           open = open || (std::abs(to[me.place.from] - to[l->node] - gp.edges[l->edge].length) < 1e-9 &&
                           std::find(o.moves.begin(), o.moves.end(), l->node) != o.moves.end());
-        if (goal != me.place.from && open) EXPECT_NEAR(best_gain, 1.0, 1e-5) << "a move on a shortest way to the nearest incident";
+        if (goal != me.place.from && open) {
+          EXPECT_NEAR(best_gain, 1.0, 1e-5) << "a move on a shortest way to the nearest incident";
+        }
         shut += goal != me.place.from && !open;
       }
       // The mask is still the tail.
