@@ -436,7 +436,9 @@ TEST(Env, MoveSlotFeaturesSayWhereEachSlotLeads) {
           const float gain = f[8 + j];
           EXPECT_GE(gain, -1.0f);
           EXPECT_LE(gain, 1.0f);
-          if (j >= static_cast<int>(order.size())) EXPECT_EQ(gain, 0.0f) << "no incident listed there";
+          if (j >= static_cast<int>(order.size())) {
+            EXPECT_EQ(gain, 0.0f) << "no incident listed there";
+          }
         }
         if (!order.empty() && me.place.at_node()) {
           // The progress toward the nearest incident, from distances computed here.
