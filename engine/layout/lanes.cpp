@@ -1,6 +1,7 @@
 #include "engine/layout/lanes.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace wire::engine {
@@ -210,8 +211,12 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
         wide = segment_on_mask(r.grid, agv_free, a, b, 0.1) && agv.drive(a, b).clear() &&
                (i == 0 || agv.turn(a, heading(lane_point(i - 1, side), a), heading(a, b)).clear());
       }
-    for (const Corridor::Spur& sp : c.spurs)
-      wide = wide && (spur_fits(sp.station, lane_point(sp.at, 1.0)) || spur_fits(sp.station, lane_point(sp.at, -1.0)));
+    // Per spur and side (ahead, back): whether its way to that lane fits.
+    std::vector<std::array<bool, 2>> spur_way(c.spurs.size());
+    for (size_t q = 0; q < c.spurs.size() && wide; ++q) {
+      for (int side = 0; side < 2; ++side) spur_way[q][side] = spur_fits(c.spurs[q].station, lane_point(c.spurs[q].at, side == 0 ? 1.0 : -1.0));
+      wide = spur_way[q][0] || spur_way[q][1];
+    }
     if (!wide) {
       one_lane(c);
       continue;
@@ -239,10 +244,11 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
       add_edge(L, ahead[i], ahead[i + 1], true);
       add_edge(L, back[i + 1], back[i], true);
     }
-    for (const Corridor::Spur& sp : c.spurs) {
+    for (size_t q = 0; q < c.spurs.size(); ++q) {
+      const Corridor::Spur& sp = c.spurs[q];
       kept[sp.edge.index()] = 0;
       for (int side = 0; side < 2; ++side)
-        if (spur_fits(sp.station, lane_point(sp.at, side == 0 ? 1.0 : -1.0))) {
+        if (spur_way[q][side]) {
           const NodeId lane = (side == 0 ? ahead : back)[sp.at];
           add_edge(L, sp.station, lane, false);
           spur_lane.push_back(lane);
