@@ -214,7 +214,8 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
     // Per spur and side (ahead, back): whether its way to that lane fits.
     std::vector<std::array<bool, 2>> spur_way(c.spurs.size());
     for (size_t q = 0; q < c.spurs.size() && wide; ++q) {
-      for (int side = 0; side < 2; ++side) spur_way[q][side] = spur_fits(c.spurs[q].station, lane_point(c.spurs[q].at, side == 0 ? 1.0 : -1.0));
+      for (int side = 0; side < 2; ++side)
+        spur_way[q][side] = spur_fits(c.spurs[q].station, lane_point(c.spurs[q].at, side == 0 ? 1.0 : -1.0));
       wide = spur_way[q][0] || spur_way[q][1];
     }
     if (!wide) {
