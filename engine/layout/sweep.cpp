@@ -12,9 +12,7 @@ FootprintSweep::FootprintSweep(const std::vector<Solid>& solids, const Occupancy
     : solids_(solids),
       r_(r),
       floor_(floor),
-      size_({size.x + 2 * margin, size.y + 2 * margin}),
-      margin_(margin),
-      reach_(0.5 * std::hypot(size.x + 2 * margin, size.y + 2 * margin)) {}
+      size_({size.x + 2 * margin, size.y + 2 * margin}) {}
 
 SweepHit FootprintSweep::at(Vec2 p, double yaw) const {
   SweepHit hit;

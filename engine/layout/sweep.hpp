@@ -44,7 +44,6 @@ class FootprintSweep {
   const std::vector<Solid>& solids_;
   const OccupancyRaster& r_;
   Vec2 floor_, size_;
-  double margin_, reach_;
   mutable std::vector<int32_t> seen_;  // owners met in one `at` (small; reused)
 };
 

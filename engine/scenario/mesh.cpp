@@ -342,6 +342,19 @@ TriMesh load_mesh_from_memory(const void* data, size_t size, const std::string& 
   return convert_scene(scene, ext, "");
 }
 
+// A sanitizer's shadow memory is address space: under a cap on it the child
+// cannot map anything. GCC says so with __SANITIZE_*__, clang with __has_feature.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define WIRE_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+#define WIRE_SANITIZED 1
+#endif
+#endif
+#ifndef WIRE_SANITIZED
+#define WIRE_SANITIZED 0
+#endif
+
 TriMesh load_mesh(const std::string& path) {
   check_file(path);
   int fds[2];
@@ -356,7 +369,7 @@ TriMesh load_mesh(const std::string& path) {
     ::close(fds[0]);
     rlimit cpu{kImportTimeoutSeconds, kImportTimeoutSeconds + 5};
     ::setrlimit(RLIMIT_CPU, &cpu);
-#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+#if !WIRE_SANITIZED
     rlimit mem{4ull << 30, 4ull << 30};  // a hostile count must not take the machine
     ::setrlimit(RLIMIT_AS, &mem);
 #endif

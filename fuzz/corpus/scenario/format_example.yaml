@@ -20,7 +20,7 @@ racks:                          # blocks of identical shelves
       goods_per_level: 4
       good_mass: 8              # kg per unit of goods (cargo body mass)
       good_value: 100           # loss when one unit burns or is destroyed
-      mesh: ../assets/shelf.obj # optional; a box of `size` when absent (see Meshes below)
+      mesh: assets/shelf.obj # optional; a box of `size` when absent (see Meshes below)
 
 shelves:                        # optional single shelves: same keys as rack.shelf plus id, pos, yaw
 

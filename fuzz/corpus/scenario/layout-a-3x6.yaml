@@ -23,7 +23,7 @@ racks:
       goods_per_level: 4
       good_mass: 8
       good_value: 100
-      mesh: ../assets/shelf.obj
+      mesh: assets/shelf.obj
   - id: B          # north row, back to back with A
     origin: [5.6, 5.0]
     rows: 4
@@ -44,7 +44,7 @@ fleet:
   count: 10
   size: [0.9, 0.7, 0.35]
   max_speed: 1.5
-  mesh: ../assets/agv.obj
+  mesh: assets/agv.obj
 
 responders:
   count: 3
@@ -53,7 +53,7 @@ responders:
   safe_distance: 1.0
   carry_capacity: 2
   extinguishant: 60
-  mesh: ../assets/responder.obj
+  mesh: assets/responder.obj
 
 operations:
   count: 40

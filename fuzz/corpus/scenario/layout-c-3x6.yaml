@@ -24,7 +24,7 @@ racks:
       goods_per_level: 4
       good_mass: 8
       good_value: 100
-      mesh: ../assets/shelf.obj
+      mesh: assets/shelf.obj
   - id: WB
     origin: [5.0, 5.0]
     rows: 3
@@ -53,8 +53,8 @@ shelves:               # bulk storage in the north zone
   - {id: bulk-4, pos: [11.0, 29.0], size: [2.4, 1.2, 3.0], levels: 4, goods_per_level: 6, good_mass: 20, good_value: 250}
   - {id: diag-1, pos: [18.0, 27.0], yaw: 45, size: [2.4, 1.2, 3.0], levels: 4, goods_per_level: 6, good_mass: 20, good_value: 250}
   - {id: diag-2, pos: [22.5, 27.0], yaw: 45, size: [2.4, 1.2, 3.0], levels: 4, goods_per_level: 6, good_mass: 20, good_value: 250}
-  - {id: cold-1, pos: [34.0, 30.5], size: [1.2, 1.0, 2.4], mesh: ../assets/shelf.obj}
-  - {id: cold-2, pos: [35.3, 30.5], size: [1.2, 1.0, 2.4], mesh: ../assets/shelf.obj}
+  - {id: cold-1, pos: [34.0, 30.5], size: [1.2, 1.0, 2.4], mesh: assets/shelf.obj}
+  - {id: cold-2, pos: [35.3, 30.5], size: [1.2, 1.0, 2.4], mesh: assets/shelf.obj}
 
 obstacles:
   - {id: pillar-1, pos: [25.8, 6.0], size: [0.6, 0.6, 6.0]}
@@ -63,7 +63,7 @@ obstacles:
   - {id: pillar-4, pos: [15.0, 20.8], size: [0.6, 0.6, 6.0]}
   - {id: pillar-5, pos: [36.0, 20.8], size: [0.6, 0.6, 6.0]}
   - {id: machine-1, pos: [42.0, 27.0], size: [4.0, 3.0, 2.0]}
-  - {id: clutter-1, pos: [28.5, 30.5], mesh: ../assets/third_party/aws-small-warehouse/ClutteringA_01_collision.dae}
+  - {id: clutter-1, pos: [28.5, 30.5], mesh: assets/third_party/aws-small-warehouse/ClutteringA_01_collision.dae}
 
 stations:
   - {id: in-1,  kind: inbound,   pos: [2.0, 33.0]}
@@ -78,7 +78,7 @@ fleet:
   count: 10
   size: [0.9, 0.7, 0.35]
   max_speed: 1.5
-  mesh: ../assets/agv.obj
+  mesh: assets/agv.obj
 
 responders:
   count: 3
@@ -87,7 +87,7 @@ responders:
   safe_distance: 1.0
   carry_capacity: 2
   extinguishant: 60
-  mesh: ../assets/responder.obj
+  mesh: assets/responder.obj
 
 operations:
   count: 40
