@@ -283,8 +283,12 @@ void mark_responders(const SimContext& c, const SimState& st, SimScratch& sc, co
     // Within touching distance of the responder's footprint: nothing farther than both half-diagonals.
     c.lane_index.query(r.pos, r.pos, c.agv_half_diagonal + c.responder_half_diagonal + kBodyMargin, sc.near_nodes,
                        sc.near_edges);
-    for (NodeId n : sc.near_nodes) rn[n] |= lane_node_near_responder(c, r, n);
-    for (EdgeId e : sc.near_edges) re[e] |= lane_edge_near_responder(c, r, e);
+    const uint8_t kind = r.speed > 0 || r.action.kind == ActionKind::move ? SimScratch::kResponderPasses
+                                                                          : SimScratch::kResponderStands;
+    for (NodeId n : sc.near_nodes)
+      if (lane_node_near_responder(c, r, n)) rn[n] |= kind;
+    for (EdgeId e : sc.near_edges)
+      if (lane_edge_near_responder(c, r, e)) re[e] |= kind;
   }
   for (const TrafficAgent& t : agents) {
     rn[t.at] = 0;
@@ -362,8 +366,10 @@ void plan_traffic(const SimContext& c, SimState& st, SimScratch& sc) {
   mark_responders(c, st, sc, agents);
   const IdVec<NodeId, uint8_t>& rn = sc.responder_node;
   const IdVec<EdgeId, uint8_t>& re = sc.responder_edge;
-  st.traffic.plan(c.traffic, agents, [&](NodeId n) { return !st.lane_node_blocked[n] && !rn[n]; },
-                  [&](EdgeId e) { return !st.lane_edge_blocked[e] && !re[e]; }, &sc.yield_node, &sc.yield_edge);
+  constexpr uint8_t stands = SimScratch::kResponderStands;
+  st.traffic.plan(c.traffic, agents, [&](NodeId n) { return !st.lane_node_blocked[n] && !(rn[n] & stands); },
+                  [&](EdgeId e) { return !st.lane_edge_blocked[e] && !(re[e] & stands); }, &sc.yield_node, &sc.yield_edge,
+                  &rn, &re);
   for (size_t i = 0; i < st.agvs.size(); ++i) {
     Agv& a = st.agvs[i];
     const AgvId id = static_cast<AgvId>(i);

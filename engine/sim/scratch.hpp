@@ -26,7 +26,10 @@ struct SimScratch {
   std::vector<int> progress;
   IdVec<NodeId, uint8_t> on_way, seen;  // clearing the ways of parked AGVs
   std::vector<NodeId> queue;
-  IdVec<NodeId, uint8_t> responder_node;  // lane places touching a responder now
+  // Lane places touching a responder now: kResponderStands where one stands
+  // (closed while it does), kResponderPasses where one drives by (this round only).
+  static constexpr uint8_t kResponderStands = 1, kResponderPasses = 2;
+  IdVec<NodeId, uint8_t> responder_node;
   IdVec<EdgeId, uint8_t> responder_edge;
   std::vector<uint8_t> yield_node, yield_edge;  // lane places a moving responder's way needs
   std::vector<Vec2> responder_way;

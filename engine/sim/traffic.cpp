@@ -90,7 +90,7 @@ const std::vector<int>& TrafficPlanner::field(const TrafficMap& m, NodeId goal) 
 }
 
 bool TrafficPlanner::free_at(const TrafficMap&, NodeId n, int t, int me) const {
-  if (closed_node_[n.index()]) return false;
+  if (blocked_node_[n.index()]) return false;
   if (yield_node_ && t >= kYieldFrom && (*yield_node_)[n.index()]) return false;
   if (forbid_)
     for (const Forbid& f : *forbid_)
@@ -103,7 +103,7 @@ bool TrafficPlanner::free_at(const TrafficMap&, NodeId n, int t, int me) const {
 // or near it, no responder's way, no constraint, and by the reservations'
 // rule (reservation_table.hpp) no one else keeping it off at any of those steps.
 bool TrafficPlanner::edge_free(const TrafficMap& m, NodeId from, NodeId to, EdgeId e, int t0, int t1, int me) const {
-  if (closed_edge_[e.index()] || closed_node_[to.index()] || !m.drivable(e, from)) return false;
+  if (blocked_edge_[e.index()] || blocked_node_[to.index()] || !m.drivable(e, from)) return false;
   const uint8_t s = edge_static_[e.index()];
   if (s & kClosed) return false;
   if (t1 >= kYieldFrom && ((yield_node_ && (s & kYield)) || (yield_edge_ && (*yield_edge_)[e.index()]))) return false;
@@ -534,7 +534,7 @@ NodeId TrafficPlanner::escape_from(const TrafficMap& m, const std::vector<Traffi
     }
     for (auto l = g.links_begin(n); l != g.links_end(n); ++l) {
       const size_t x = l->node.index();
-      if (!m.drivable(l->edge, n) || closed_node_[x] || closed_edge_[l->edge.index()] || near_rescued_[x]) continue;
+      if (!m.drivable(l->edge, n) || blocked_node_[x] || blocked_edge_[l->edge.index()] || near_rescued_[x]) continue;
       const int32_t nd = d + m.steps[l->edge];
       if (nd >= esc_dist_[x]) continue;
       esc_dist_[x] = nd;
@@ -611,7 +611,7 @@ void TrafficPlanner::rescue(const TrafficMap& m, std::vector<TrafficAgent>& agen
       NodeId& e = escape_[j];
       sent_[j] = e.valid();
       const bool there = e.valid() && agents[j].at == e && agents[j].arrive == 0;
-      if (e.valid() && (!there || j == r || agents[j].fixed || on_way_[e.index()] || closed_node_[e.index()])) e = kNoNode;
+      if (e.valid() && (!there || j == r || agents[j].fixed || on_way_[e.index()] || blocked_node_[e.index()])) e = kNoNode;
       if (e.valid())
         mark(taken_, e);
       else if (j != r && standing(j) && (sent_[j] || on_way_[agents[j].at.index()]))
@@ -669,7 +669,8 @@ void TrafficPlanner::rescue(const TrafficMap& m, std::vector<TrafficAgent>& agen
 
 void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& given, OperationGraph::NodeFilter open_node,
                           OperationGraph::EdgeFilter open_edge, const std::vector<uint8_t>* yield_node,
-                          const std::vector<uint8_t>* yield_edge) {
+                          const std::vector<uint8_t>* yield_edge, const std::vector<uint8_t>* passing_node,
+                          const std::vector<uint8_t>* passing_edge) {
   const auto start = std::chrono::steady_clock::now();
   struct Timed {  // on every way out of plan()
     TrafficStats& st;
@@ -686,7 +687,7 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
   const OperationGraph& g = *m.g;
   const size_t nn = g.nodes.size(), ne = g.edges.size(), na = agents.size();
   const int W = m.window;
-  // Static closures: fallen cargo, fire, stopped AGVs and what they touch.
+  // Lasting closures: fallen cargo, fire, stopped AGVs and what they touch.
   std::vector<uint8_t>& cn = next_closed_node_;
   std::vector<uint8_t>& ce = next_closed_edge_;
   cn.assign(nn, 0);
@@ -714,11 +715,18 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
     closed_edge_.swap(ce);
     ++version_;
   }
+  // Closed now: the lasting closures and what passes through this round.
+  blocked_node_ = closed_node_;
+  blocked_edge_ = closed_edge_;
+  if (passing_node)
+    for (size_t n = 0; n < nn; ++n) blocked_node_[n] |= (*passing_node)[n] != 0;
+  if (passing_edge)
+    for (size_t e = 0; e < ne; ++e) blocked_edge_[e] |= (*passing_edge)[e] != 0;
   edge_static_.assign(ne, 0);
   for (size_t e = 0; e < ne; ++e) {
     uint8_t& s = edge_static_[e];
     const auto mark = [&](NodeId x) {
-      if (closed_node_[x.index()]) s |= kClosed;
+      if (blocked_node_[x.index()]) s |= kClosed;
       if (yield_node && (*yield_node)[x.index()]) s |= kYield;
     };
     mark(g.edges[e].a);

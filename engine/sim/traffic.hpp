@@ -80,10 +80,14 @@ class TrafficPlanner {
   // an AGV may use (fallen cargo, fire); stopped agents are obstacles.
   // `yield_node` / `yield_edge` (per node / edge, none: nowhere) are ways
   // that must be left clear from kYieldFrom steps on: a responder is coming
-  // through, and AGVs give way to it.
+  // through, and AGVs give way to it. `passing_node` / `passing_edge` are
+  // closed this round only (a responder driving by): the searches keep off
+  // them, the distance fields do not see them, so that one moving body does
+  // not make every field stale each round.
   void plan(const TrafficMap& m, const std::vector<TrafficAgent>& agents, OperationGraph::NodeFilter open_node = nullptr,
             OperationGraph::EdgeFilter open_edge = nullptr, const std::vector<uint8_t>* yield_node = nullptr,
-            const std::vector<uint8_t>* yield_edge = nullptr);
+            const std::vector<uint8_t>* yield_edge = nullptr, const std::vector<uint8_t>* passing_node = nullptr,
+            const std::vector<uint8_t>* passing_edge = nullptr);
   static constexpr int kYieldFrom = 6;  // steps (3 s): time to drive off
   static constexpr int kMakeWayBy = 4;  // steps (2 s): an AGV asked to make way is off its node by then
   static constexpr double kRescueAfter = 20;  // s an AGV with work stands before it is rescued
@@ -150,13 +154,14 @@ class TrafficPlanner {
 
   std::vector<std::vector<Visit>> plans_;
   ReservationTable table_;         // who holds each node and edge at each step (agent + 1)
-  std::vector<uint8_t> closed_node_;  // static: cargo, fire, stopped AGVs (and what touches them)
+  std::vector<uint8_t> closed_node_;  // lasting: cargo, fire, stopped AGVs (and what touches them)
   std::vector<uint8_t> closed_edge_;
+  std::vector<uint8_t> blocked_node_, blocked_edge_;  // closed this round: the lasting and the passing
   // Per edge, this round: an end or a node near it closed (kClosed), or to
   // be left to a responder (kYield); edge_free's static part, gathered once.
   static constexpr uint8_t kClosed = 1, kYield = 2;
   std::vector<uint8_t> edge_static_;
-  uint64_t version_ = 0;           // of the static closures
+  uint64_t version_ = 0;           // of the lasting closures
   static constexpr size_t kFields = 256;
   std::vector<Field> fields_;      // distance fields per goal, reused while closures last
   size_t next_field_ = 0;

@@ -324,6 +324,33 @@ TEST(Traffic, AgvsGiveWayToAResponderOnTheMove) {
   EXPECT_EQ(p.visits(0).size(), 1u);
 }
 
+// A responder driving by closes its place for this round only: the AGV never
+// plans onto it, but its goal beyond is not cut off, so it comes up to the
+// place and waits there. Closed for good (a responder standing), the goal is
+// cut off and the AGV stays where it is.
+TEST(Traffic, APassingClosureKeepsAgvsOffWithoutCuttingTheirGoalOff) {
+  Tiny t;
+  std::vector<NodeId> c;
+  for (int i = 0; i < 5; ++i) c.push_back(t.add(i * kSpacing, 0));
+  for (int i = 0; i + 1 < 5; ++i) t.link(c[i], c[i + 1]);
+  t.g.build_adjacency();
+  const ReservationConflicts rc = reservation_conflicts(t.g, kClearance);
+  const TrafficMap m = make_traffic_map(t.g, rc, nullptr, nullptr, kSpeed);
+  TrafficAgent a;
+  a.at = c[0];
+  a.goal = c[4];
+  std::vector<uint8_t> passing_node(t.g.nodes.size(), 0), passing_edge(t.g.edges.size(), 0);
+  passing_node[c[3].index()] = 1;
+  TrafficPlanner p;
+  p.plan(m, {a}, nullptr, nullptr, nullptr, nullptr, &passing_node, &passing_edge);
+  const std::vector<Visit>& plan = p.visits(0);
+  for (int step = 0; step <= m.window; ++step) EXPECT_NE(node_at(plan, step), c[3]) << "step " << step;
+  EXPECT_EQ(plan.back().node, c[2]);
+  p.plan(m, {a}, [&](NodeId n) { return n != c[3]; });
+  ASSERT_EQ(p.visits(0).size(), 1u);
+  EXPECT_EQ(p.visits(0)[0].node, c[0]);
+}
+
 // A responder is held up by an AGV standing still: asked to make way, it
 // leaves its node by kMakeWayBy, though its goal is where it stands.
 TEST(Traffic, AnAgvAskedToMakeWayLeavesItsNode) {
