@@ -93,6 +93,18 @@ double min_overlap_on_edges(std::span<const Vec2> poly, std::span<const Vec2> a,
   return best;
 }
 
+// Whether a and b overlap by more than `depth` along every normal of
+// poly's edges (an axis of no length, or an overlap that is NaN, counts as
+// overlapping: min_overlap_on_edges passes over them too).
+bool overlaps_on_edges(std::span<const Vec2> poly, std::span<const Vec2> a, std::span<const Vec2> b, double depth) {
+  const size_t n = poly.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Vec2 e = poly[(i + 1) % n] - poly[i];
+    if (projected_overlap(a, b, {-e.y, e.x}) <= depth) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 double penetration(const ConvexPolygon& a, const ConvexPolygon& b) {
@@ -116,6 +128,12 @@ double rect_penetration(Vec2 c, Vec2 s, double yaw, const ConvexPolygon& b) {
   if (b.points.size() < 3) return -1;
   const std::array<Vec2, 4> a = rect_corners(c, s, yaw);
   return std::min(min_overlap_on_edges(a, a, b.points), min_overlap_on_edges(b.points, a, b.points));
+}
+
+bool rect_penetrates(Vec2 c, Vec2 s, double yaw, const ConvexPolygon& b, double depth) {
+  if (b.points.size() < 3) return -1 > depth;
+  const std::array<Vec2, 4> a = rect_corners(c, s, yaw);
+  return overlaps_on_edges(a, a, b.points, depth) && overlaps_on_edges(b.points, a, b.points, depth);
 }
 
 double point_segment_distance(Vec2 p, Vec2 a, Vec2 b) {

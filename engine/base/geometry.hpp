@@ -72,6 +72,10 @@ double penetration(const ConvexPolygon& a, const ConvexPolygon& b);
 double rect_penetration(Vec2 ca, Vec2 sa, double ya, Vec2 cb, Vec2 sb, double yb);
 // And of an oriented rectangle and a convex polygon, allocating nothing.
 double rect_penetration(Vec2 c, Vec2 s, double yaw, const ConvexPolygon& b);
+// rect_penetration(c, s, yaw, b) > depth, stopping at the first axis that
+// says no (the rectangle's own first: a footprint beside a rack face is
+// told apart from it there, without projecting on every edge of its hull).
+bool rect_penetrates(Vec2 c, Vec2 s, double yaw, const ConvexPolygon& b, double depth);
 
 // Distance from p to the segment ab.
 double point_segment_distance(Vec2 p, Vec2 a, Vec2 b);

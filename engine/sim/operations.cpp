@@ -503,7 +503,7 @@ void generate_tasks(const SimContext& c, SimState& st, Rng& rng) {
     t.release = rng.uniform(op.release[0], op.release[1]);
     // t_e: the transfer leg and an approach of the same length at full speed,
     // plus loading and unloading.
-    const double leg = c.L.gp.distances_from(t.station_node)[t.node];
+    const double leg = c.station_distances[static_cast<size_t>(t.station)][t.node];
     t.expected = 2 * leg / s.fleet.max_speed + 2 * handling_time(c, t.goods);
     t.deadline = t.release + rng.uniform(op.deadline_slack[0], op.deadline_slack[1]) * t.expected;
     st.tasks.push_back(t);

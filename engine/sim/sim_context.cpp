@@ -122,6 +122,7 @@ SimContext::SimContext(const Scenario& sc, const Layout& lay) : s(sc), L(lay) {
   }
 
   for (size_t i = 0; i < s.stations.size(); ++i) {
+    station_distances.push_back(gp.distances_from(gp.station_node[i]));
     if (s.stations[i].kind == StationKind::depot && depot_node == kNoNode) depot_node = gp.station_node[i];
     if (s.stations[i].kind == StationKind::drop_zone) drop_stations.push_back(static_cast<int>(i));
   }

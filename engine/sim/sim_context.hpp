@@ -86,6 +86,7 @@ struct SimContext {
   std::vector<std::vector<double>> level_tops;  // z of each level's board top
   std::vector<std::vector<uint32_t>> shelf_cells;  // raster cells of each shelf
 
+  std::vector<NodeDistances> station_distances;  // G' distances from each station (operations' legs)
   NodeId depot_node = kNoNode;
   std::vector<int> drop_stations;  // drop zones, or the depot when there are none
   double total_goods_value = 0;

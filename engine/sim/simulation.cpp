@@ -214,7 +214,7 @@ void Simulation::count_distances(double dt) {
         const int32_t o = ctx_.L.raster.owner[g.index(x, y)];
         if (o < 0 || o == last) continue;
         last = o;
-        if (rect_penetration(a.pos, fs, a.yaw, ctx_.L.solids[static_cast<size_t>(o)].hull) > 1e-3) {
+        if (rect_penetrates(a.pos, fs, a.yaw, ctx_.L.solids[static_cast<size_t>(o)].hull, 1e-3)) {
           ++st_.counters.agv_static_contacts;
           y = g.ny;  // one count per AGV and step
           break;

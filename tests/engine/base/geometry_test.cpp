@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/base/rng.hpp"
+
 namespace wire::engine {
 namespace {
 
@@ -25,6 +27,26 @@ TEST(Geometry, PenetrationOfBoxes) {
   const double h = std::sqrt(0.5);
   const ConvexPolygon d = oriented_rect({1 + h - 0.1, 0}, {1, 1}, deg_to_rad(45));
   EXPECT_NEAR(penetration(a, d), 0.1, 1e-9);
+}
+
+// The early-out test agrees with the depth it stands for, on rectangles
+// against hulls of every kind: apart, touching, overlapping, inside.
+TEST(Geometry, RectPenetratesIsPenetrationAboveTheDepth) {
+  Rng rng(11);
+  int yes = 0, no = 0;
+  for (int k = 0; k < 4000; ++k) {
+    std::vector<Vec2> pts;
+    const int n = static_cast<int>(rng.uniform_int(3, 12));
+    for (int i = 0; i < n; ++i) pts.push_back({rng.uniform(-1, 1), rng.uniform(-1, 1)});
+    const ConvexPolygon hull = convex_hull(pts);
+    const Vec2 c{rng.uniform(-2, 2), rng.uniform(-2, 2)}, size{rng.uniform(0.1, 2), rng.uniform(0.1, 2)};
+    const double yaw = rng.uniform(-3.2, 3.2), depth = rng.uniform(-0.2, 0.2);
+    const bool want = rect_penetration(c, size, yaw, hull) > depth;
+    ASSERT_EQ(rect_penetrates(c, size, yaw, hull, depth), want) << "case " << k;
+    (want ? yes : no) += 1;
+  }
+  EXPECT_GT(yes, 500);
+  EXPECT_GT(no, 500);
 }
 
 TEST(Geometry, RectDistanceByHand) {
