@@ -347,10 +347,11 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
   return L;
 }
 
-void distances_to(const LaneGraph& lanes, NodeId to, NodeDistances& out, SearchScratch& scratch) {
+void distances_to(const LaneGraph& lanes, NodeId to, NodeDistances& out, SearchScratch& scratch,
+                  OperationGraph::Settled settled) {
   // Outward from `to`, each step taken backwards: from the neighbour toward n.
   const auto back = [&](NodeId, const OperationGraph::Link& l) { return lanes.drivable(l.edge, l.node); };
-  lanes.g.distances_by(to, out, scratch, back);
+  lanes.g.distances_by(to, out, scratch, back, settled);
 }
 
 NodeDistances distances_to(const LaneGraph& lanes, NodeId to) {

@@ -53,7 +53,8 @@ LaneGraph build_lanes(const Scenario& s, const OperationGraph& gp, const Occupan
 // Shortest driving distances to `to` from every node (one-way lanes
 // respected; infinity where it cannot be reached).
 NodeDistances distances_to(const LaneGraph& lanes, NodeId to);
-void distances_to(const LaneGraph& lanes, NodeId to, NodeDistances& out, SearchScratch& scratch);
+void distances_to(const LaneGraph& lanes, NodeId to, NodeDistances& out, SearchScratch& scratch,
+                  OperationGraph::Settled settled = nullptr);
 
 // A shortest drive from `from` to `to` (both included) over what the filters
 // accept; empty when there is none. Deterministic.

@@ -27,7 +27,8 @@ namespace {
 using Item = std::pair<double, NodeId>;
 
 void dijkstra(const OperationGraph& g, NodeId from, OperationGraph::StepFilter step_ok,
-              NodeDistances& dist, IdVec<NodeId, NodeId>& prev, std::vector<Item>& heap) {
+              NodeDistances& dist, IdVec<NodeId, NodeId>& prev, std::vector<Item>& heap,
+              OperationGraph::Settled settled = nullptr) {
   dist.assign(g.nodes.size(), std::numeric_limits<double>::infinity());
   prev.assign(g.nodes.size(), kNoNode);
   heap.clear();
@@ -43,6 +44,7 @@ void dijkstra(const OperationGraph& g, NodeId from, OperationGraph::StepFilter s
     const auto [d, n] = heap.back();
     heap.pop_back();
     if (d > dist[n]) continue;
+    if (settled && settled(n, d)) return;
     for (auto l = g.links_begin(n); l != g.links_end(n); ++l) {
       if (step_ok && !step_ok(n, *l)) continue;
       const double nd = d + g.edges[l->edge].length;
@@ -106,8 +108,9 @@ void shortest_to(const OperationGraph& g, NodeId from, NodeId to, OperationGraph
 
 }  // namespace
 
-void OperationGraph::distances_by(NodeId from, NodeDistances& out, SearchScratch& scratch, StepFilter step_ok) const {
-  dijkstra(*this, from, step_ok, out, scratch.prev, scratch.heap);
+void OperationGraph::distances_by(NodeId from, NodeDistances& out, SearchScratch& scratch, StepFilter step_ok,
+                                  Settled settled) const {
+  dijkstra(*this, from, step_ok, out, scratch.prev, scratch.heap, settled);
   scratch.touched.clear();  // `out` may be scratch.dist: the next path search starts afresh
 }
 

@@ -96,7 +96,12 @@ class OperationGraph {
   // from `from` to `to`, and distances from `from` to every node.
   using StepFilter = FnRef<bool(NodeId from, const Link& step)>;
   void shortest_path_by(NodeId from, NodeId to, std::vector<NodeId>& out, SearchScratch& scratch, StepFilter step_ok) const;
-  void distances_by(NodeId from, NodeDistances& out, SearchScratch& scratch, StepFilter step_ok) const;
+  // `settled` (none: never) is told each node whose distance is final, in
+  // order of distance; true ends the search, leaving farther nodes at a
+  // tentative distance or infinity, never below the last one settled.
+  using Settled = FnRef<bool(NodeId, double)>;
+  void distances_by(NodeId from, NodeDistances& out, SearchScratch& scratch, StepFilter step_ok,
+                    Settled settled = nullptr) const;
   // Number of connected components.
   int components() const;
 

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numeric>
 
 #include "engine/sim/avoidance.hpp"
@@ -542,8 +543,19 @@ void dispatch_tasks(const SimContext& c, SimState& st, SimScratch& sc) {
         idle.push_back(static_cast<AgvId>(i));
     }
     if (idle.empty()) return;
+    // Only as far as the nearest idle AGV (and any as near): the hall's lane
+    // graph has 20,000 nodes, and the choice needs none beyond.
+    IdVec<NodeId, uint8_t>& idle_at = sc.idle_at;
+    idle_at.assign(c.L.lanes.g.nodes.size(), 0);
+    for (AgvId a : idle) idle_at[agv_node(st.agvs[a])] = 1;
+    double nearest = std::numeric_limits<double>::infinity();
+    const auto settled = [&](NodeId n, double dn) {
+      if (dn > nearest) return true;
+      if (idle_at[n]) nearest = dn;
+      return false;
+    };
     NodeDistances& d = sc.dist;
-    distances_to(c.L.lanes, pickup_node(st.tasks[t]), d, sc.search);
+    distances_to(c.L.lanes, pickup_node(st.tasks[t]), d, sc.search, settled);
     AgvId best = idle[0];
     for (AgvId a : idle)
       if (d[agv_node(st.agvs[a])] < d[agv_node(st.agvs[best])]) best = a;

@@ -25,6 +25,7 @@ struct SimScratch {
   std::vector<Visit> held_next;
   std::vector<int> progress;
   IdVec<NodeId, uint8_t> on_way, seen;  // clearing the ways of parked AGVs
+  IdVec<NodeId, uint8_t> idle_at;       // dispatch: where idle AGVs stand
   std::vector<NodeId> queue;
   // Lane places touching a responder now: kResponderStands where one stands
   // (closed while it does), kResponderPasses where one drives by (this round only).
