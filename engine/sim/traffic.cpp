@@ -722,16 +722,14 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
     for (size_t n = 0; n < nn; ++n) blocked_node_[n] |= (*passing_node)[n] != 0;
   if (passing_edge)
     for (size_t e = 0; e < ne; ++e) blocked_edge_[e] |= (*passing_edge)[e] != 0;
+  // An edge is closed (or yielded) when one of its ends or a node near it
+  // is: marked from those few nodes, not by walking every edge's neighbours.
   edge_static_.assign(ne, 0);
-  for (size_t e = 0; e < ne; ++e) {
-    uint8_t& s = edge_static_[e];
-    const auto mark = [&](NodeId x) {
-      if (blocked_node_[x.index()]) s |= kClosed;
-      if (yield_node && (*yield_node)[x.index()]) s |= kYield;
-    };
-    mark(g.edges[e].a);
-    mark(g.edges[e].b);
-    for (NodeId x : m.conflicts->edge_near_nodes[EdgeId(e)]) mark(x);
+  for (size_t n = 0; n < nn; ++n) {
+    const uint8_t bits = (blocked_node_[n] ? kClosed : 0) | (yield_node && (*yield_node)[n] ? kYield : 0);
+    if (!bits) continue;
+    for (auto l = g.links_begin(NodeId(n)); l != g.links_end(NodeId(n)); ++l) edge_static_[l->edge.index()] |= bits;
+    for (EdgeId e : m.conflicts->node_near_edges[NodeId(n)]) edge_static_[e.index()] |= bits;
   }
   plans_.resize(na);
   for (auto& p : plans_) p.clear();
@@ -819,19 +817,27 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
     if (agents[i].fixed) plans_[i].assign(1, {agents[i].at, agents[i].edge, 0, 0, W});
   // The dependency graph: per node, who visits or passes it, in plan order.
   at_node_.resize(nn);
-  for (auto& v : at_node_) v.clear();
   at_edge_.resize(ne);
-  for (auto& v : at_edge_) v.clear();
+  for (const int32_t n : at_node_used_) at_node_[static_cast<size_t>(n)].clear();
+  for (const int32_t e : at_edge_used_) at_edge_[static_cast<size_t>(e)].clear();
+  at_node_used_.clear();
+  at_edge_used_.clear();
+  const auto at_node = [&](NodeId n) -> auto& {
+    auto& v = at_node_[n.index()];
+    if (v.empty()) at_node_used_.push_back(n.value());
+    return v;
+  };
   for (size_t i = 0; i < na; ++i) {
     const int32_t who = static_cast<int32_t>(i);
-    if (agents[i].left.valid()) at_node_[agents[i].left.index()].push_back({who, kLeftFlag | 0});
+    if (agents[i].left.valid()) at_node(agents[i].left).push_back({who, kLeftFlag | 0});
     for (size_t k = 0; k < plans_[i].size(); ++k) {
       const Visit& x = plans_[i][k];
       const int32_t visit = static_cast<int32_t>(k);
-      at_node_[x.node.index()].push_back({who, visit});
+      at_node(x.node).push_back({who, visit});
       if (!x.via.valid()) continue;
+      if (at_edge_[x.via.index()].empty()) at_edge_used_.push_back(x.via.value());
       at_edge_[x.via.index()].push_back({who, visit});
-      for (NodeId near : m.conflicts->edge_near_nodes[x.via]) at_node_[near.index()].push_back({who, kNearFlag | visit});
+      for (NodeId near : m.conflicts->edge_near_nodes[x.via]) at_node(near).push_back({who, kNearFlag | visit});
     }
   }
   rank_pos_.assign(na, static_cast<int>(na));

@@ -199,10 +199,11 @@ class TrafficPlanner {
   std::vector<NodeId> esc_path_, esc_touched_;  // its way out; the entries the last search wrote
   std::vector<std::pair<size_t, size_t>> esc_queue_;  // (who, for whom)
   std::vector<std::pair<int32_t, int32_t>> esc_heap_;
-  std::vector<int32_t> stander_;     // per node: the unplanned agent standing there       // place of each agent in the planning order
+  std::vector<int32_t> stander_;     // per node: the unplanned agent standing there
   // Per node, the visits planned there: (agent, visit index); per edge, the
   // visits driving in over it.
   std::vector<std::vector<std::pair<int32_t, int32_t>>> at_node_, at_edge_;
+  std::vector<int32_t> at_node_used_, at_edge_used_;  // the entries filled (the next round empties only those)
   TrafficStats stats_;
 };
 
