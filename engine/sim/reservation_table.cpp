@@ -296,33 +296,33 @@ void ReservationTable::reset(const ReservationConflicts& rc, size_t steps) {
   // Only what was held, and the summaries it fed.
   for (const uint32_t i : held_nodes_) {
     node_[i] = 0;
-    const size_t t = i / nn_;
-    const NodeId n(static_cast<int32_t>(i % nn_));
+    const size_t t = i % steps_;
+    const NodeId n(static_cast<int32_t>(i / steps_));
     node_sum_[i] = Summary{};
-    for (NodeId x : rc_->node_conflicts[n]) node_sum_[t * nn_ + x.index()] = Summary{};
-    for (EdgeId e : rc_->node_blocks[n]) edge_sum_[t * ne_ + e.index()] = Summary{};
+    for (NodeId x : rc_->node_conflicts[n]) node_sum_[at(x, t)] = Summary{};
+    for (EdgeId e : rc_->node_blocks[n]) edge_sum_[at(e, t)] = Summary{};
   }
   for (const uint32_t i : held_edges_) {
     edge_[i] = 0;
-    const size_t t = i / ne_;
-    const EdgeId e(static_cast<int32_t>(i % ne_));
-    for (NodeId x : rc_->edge_near_nodes[e]) node_sum_[t * nn_ + x.index()] = Summary{};
-    for (EdgeId f : rc_->edge_blocks[e]) edge_sum_[t * ne_ + f.index()] = Summary{};
+    const size_t t = i % steps_;
+    const EdgeId e(static_cast<int32_t>(i / steps_));
+    for (NodeId x : rc_->edge_near_nodes[e]) node_sum_[at(x, t)] = Summary{};
+    for (EdgeId f : rc_->edge_blocks[e]) edge_sum_[at(f, t)] = Summary{};
   }
   held_nodes_.clear();
   held_edges_.clear();
 }
 
 void ReservationTable::hold_node(size_t t, NodeId n, int32_t who) {
-  const size_t i = t * nn_ + n.index();
+  const size_t i = at(n, t);
   const int32_t was = node_[i];
   if (was == who) return;
   node_[i] = who;
   if (was == 0) {
     held_nodes_.push_back(static_cast<uint32_t>(i));
     node_sum_[i].add(who);
-    for (NodeId x : rc_->node_conflicts[n]) node_sum_[t * nn_ + x.index()].add(who);
-    for (EdgeId e : rc_->node_blocks[n]) edge_sum_[t * ne_ + e.index()].add(who);
+    for (NodeId x : rc_->node_conflicts[n]) node_sum_[at(x, t)].add(who);
+    for (EdgeId e : rc_->node_blocks[n]) edge_sum_[at(e, t)].add(who);
     return;
   }
   // Written over (rare): the summaries it fed are counted again.
@@ -332,14 +332,14 @@ void ReservationTable::hold_node(size_t t, NodeId n, int32_t who) {
 }
 
 void ReservationTable::hold_edge(size_t t, EdgeId e, int32_t who) {
-  const size_t i = t * ne_ + e.index();
+  const size_t i = at(e, t);
   const int32_t was = edge_[i];
   if (was == who) return;
   edge_[i] = who;
   if (was == 0) {
     held_edges_.push_back(static_cast<uint32_t>(i));
-    for (NodeId x : rc_->edge_near_nodes[e]) node_sum_[t * nn_ + x.index()].add(who);
-    for (EdgeId f : rc_->edge_blocks[e]) edge_sum_[t * ne_ + f.index()].add(who);
+    for (NodeId x : rc_->edge_near_nodes[e]) node_sum_[at(x, t)].add(who);
+    for (EdgeId f : rc_->edge_blocks[e]) edge_sum_[at(f, t)].add(who);
     return;
   }
   for (NodeId x : rc_->edge_near_nodes[e]) recount_node(t, x);
@@ -348,25 +348,23 @@ void ReservationTable::hold_edge(size_t t, EdgeId e, int32_t who) {
 
 void ReservationTable::recount_node(size_t t, NodeId n) {
   Summary s;
-  const int32_t* row = node_.data() + t * nn_;
-  if (row[n.index()] != 0) s.add(row[n.index()]);
-  for (NodeId x : rc_->node_conflicts[n])
-    if (row[x.index()] != 0) s.add(row[x.index()]);
-  const int32_t* edges = edge_.data() + t * ne_;
-  for (EdgeId e : rc_->node_near_edges[n])
-    if (edges[e.index()] != 0) s.add(edges[e.index()]);
-  node_sum_[t * nn_ + n.index()] = s;
+  const auto add = [&](int32_t v) {
+    if (v != 0) s.add(v);
+  };
+  add(node_[at(n, t)]);
+  for (NodeId x : rc_->node_conflicts[n]) add(node_[at(x, t)]);
+  for (EdgeId e : rc_->node_near_edges[n]) add(edge_[at(e, t)]);
+  node_sum_[at(n, t)] = s;
 }
 
 void ReservationTable::recount_edge(size_t t, EdgeId e) {
   Summary s;
-  const int32_t* nodes = node_.data() + t * nn_;
-  const int32_t* edges = edge_.data() + t * ne_;
-  for (NodeId x : rc_->edge_blockers[e])
-    if (nodes[x.index()] != 0) s.add(nodes[x.index()]);
-  for (EdgeId f : rc_->edge_blocking_edges[e])
-    if (edges[f.index()] != 0) s.add(edges[f.index()]);
-  edge_sum_[t * ne_ + e.index()] = s;
+  const auto add = [&](int32_t v) {
+    if (v != 0) s.add(v);
+  };
+  for (NodeId x : rc_->edge_blockers[e]) add(node_[at(x, t)]);
+  for (EdgeId f : rc_->edge_blocking_edges[e]) add(edge_[at(f, t)]);
+  edge_sum_[at(e, t)] = s;
 }
 
 }  // namespace wire::engine

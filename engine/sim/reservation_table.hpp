@@ -54,9 +54,9 @@ class ReservationTable {
   void hold_node(size_t t, NodeId n, int32_t who);
   void hold_edge(size_t t, EdgeId e, int32_t who);
   // No one but `who` stands on or touches node n, or drives near it, at step t.
-  bool node_free(size_t t, NodeId n, int32_t who) const { return node_sum_[t * nn_ + n.index()].free_for(who); }
+  bool node_free(size_t t, NodeId n, int32_t who) const { return node_sum_[at(n, t)].free_for(who); }
   // No one but `who` keeps an AGV off edge e at step t (the rule above).
-  bool edge_free(size_t t, EdgeId e, int32_t who) const { return edge_sum_[t * ne_ + e.index()].free_for(who); }
+  bool edge_free(size_t t, EdgeId e, int32_t who) const { return edge_sum_[at(e, t)].free_for(who); }
 
  private:
   // The holders of a place's sources: how many are held, one of them, and
@@ -67,6 +67,11 @@ class ReservationTable {
     bool free_for(int32_t v) const { return held == 0 || (held == by_holder && holder == v); }
     void add(int32_t v);
   };
+  // Place-major: a search asks about one place over consecutive steps.
+  template <class Place>
+  size_t at(Place p, size_t t) const {
+    return p.index() * steps_ + t;
+  }
   void recount_node(size_t t, NodeId n);
   void recount_edge(size_t t, EdgeId e);
 

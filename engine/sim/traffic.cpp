@@ -140,7 +140,9 @@ bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& 
     if ((*h)[a.at.index()] >= kFar) h = nullptr;  // standing on a closed place itself
   }
   const auto hv = [&](NodeId n) { return h ? (*h)[n.index()] : 0; };
-  const size_t states = nn * static_cast<size_t>(W + 1);
+  // A state is (node, step), node-major: waiting is the next slot, and a
+  // search's states cluster by place rather than spreading over the window.
+  const size_t slots = static_cast<size_t>(W + 1), states = nn * slots;
   if (stamp_.size() < states) {
     stamp_.assign(states, 0);
     parent_.assign(states, -1);
@@ -153,14 +155,14 @@ bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& 
   const auto later = [](const Open& x, const Open& y) {
     if (x.f != y.f) return x.f > y.f;
     if (x.t != y.t) return x.t < y.t;  // deeper first
-    return x.state > y.state;
+    return x.node > y.node;
   };
   heap_.clear();
   // Cost, in quarter steps: time, a quarter more per move (an AGV with
   // nowhere to go stands, rather than pacing), double for waiting where
   // others cross.
   const auto push = [&](NodeId n, int t, int g, int32_t from) {
-    const size_t s = static_cast<size_t>(t) * nn + n.index();
+    const size_t s = n.index() * slots + static_cast<size_t>(t);
     if (stamp_[s] == generation_ && g >= g_[s]) return;
     stamp_[s] = generation_;
     g_[s] = g;
@@ -168,7 +170,7 @@ bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& 
     // A plan may not end standing where others cross (a junction, and
     // what touches it): it would keep them waiting past the window.
     const int f = g + 4 * (n == goal ? 0 : hv(n) + (t >= W && m.keep_clear(n) ? kKeepClear : 0));
-    heap_.push_back({f, t, g, static_cast<int32_t>(s)});
+    heap_.push_back({f, t, g, static_cast<int32_t>(s), n.value()});
     std::push_heap(heap_.begin(), heap_.end(), later);
   };
   push(a.at, t0, 4 * t0, -1);
@@ -179,7 +181,7 @@ bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& 
     heap_.pop_back();
     if (o.g != g_[static_cast<size_t>(o.state)]) continue;  // a better way here came since
     ++stats_.expansions;
-    const NodeId n(static_cast<int32_t>(static_cast<size_t>(o.state) % nn));
+    const NodeId n(o.node);
     const int t = o.t;
     if (t >= W) {
       found = o.state;
@@ -203,7 +205,7 @@ bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& 
     }
   }
   if (found < 0) return false;
-  const NodeId last(static_cast<int32_t>(static_cast<size_t>(found) % nn));
+  const NodeId last(static_cast<int32_t>(static_cast<size_t>(found) / slots));
   last_cost_ = g_[static_cast<size_t>(found)] + 4 * (last == goal ? 0 : hv(last) + (m.keep_clear(last) ? kKeepClear : 0));
   // The states back to the start, then visits: a new one at each move.
   trail_.clear();
@@ -211,10 +213,10 @@ bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& 
   std::reverse(trail_.begin(), trail_.end());
   plan.push_back({a.at, a.edge, 0, t_at, W});
   for (size_t k = 1; k < trail_.size(); ++k) {
-    const NodeId prev(static_cast<int32_t>(static_cast<size_t>(trail_[k - 1]) % nn));
-    const NodeId cur(static_cast<int32_t>(static_cast<size_t>(trail_[k]) % nn));
-    const int tp = static_cast<int>(static_cast<size_t>(trail_[k - 1]) / nn);
-    const int tc = static_cast<int>(static_cast<size_t>(trail_[k]) / nn);
+    const NodeId prev(static_cast<int32_t>(static_cast<size_t>(trail_[k - 1]) / slots));
+    const NodeId cur(static_cast<int32_t>(static_cast<size_t>(trail_[k]) / slots));
+    const int tp = static_cast<int>(static_cast<size_t>(trail_[k - 1]) % slots);
+    const int tc = static_cast<int>(static_cast<size_t>(trail_[k]) % slots);
     if (cur == prev) continue;  // a wait
     EdgeId via;
     for (auto l = m.g->links_begin(prev); l != m.g->links_end(prev); ++l)

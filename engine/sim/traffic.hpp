@@ -177,7 +177,7 @@ class TrafficPlanner {
   uint32_t generation_ = 0;
   struct Open {
     int f, t, g;
-    int32_t state;
+    int32_t state, node;
   };
   std::vector<Open> heap_;
   std::vector<int32_t> trail_;
