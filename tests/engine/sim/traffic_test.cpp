@@ -20,6 +20,13 @@ struct Tiny {
     g.nodes.back().pos = {x, y};
     return NodeId(g.nodes.size() - 1);
   }
+  // n nodes in a row along x, kSpacing apart, each linked to the next.
+  std::vector<NodeId> corridor(int n) {
+    std::vector<NodeId> c;
+    for (int i = 0; i < n; ++i) c.push_back(add(i * kSpacing, 0));
+    for (int i = 0; i + 1 < n; ++i) link(c[i], c[i + 1]);
+    return c;
+  }
   EdgeId link(NodeId a, NodeId b) {
     OpEdge e;
     e.a = a;
@@ -301,9 +308,7 @@ NodeId node_at(const std::vector<Visit>& plan, int t) {
 // drives off it into the side spur by kYieldFrom, and stays off.
 TEST(Traffic, AgvsGiveWayToAResponderOnTheMove) {
   Tiny t;
-  std::vector<NodeId> c;
-  for (int i = 0; i < 5; ++i) c.push_back(t.add(i * kSpacing, 0));
-  for (int i = 0; i + 1 < 5; ++i) t.link(c[i], c[i + 1]);
+  const std::vector<NodeId> c = t.corridor(5);
   const NodeId spur = t.add(2 * kSpacing, 2 * kSpacing);
   t.link(c[2], spur);
   t.g.build_adjacency();
@@ -330,9 +335,7 @@ TEST(Traffic, AgvsGiveWayToAResponderOnTheMove) {
 // cut off and the AGV stays where it is.
 TEST(Traffic, APassingClosureKeepsAgvsOffWithoutCuttingTheirGoalOff) {
   Tiny t;
-  std::vector<NodeId> c;
-  for (int i = 0; i < 5; ++i) c.push_back(t.add(i * kSpacing, 0));
-  for (int i = 0; i + 1 < 5; ++i) t.link(c[i], c[i + 1]);
+  const std::vector<NodeId> c = t.corridor(5);
   t.g.build_adjacency();
   const ReservationConflicts rc = reservation_conflicts(t.g, kClearance);
   const TrafficMap m = make_traffic_map(t.g, rc, nullptr, nullptr, kSpeed);
@@ -355,9 +358,7 @@ TEST(Traffic, APassingClosureKeepsAgvsOffWithoutCuttingTheirGoalOff) {
 // leaves its node by kMakeWayBy, though its goal is where it stands.
 TEST(Traffic, AnAgvAskedToMakeWayLeavesItsNode) {
   Tiny t;
-  std::vector<NodeId> c;
-  for (int i = 0; i < 4; ++i) c.push_back(t.add(i * kSpacing, 0));
-  for (int i = 0; i + 1 < 4; ++i) t.link(c[i], c[i + 1]);
+  const std::vector<NodeId> c = t.corridor(4);
   t.g.build_adjacency();
   const ReservationConflicts rc = reservation_conflicts(t.g, kClearance);
   const TrafficMap m = make_traffic_map(t.g, rc, nullptr, nullptr, kSpeed);
