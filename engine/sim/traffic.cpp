@@ -818,12 +818,12 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
   for (size_t i = 0; i < na; ++i)
     if (agents[i].fixed) plans_[i].assign(1, {agents[i].at, agents[i].edge, 0, 0, W});
   // The dependency graph: per node, who visits or passes it, in plan order.
-  at_node_.resize(nn);
-  at_edge_.resize(ne);
   for (const int32_t n : at_node_used_) at_node_[static_cast<size_t>(n)].clear();
   for (const int32_t e : at_edge_used_) at_edge_[static_cast<size_t>(e)].clear();
   at_node_used_.clear();
   at_edge_used_.clear();
+  at_node_.resize(nn);
+  at_edge_.resize(ne);
   const auto at_node = [&](NodeId n) -> auto& {
     auto& v = at_node_[n.index()];
     if (v.empty()) at_node_used_.push_back(n.value());
