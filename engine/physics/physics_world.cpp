@@ -44,16 +44,17 @@ struct PhysicsWorld::Impl {
     btTransform stored_pose = btTransform::getIdentity();
   };
   IdVec<BodyId, Body> bodies;  // removed ones are empty
-  std::map<std::array<float, 3>, std::unique_ptr<btBoxShape>> boxes;
-  std::vector<std::unique_ptr<btCollisionShape>> shapes;  // compounds, meshes
+  // Shapes are shared: a Scenery keeps those of its tiles for later worlds.
+  std::map<std::array<float, 3>, std::shared_ptr<btBoxShape>> boxes;
   struct MeshData {
     std::vector<btScalar> vertices;
     std::vector<int> indices;
     std::unique_ptr<btTriangleIndexVertexArray> array;
     std::unique_ptr<btBvhTriangleMeshShape> shape;
   };
-  std::map<const TriMesh*, MeshData> meshes;
+  std::map<const TriMesh*, std::shared_ptr<MeshData>> meshes;
   std::vector<std::shared_ptr<const TriMesh>> mesh_owners;
+  std::vector<std::shared_ptr<const Scenery>> sceneries;  // given by add_scenery: their shapes are in use
 
   // Static scenery (shelves, obstacles) as children of one compound body per
   // tile of the floor. Bullet walks every object in its world at every step
@@ -63,7 +64,7 @@ struct PhysicsWorld::Impl {
   // its own bounding-volume tree.
   static constexpr double kTile = 8.0;  // m
   struct Tile {
-    btCompoundShape* shape = nullptr;
+    std::shared_ptr<btCompoundShape> shape;
     btRigidBody* body = nullptr;
     bool grown = false;  // children added since its bounds were last given to the broadphase
   };
@@ -75,12 +76,10 @@ struct PhysicsWorld::Impl {
                                           static_cast<int64_t>(std::floor(pos.y / kTile))};
     const auto [it, made] = tile_at.try_emplace(key, tiles.size());
     if (made) {
-      auto compound = std::make_unique<btCompoundShape>(true);
       Tile t;
-      t.shape = compound.get();
-      shapes.push_back(std::move(compound));
+      t.shape = std::make_shared<btCompoundShape>(true);
       t.shape->addChildShape(where, shape);
-      t.body = &get(add(t.shape, 0, btTransform::getIdentity()));
+      t.body = &get(add(t.shape.get(), 0, btTransform::getIdentity()));
       tiles.push_back(t);
       return;
     }
@@ -97,7 +96,7 @@ struct PhysicsWorld::Impl {
   btBoxShape* box(Vec3 size) {
     const std::array<float, 3> key{static_cast<float>(size.x), static_cast<float>(size.y), static_cast<float>(size.z)};
     auto& s = boxes[key];
-    if (!s) s = std::make_unique<btBoxShape>(btVector3(key[0] * 0.5f, key[1] * 0.5f, key[2] * 0.5f));
+    if (!s) s = std::make_shared<btBoxShape>(btVector3(key[0] * 0.5f, key[1] * 0.5f, key[2] * 0.5f));
     return s.get();
   }
 
@@ -136,6 +135,21 @@ struct PhysicsWorld::Impl {
     if (!b.body) throw std::logic_error("PhysicsWorld: body " + std::to_string(id.value()) + " is stored, not woken");
     return *b.body;
   }
+};
+
+// A world's static tiles, for later worlds of the same scenario. Each tile
+// keeps, beside its compound, a compound of its first child alone: the bounds
+// the broadphase first saw it with, as it was made.
+struct PhysicsWorld::Scenery {
+  struct Tile {
+    std::shared_ptr<btCompoundShape> first, shape;
+  };
+  std::vector<Tile> tiles;
+  // What the compounds' children are: kept while any world uses them.
+  std::vector<std::shared_ptr<btBoxShape>> boxes;
+  std::vector<std::shared_ptr<Impl::MeshData>> meshes;
+  std::vector<std::shared_ptr<const TriMesh>> mesh_owners;
+  std::vector<std::shared_ptr<const Scenery>> sceneries;
 };
 
 namespace {
@@ -185,8 +199,41 @@ void PhysicsWorld::add_static_parts(const std::vector<BoxPart>& parts, Vec2 pos,
   for (const BoxPart& p : parts) impl_->add_static(impl_->box(p.size), at * pose(p.centre, 0), pos);
 }
 
+std::shared_ptr<const PhysicsWorld::Scenery> PhysicsWorld::scenery() const {
+  auto s = std::make_shared<Scenery>();
+  for (const Impl::Tile& t : impl_->tiles) {
+    auto first = std::make_shared<btCompoundShape>(true);
+    first->addChildShape(t.shape->getChildTransform(0), t.shape->getChildShape(0));
+    s->tiles.push_back({std::move(first), t.shape});
+  }
+  for (const auto& b : impl_->boxes) s->boxes.push_back(b.second);
+  for (const auto& m : impl_->meshes) s->meshes.push_back(m.second);
+  s->mesh_owners = impl_->mesh_owners;
+  s->sceneries = impl_->sceneries;
+  return s;
+}
+
+void PhysicsWorld::add_scenery(const std::shared_ptr<const Scenery>& s) {
+  if (!impl_->tiles.empty()) throw std::logic_error("PhysicsWorld: scenery added after other statics");
+  // Each tile as add_static made it: into the broadphase with its first
+  // child's bounds, then grown to the whole (its bounds updated before the
+  // next step), so that the broadphase's tree, and every result, is the same.
+  for (const Scenery::Tile& st : s->tiles) {
+    Impl::Tile t;
+    t.shape = st.shape;
+    t.body = &impl_->get(impl_->add(st.first.get(), 0, btTransform::getIdentity()));
+    t.body->setCollisionShape(st.shape.get());
+    t.grown = st.shape->getNumChildShapes() > 1;
+    impl_->tiles_grown |= t.grown;
+    impl_->tiles.push_back(std::move(t));
+  }
+  impl_->sceneries.push_back(s);
+}
+
 void PhysicsWorld::add_static_mesh(std::shared_ptr<const TriMesh> mesh, Vec2 pos, double yaw_deg) {
-  Impl::MeshData& md = impl_->meshes[mesh.get()];
+  std::shared_ptr<Impl::MeshData>& data = impl_->meshes[mesh.get()];
+  if (!data) data = std::make_shared<Impl::MeshData>();
+  Impl::MeshData& md = *data;
   if (!md.shape) {
     impl_->mesh_owners.push_back(mesh);
     const double cx = 0.5 * (mesh->min.x + mesh->max.x), cy = 0.5 * (mesh->min.y + mesh->max.y);

@@ -50,6 +50,15 @@ class PhysicsWorld {
   // ... or a triangle mesh placed like a scenario mesh (footprint centre at
   // pos, lowest point on the floor).
   void add_static_mesh(std::shared_ptr<const TriMesh> mesh, Vec2 pos, double yaw_deg);
+  // The static scenery added so far, to be given to later worlds of the same
+  // scenario: its shapes are built once and shared, so that a world for the
+  // next episode rebuilds none of them. Take it after the last static.
+  struct Scenery;
+  std::shared_ptr<const Scenery> scenery() const;
+  // Adds a scenery before any static of this world's own: the same bodies,
+  // in the same order, their bounds given to Bullet the same way, as if the
+  // same add_static_* calls were made here, so results are the same.
+  void add_scenery(const std::shared_ptr<const Scenery>& s);
   // A body moved by a controller (AGVs, responders): pushes, is never pushed.
   BodyId add_kinematic_box(Vec3 size, Vec3 centre, double yaw_rad);
   // A dynamic box; `asleep` ones cost nothing until something wakes them

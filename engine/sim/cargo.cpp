@@ -25,11 +25,8 @@ std::vector<BoxPart> shelf_parts(const SimContext& c, int shelf_type, bool posts
   return parts;
 }
 
-void build_shelves(const SimContext& c, SimState& st, PhysicsWorld& world) {
-  st.shelf_cargo.assign(c.s.shelves.size(), {});
-  st.shelf_goods.assign(c.s.shelves.size(), 0);
-  for (size_t i = 0; i < c.s.shelves.size(); ++i) {
-    const Shelf& sh = c.s.shelves[i];
+void build_scenery(const SimContext& c, PhysicsWorld& world) {
+  for (const Shelf& sh : c.s.shelves) {
     const ShelfType& t = c.s.type_of(sh);
     if (t.mesh) {
       // The mesh is what AGVs and falling goods hit; invisible boards at the
@@ -39,8 +36,18 @@ void build_shelves(const SimContext& c, SimState& st, PhysicsWorld& world) {
     } else {
       world.add_static_parts(shelf_parts(c, sh.shelf_type, true), sh.pos, sh.yaw);
     }
-    put_shelf_goods(c, st, static_cast<int>(i), t.goods());
   }
+  for (const Obstacle& o : c.s.obstacles) {
+    if (o.mesh) world.add_static_mesh(o.mesh->mesh, o.pos, o.yaw);
+    else world.add_static_parts({{{0, 0, 0.5 * o.size.z}, o.size}}, o.pos, o.yaw);
+  }
+}
+
+void stock_shelves(const SimContext& c, SimState& st) {
+  st.shelf_cargo.assign(c.s.shelves.size(), {});
+  st.shelf_goods.assign(c.s.shelves.size(), 0);
+  for (size_t i = 0; i < c.s.shelves.size(); ++i)
+    put_shelf_goods(c, st, static_cast<int>(i), c.s.type_of(c.s.shelves[i]).goods());
 }
 
 int take_shelf_goods(SimState& st, PhysicsWorld& world, int shelf, int n) {

@@ -13,8 +13,10 @@ namespace wire::engine {
 // Where slot `slot` of shelf `shelf` holds its box (floor coordinates).
 Vec3 cargo_slot_position(const SimContext& c, int shelf, int slot);
 
-// Static shelf bodies and their goods (as data), for a fresh world.
-void build_shelves(const SimContext& c, SimState& st, PhysicsWorld& world);
+// The static scenery, shelves and obstacles, into a world.
+void build_scenery(const SimContext& c, PhysicsWorld& world);
+// Every shelf's goods as the scenario stocks it (data: no bodies).
+void stock_shelves(const SimContext& c, SimState& st);
 
 // Takes up to n goods off a shelf (top levels first); returns how many.
 int take_shelf_goods(SimState& st, PhysicsWorld& world, int shelf, int n);

@@ -24,7 +24,8 @@ Simulation::~Simulation() = default;
 void Simulation::reset(uint64_t seed) {
   const Scenario& s = ctx_.s;
   const Layout& L = ctx_.L;
-  world_ = std::make_unique<PhysicsWorld>(PhysicsSettings{s.episode.physics_rate, 10, 9.81});
+  const PhysicsSettings settings{s.episode.physics_rate, 10, 9.81};
+  world_ = std::make_unique<PhysicsWorld>(settings);
   st_ = SimState{};
   st_.trace.on = trace_;
   st_.traffic.ghosts = ghosts_;
@@ -42,11 +43,16 @@ void Simulation::reset(uint64_t seed) {
   st_.vf_ever.assign(nn, 0);
 
   world_->add_floor(s.floor.size);
-  build_shelves(ctx_, st_, *world_);
-  for (const Obstacle& o : s.obstacles) {
-    if (o.mesh) world_->add_static_mesh(o.mesh->mesh, o.pos, o.yaw);
-    else world_->add_static_parts({{{0, 0, 0.5 * o.size.z}, o.size}}, o.pos, o.yaw);
+  // The scenery's shapes are built once, in a world of their own, and given
+  // to every episode's world alike (3,200 shelves rebuilt were 14 % of a busy
+  // hall's episode).
+  if (!scenery_) {
+    PhysicsWorld builder(settings);
+    build_scenery(ctx_, builder);
+    scenery_ = builder.scenery();
   }
+  world_->add_scenery(scenery_);
+  stock_shelves(ctx_, st_);
   place_agvs(ctx_, st_, *world_);
   place_responders(ctx_, st_, *world_);
   init_fire(ctx_, st_);

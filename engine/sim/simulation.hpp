@@ -65,6 +65,7 @@ class Simulation {
   ModelPtr model_;
   const SimContext& ctx_;  // model_->context
   std::unique_ptr<PhysicsWorld> world_;
+  std::shared_ptr<const PhysicsWorld::Scenery> scenery_;  // built at the first reset, shared by every episode's world
   SimState st_;
   Rng rng_;
   int substeps_ = 60;

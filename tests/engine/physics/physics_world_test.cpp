@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <memory>
+#include <vector>
 
 namespace wire::engine {
 namespace {
@@ -86,6 +89,64 @@ TEST(PhysicsWorld, SceneryIsMergedYetEveryPieceStopsWhatFallsOnIt) {
   for (int i = 0; i < 60 * 4; ++i) w.step();
   for (BodyId b : on_board) EXPECT_NEAR(w.state(b).pos.z, 0.9 + 0.1, 0.01);
   for (BodyId b : on_block) EXPECT_NEAR(w.state(b).pos.z, 0.9 + 0.1, 0.01);
+}
+
+// Boards and mesh blocks over 6 x 6 tiles; boxes thrown across them.
+void add_pieces(PhysicsWorld& w, const std::shared_ptr<const TriMesh>& mesh) {
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) {
+      w.add_static_parts({{{0, 0, 0.88}, {1.2, 1.0, 0.04}}, {{0.5, 0, 0.3}, {0.1, 1.0, 0.6}}}, {1.0 + 2 * i, 1.0 + 2 * j}, 10.0 * i);
+      if ((i + j) % 3 == 0) w.add_static_mesh(mesh, {1.9 + 2 * i, 1.5 + 2 * j}, 30);
+    }
+}
+std::vector<double> thrown_boxes(PhysicsWorld& w) {
+  std::vector<BodyId> boxes;
+  for (int k = 0; k < 40; ++k) {
+    const BodyId b = w.add_dynamic_box({0.3, 0.25, 0.2}, 8.0, {1.0 + 0.9 * k, 1.2 + 0.85 * k, 1.2 + 0.03 * (k % 5)}, 0.2 * k, false);
+    w.set_velocity(b, {1.5 - 0.07 * k, 0.9, 0.5}, {0, 0, 0.3});
+    boxes.push_back(b);
+  }
+  std::vector<double> out;
+  for (int i = 0; i < 60 * 5; ++i) {
+    w.step();
+    for (BodyId b : boxes) {
+      const BodyState s = w.state(b);
+      out.insert(out.end(), {s.pos.x, s.pos.y, s.pos.z, s.rot[0], s.rot[1], s.rot[2], s.rot[3]});
+    }
+  }
+  return out;
+}
+
+TEST(PhysicsWorld, SceneryGivenToAnotherWorldGivesTheSameResultsBitForBit) {
+  const auto mesh = block_mesh();
+  const PhysicsSettings settings{60, 10, 9.81};
+  PhysicsWorld fresh(settings);
+  fresh.add_floor({42, 42});
+  add_pieces(fresh, mesh);
+  const std::vector<double> expected = thrown_boxes(fresh);
+
+  std::shared_ptr<const PhysicsWorld::Scenery> scenery;
+  {
+    PhysicsWorld builder(settings);
+    add_pieces(builder, mesh);
+    scenery = builder.scenery();
+  }  // the builder is gone: the scenery keeps its shapes
+  for (int episode = 0; episode < 2; ++episode) {
+    PhysicsWorld w(settings);
+    w.add_floor({42, 42});
+    w.add_scenery(scenery);
+    EXPECT_EQ(w.stepped_count(), fresh.stepped_count() - 40);
+    const std::vector<double> got = thrown_boxes(w);
+    ASSERT_EQ(got.size(), expected.size());
+    size_t differ = 0;
+    for (size_t i = 0; i < got.size(); ++i) differ += std::memcmp(&got[i], &expected[i], sizeof(double)) != 0;
+    EXPECT_EQ(differ, 0u) << "episode " << episode;
+  }
+  // Something did happen: boxes came to rest on boards, blocks and the floor.
+  double lowest = 1e9, highest = -1e9;
+  for (size_t i = 2; i < expected.size(); i += 7) lowest = std::min(lowest, expected[i]), highest = std::max(highest, expected[i]);
+  EXPECT_LT(lowest, 0.2);
+  EXPECT_GT(highest, 0.9);
 }
 
 TEST(PhysicsWorld, BodiesAddedAsleepStayPutUntilWoken) {

@@ -26,7 +26,8 @@ struct Field {
 
   explicit Field(const std::string& text) : s(test::parse(text)), L(derive_layout(s)), c(s, L) {
     world.add_floor(s.floor.size);
-    build_shelves(c, st, world);
+    build_scenery(c, world);
+    stock_shelves(c, st);
     st.node_loss.assign(L.gp.nodes.size(), 0);
     init_fire(c, st);
   }
