@@ -189,7 +189,7 @@ void Simulation::count_distances(double dt) {
     for (size_t j = 0; j < na; ++j) {
       const Vec2 q = st_.agvs[j].pos;
       uint8_t& close = pair_close_[i * na + j];
-      const bool now = distance(p, q) < d;
+      const bool now = closer_than(p, q, d);
       if (now) st_.counters.safe_distance_seconds += dt;
       if (now && !close) ++st_.counters.safe_distance_breaches;
       close = now;
@@ -200,20 +200,22 @@ void Simulation::count_distances(double dt) {
   const double reach = std::hypot(fs.x, fs.y);
   for (size_t i = 0; i < na; ++i)
     for (size_t j = i + 1; j < na; ++j) {
-      const double cd = distance(st_.agvs[i].pos, st_.agvs[j].pos);
-      if (cd > reach) continue;
+      if (farther_than(st_.agvs[i].pos, st_.agvs[j].pos, reach)) continue;
       const double depth = rect_penetration(st_.agvs[i].pos, fs, st_.agvs[i].yaw, st_.agvs[j].pos, fs, st_.agvs[j].yaw);
       st_.counters.min_agv_gap = std::min(st_.counters.min_agv_gap, -depth);
       if (depth > 1e-3) ++st_.counters.agv_contacts;
     }
   // Nor AGVs and solids: each AGV's footprint against the shelves and
-  // obstacles whose raster cells lie under it (exact test on their hulls).
+  // obstacles whose raster cells lie under its bounds (exact test on their
+  // hulls). The turned footprint's bounds, not its circle's: beside a rack,
+  // the circle's square takes in the rack's cells at every step.
   const Grid& g = ctx_.L.raster.grid;
   for (const Agv& a : st_.agvs) {
-    const double r = 0.5 * reach;
+    const double c = std::abs(std::cos(a.yaw)), s = std::abs(std::sin(a.yaw));
+    const double rx = 0.5 * (c * fs.x + s * fs.y), ry = 0.5 * (s * fs.x + c * fs.y);
     int x0, y0, x1, y1;
-    g.cell_of({a.pos.x - r, a.pos.y - r}, x0, y0);
-    g.cell_of({a.pos.x + r, a.pos.y + r}, x1, y1);
+    g.cell_of({a.pos.x - rx, a.pos.y - ry}, x0, y0);
+    g.cell_of({a.pos.x + rx, a.pos.y + ry}, x1, y1);
     int last = -1;
     for (int y = std::max(y0, 0); y <= std::min(y1, g.ny - 1); ++y)
       for (int x = std::max(x0, 0); x <= std::min(x1, g.nx - 1); ++x) {
@@ -232,7 +234,7 @@ void Simulation::count_distances(double dt) {
   const double rreach = 0.5 * (reach + std::hypot(rs.x, rs.y));
   for (const Responder& r : st_.responders)
     for (const Agv& a : st_.agvs)
-      if (distance(r.pos, a.pos) < rreach && rect_penetration(r.pos, rs, r.yaw, a.pos, fs, a.yaw) > 1e-3)
+      if (closer_than(r.pos, a.pos, rreach) && rect_penetration(r.pos, rs, r.yaw, a.pos, fs, a.yaw) > 1e-3)
         ++st_.counters.responder_contacts;
 }
 

@@ -49,6 +49,27 @@ TEST(Geometry, RectPenetratesIsPenetrationAboveTheDepth) {
   EXPECT_GT(no, 500);
 }
 
+TEST(Geometry, FartherAndCloserThanAnswerAsTheDistanceDoes) {
+  Rng rng(5);
+  int near_r = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const Vec2 a{rng.uniform(-50, 50), rng.uniform(-50, 50)};
+    const double r = k % 2 ? rng.uniform(0, 3) : static_cast<double>(k % 7);
+    // Half the pairs at r apart, as nearly as rounding lets them be.
+    const double yaw = rng.uniform(0, 6.3), at = k % 4 < 2 ? r : rng.uniform(0, 2 * r + 1);
+    const Vec2 b = a + Vec2{at * std::cos(yaw), at * std::sin(yaw)};
+    const double d = distance(a, b);
+    near_r += std::abs(d - r) < 1e-12 * std::max(1.0, r);
+    ASSERT_EQ(farther_than(a, b, r), d > r) << k;
+    ASSERT_EQ(closer_than(a, b, r), d < r) << k;
+  }
+  EXPECT_GT(near_r, 50000);  // the slow path was taken
+  EXPECT_FALSE(farther_than({1, 1}, {1, 1}, 0));
+  EXPECT_FALSE(closer_than({1, 1}, {1, 1}, 0));
+  EXPECT_FALSE(farther_than({0, 0}, {3, 4}, 5));
+  EXPECT_FALSE(closer_than({0, 0}, {3, 4}, 5));
+}
+
 TEST(Geometry, RectDistanceByHand) {
   const Vec2 agv{0.9, 0.7};
   // Nose to tail on one line, 0.3 m apart; side by side, 0.2 m apart.
