@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace wire::engine {
 
@@ -15,6 +17,11 @@ constexpr int32_t kLeftFlag = 1 << 29;  // for the node an AGV is leaving: still
 
 TrafficMap make_traffic_map(const OperationGraph& g, const ReservationConflicts& rc, const std::vector<uint8_t>* one_way,
                             const std::vector<uint8_t>* junctions, double speed, double step, int window) {
+  if (g.nodes.size() >= (size_t{1} << kNodeBits) || window <= 0 || window >= (1 << kStepBits))
+    throw std::invalid_argument("traffic: a lane graph of " + std::to_string(g.nodes.size()) + " nodes and a window of " +
+                                std::to_string(window) + " steps is past the planner's " +
+                                std::to_string((1 << kNodeBits) - 1) + " nodes and " + std::to_string((1 << kStepBits) - 1) +
+                                " steps");
   TrafficMap m;
   m.g = &g;
   m.conflicts = &rc;
@@ -41,8 +48,12 @@ TrafficMap make_traffic_map(const OperationGraph& g, const ReservationConflicts&
 }
 
 const std::vector<int>& TrafficPlanner::field(const TrafficMap& m, NodeId goal) {
-  for (Field& f : fields_)
-    if (f.goal == goal && f.version == version_) return f.steps;
+  // Looked up a few times per agent and round: by goal, not by a walk over the slots.
+  const size_t nn = m.g->nodes.size();
+  if (field_of_.size() != nn) field_of_.assign(nn, -1);
+  const int32_t known = field_of_[goal.index()];
+  if (known >= 0 && fields_[static_cast<size_t>(known)].goal == goal && fields_[static_cast<size_t>(known)].version == version_)
+    return fields_[static_cast<size_t>(known)].steps;
 
   // Fields last while the closures do (a few dozen goals at most); a stale
   // one's memory is reused. Slots never move: references stay valid.
@@ -57,6 +68,7 @@ const std::vector<int>& TrafficPlanner::field(const TrafficMap& m, NodeId goal) 
   if (!slot) slot = &fields_[next_field_++ % kFields];
   slot->goal = goal;
   slot->version = version_;
+  field_of_[goal.index()] = static_cast<int32_t>(slot - fields_.data());
   const OperationGraph& g = *m.g;
   std::vector<int>& d = slot->steps;
   d.assign(g.nodes.size(), kFar);
@@ -152,11 +164,14 @@ bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& 
     std::fill(stamp_.begin(), stamp_.end(), 0);
     generation_ = 1;
   }
-  const auto later = [](const Open& x, const Open& y) {
-    if (x.f != y.f) return x.f > y.f;
-    if (x.t != y.t) return x.t < y.t;  // deeper first
-    return x.node > y.node;
+  // Cheapest first, then deeper (the later step), then the lower node: one
+  // integer compare (the heap's moves and compares were most of a search).
+  constexpr uint64_t kLast = (uint64_t{1} << kStepBits) - 1, kNodeMask = (uint64_t{1} << kNodeBits) - 1;
+  const auto key = [&](int f, int t, NodeId n) {
+    return (static_cast<uint64_t>(static_cast<uint32_t>(f)) << (kStepBits + kNodeBits)) |
+           ((kLast - static_cast<uint64_t>(t)) << kNodeBits) | static_cast<uint64_t>(n.value());
   };
+  const auto later = [](const Open& x, const Open& y) { return x.key > y.key; };
   heap_.clear();
   // Cost, in quarter steps: time, a quarter more per move (an AGV with
   // nowhere to go stands, rather than pacing), double for waiting where
@@ -170,7 +185,7 @@ bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& 
     // A plan may not end standing where others cross (a junction, and
     // what touches it): it would keep them waiting past the window.
     const int f = g + 4 * (n == goal ? 0 : hv(n) + (t >= W && m.keep_clear(n) ? kKeepClear : 0));
-    heap_.push_back({f, t, g, static_cast<int32_t>(s), n.value()});
+    heap_.push_back({key(f, t, n), g, static_cast<int32_t>(s)});
     std::push_heap(heap_.begin(), heap_.end(), later);
   };
   push(a.at, t0, 4 * t0, -1);
@@ -181,8 +196,8 @@ bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& 
     heap_.pop_back();
     if (o.g != g_[static_cast<size_t>(o.state)]) continue;  // a better way here came since
     ++stats_.expansions;
-    const NodeId n(o.node);
-    const int t = o.t;
+    const NodeId n(static_cast<int32_t>(o.key & kNodeMask));
+    const int t = static_cast<int>(kLast - ((o.key >> kNodeBits) & kLast));
     if (t >= W) {
       found = o.state;
       break;

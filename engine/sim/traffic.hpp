@@ -21,6 +21,9 @@
 
 namespace wire::engine {
 
+// What the search's open states can name (traffic.cpp, TrafficPlanner::Open).
+constexpr int kStepBits = 8, kNodeBits = 24;
+
 // The graph as the planner sees it: time steps per edge at the fleet's speed.
 struct TrafficMap {
   const OperationGraph* g = nullptr;
@@ -164,6 +167,7 @@ class TrafficPlanner {
   uint64_t version_ = 0;           // of the lasting closures
   static constexpr size_t kFields = 256;
   std::vector<Field> fields_;      // distance fields per goal, reused while closures last
+  std::vector<int32_t> field_of_;  // per node: the slot of the last field made for it as a goal (-1: none)
   size_t next_field_ = 0;
   std::vector<std::vector<int32_t>> field_buckets_;
   // Per round, reused: the next closures, who plans first, who is planned,
@@ -175,9 +179,12 @@ class TrafficPlanner {
   std::vector<int32_t> g_, parent_;
   std::vector<uint32_t> stamp_;
   uint32_t generation_ = 0;
+  // An open state, ordered by one key: cost f, then the later step first,
+  // then the lower node (kStepBits and kNodeBits of it; make_traffic_map
+  // refuses graphs and windows past them).
   struct Open {
-    int f, t, g;
-    int32_t state, node;
+    uint64_t key;
+    int32_t g, state;
   };
   std::vector<Open> heap_;
   std::vector<int32_t> trail_;
