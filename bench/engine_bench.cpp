@@ -259,13 +259,23 @@ void hall_episodes(benchmark::State& state, const ModelPtr& model) {
   Simulation sim(model);
   HeuristicPolicy idle(PolicyKind::idle);
   uint64_t seed = 0;
-  double seconds = 0;
+  double seconds = 0, plans = 0, searches = 0, expansions = 0, failed = 0, failed_expansions = 0;
   for (auto _ : state) {
     sim.reset(++seed);
     while (!sim.done()) sim.step(idle.act(sim));
     seconds += sim.state().time;
+    plans += static_cast<double>(sim.state().traffic.stats().plans);
+    const TrafficStats& ts = sim.state().traffic.stats();
+    searches += static_cast<double>(ts.searches);
+    expansions += static_cast<double>(ts.expansions);
+    failed += static_cast<double>(ts.failed);
+    failed_expansions += static_cast<double>(ts.failed_expansions);
   }
   state.counters["sim_s/s"] = benchmark::Counter(seconds, benchmark::Counter::kIsRate);
+  state.counters["plans/sim_s"] = seconds > 0 ? plans / seconds : 0;
+  state.counters["searches/plan"] = plans > 0 ? searches / plans : 0;
+  state.counters["failed_share"] = searches > 0 ? failed / searches : 0;  // of the searches
+  state.counters["failed_exp_share"] = expansions > 0 ? failed_expansions / expansions : 0;  // of the states expanded
   state.counters["bodies"] = static_cast<double>(sim.physics_for_testing().body_count());
   state.counters["stepped"] = static_cast<double>(sim.physics_for_testing().stepped_count());
 }

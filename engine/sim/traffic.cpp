@@ -134,6 +134,7 @@ bool TrafficPlanner::edge_free(const TrafficMap& m, NodeId from, NodeId to, Edge
 
 bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& a) {
   ++stats_.searches;
+  const int64_t expanded_before = stats_.expansions;
   const int W = m.window;
   const size_t nn = m.g->nodes.size();
   const int id = static_cast<int>(me);
@@ -219,7 +220,11 @@ bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& 
       if (edge_free(m, n, l->node, l->edge, t, t1, id)) push(l->node, t1, o.g + 4 * d + 1, o.state);
     }
   }
-  if (found < 0) return false;
+  if (found < 0) {
+    ++stats_.failed;
+    stats_.failed_expansions += stats_.expansions - expanded_before;
+    return false;
+  }
   const NodeId last(static_cast<int32_t>(static_cast<size_t>(found) / slots));
   last_cost_ = g_[static_cast<size_t>(found)] + 4 * (last == goal ? 0 : hv(last) + (m.keep_clear(last) ? kKeepClear : 0));
   // The states back to the start, then visits: a new one at each move.

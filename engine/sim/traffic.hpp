@@ -69,6 +69,8 @@ struct TrafficStats {
   int64_t plans = 0;        // planning rounds
   int64_t searches = 0;     // single-agent searches
   int64_t expansions = 0;   // A* states expanded
+  int64_t failed = 0;       // searches that found no plan
+  int64_t failed_expansions = 0;  // the states those expanded
   int64_t repairs = 0;      // conflicts solved by a group search
   int64_t fallbacks = 0;    // AGVs left standing with no conflict-free plan
   int64_t rescues = 0;      // rescues begun (an AGV that stood too long seen to its goal)

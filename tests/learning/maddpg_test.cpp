@@ -90,7 +90,9 @@ TEST(Maddpg, ActsOnlyOnAllowedActionsExploringOrNot) {
         for (int rep = 0; rep < 20; ++rep) {
           m.act({g, v, mask}, explore, probs);
           for (size_t k = 0; k < probs.size(); ++k) {
-            if (!mask[k]) EXPECT_EQ(probs[k], 0.0f) << "grid " << grid << " shared " << shared;
+            if (!mask[k]) {
+              EXPECT_EQ(probs[k], 0.0f) << "grid " << grid << " shared " << shared;
+            }
           }
           if (!explore)
             for (int r = 0; r < s.envs * s.agents; ++r) {
