@@ -264,8 +264,8 @@ void hall_episodes(benchmark::State& state, const ModelPtr& model) {
     sim.reset(++seed);
     while (!sim.done()) sim.step(idle.act(sim));
     seconds += sim.state().time;
-    plans += static_cast<double>(sim.state().traffic.stats().plans);
     const TrafficStats& ts = sim.state().traffic.stats();
+    plans += static_cast<double>(ts.plans);
     searches += static_cast<double>(ts.searches);
     expansions += static_cast<double>(ts.expansions);
     failed += static_cast<double>(ts.failed);

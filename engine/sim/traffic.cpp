@@ -165,8 +165,8 @@ bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& 
     std::fill(stamp_.begin(), stamp_.end(), 0);
     generation_ = 1;
   }
-  // Cheapest first, then deeper (the later step), then the lower node: one
-  // integer compare (the heap's moves and compares were most of a search).
+  // Cheapest first, then deeper (the later step), then the lower node, in one
+  // integer compare: the order of the three-field compare it replaces.
   constexpr uint64_t kLast = (uint64_t{1} << kStepBits) - 1, kNodeMask = (uint64_t{1} << kNodeBits) - 1;
   const auto key = [&](int f, int t, NodeId n) {
     return (static_cast<uint64_t>(static_cast<uint32_t>(f)) << (kStepBits + kNodeBits)) |

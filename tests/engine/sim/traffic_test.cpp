@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 namespace wire::engine {
 namespace {
@@ -302,6 +303,18 @@ NodeId node_at(const std::vector<Visit>& plan, int t) {
   for (const Visit& v : plan)
     if (v.arrive <= t) at = v.node;
   return at;
+}
+
+// The search names a state's step in 8 bits of its queue key: a window it
+// cannot name is refused where the map is made, not planned wrong.
+TEST(Traffic, AWindowPastTheQueueKeyIsRefused) {
+  Tiny t;
+  t.corridor(3);
+  t.g.build_adjacency();
+  const ReservationConflicts rc = reservation_conflicts(t.g, kClearance);
+  EXPECT_NO_THROW(make_traffic_map(t.g, rc, nullptr, nullptr, kSpeed, 0.5, (1 << kStepBits) - 1));
+  EXPECT_THROW(make_traffic_map(t.g, rc, nullptr, nullptr, kSpeed, 0.5, 1 << kStepBits), std::invalid_argument);
+  EXPECT_THROW(make_traffic_map(t.g, rc, nullptr, nullptr, kSpeed, 0.5, 0), std::invalid_argument);
 }
 
 // A responder is coming down the corridor: the AGV standing in its way
