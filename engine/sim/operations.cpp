@@ -165,10 +165,7 @@ bool take_next(const SimContext& c, SimState& st, SimScratch& sc, AgvId id) {
 // them when there is no other (it waits for the way to clear).
 void set_route(const SimContext& c, SimState& st, SimScratch& sc, AgvId id, NodeId goal) {
   Agv& a = st.agvs[id];
-  if (a.goal != goal) {
-    a.goal_since = st.time;
-    st.replan = true;
-  }
+  if (a.goal != goal) st.replan = true;
   a.goal = goal;
   const NodeId from = agv_node(a);
   if (a.route_goal == goal && a.route_version == st.blocking_version) {
@@ -347,8 +344,11 @@ void plan_traffic(const SimContext& c, SimState& st, SimScratch& sc) {
     }
     t.busy = static_cast<int>(std::ceil(a.dwell / step));
     t.goal = a.dwell > 0 ? next_goal(st, a) : (a.goal.valid() ? a.goal : t.at);
-    // Operations by when they set out (the longest under way first), idle AGVs last.
-    t.rank = a.task.valid() ? a.goal_since : 1e12 + static_cast<double>(i);
+    // Operations by when an AGV took them (the longest under way first), idle
+    // AGVs last. By when it set out for its goal, one coming off a station
+    // loaded ranked below every AGV that set out since: those coming in pushed
+    // it back, and it went round an aisle to get out (docs/model.md, "Traffic").
+    t.rank = a.task.valid() ? st.tasks[a.task].started : 1e12 + static_cast<double>(i);
     t.idle = !a.task.valid();
     t.stood = a.stood;
   }

@@ -85,7 +85,6 @@ struct Agv {
   std::vector<NodeId> taken_nodes;
   std::vector<EdgeId> taken_edges;
   bool moving = false;        // on its way (holds the edge it drives)
-  double goal_since = 0;      // s: when it set out for its goal (its traffic priority)
   bool next_ready = false;    // holds its next visit past this edge: drive through
   bool route_blocked = false; // fallen cargo lies on its way on (traced)
   TaskId blocked_task;        // the operation it was on when that began (traced)
