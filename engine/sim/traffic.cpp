@@ -786,6 +786,7 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
   if (!ghosts) rescue(m, agents);
   std::vector<uint8_t>& on_stack = on_stack_;
   on_stack.assign(na, 0);
+  stack_.clear();
   if (ways_.size() < na + 1) ways_.resize(na + 1);
   if (keep_offs_.size() < na + 1) keep_offs_.resize(na + 1);
   size_t depth = 0;  // of the inheritance: each level has its own way and constraints
@@ -794,6 +795,7 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
   const auto plan_one = [&](auto&& self, size_t i, size_t pusher, int needed) -> void {
     if (planned[i] || on_stack[i]) return;
     on_stack[i] = 1;
+    stack_.push_back(i);
     std::vector<WayStep>& way = ways_[depth];
     way_of(m, agents[i], way, m.window);
     ++depth;
@@ -806,14 +808,26 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
       for (NodeId x : m.conflicts->node_conflicts[w.node]) inherit(x);
       for (NodeId x : m.conflicts->edge_near_nodes[w.edge]) inherit(x);
     }
-    // Off the pusher's place, and out of its way by when it needs it (PIBT's
-    // rule), as far as it can.
+    // Off the places of those it is planned for (its pusher, that one's
+    // pusher and so on up) and of what touches them, and out of its pusher's
+    // way by when it needs it (PIBT's rule), as far as it can. Off its
+    // pusher's place alone, the last of a chain (A pushes B pushes C pushes
+    // D) planned its way through a place touching A's; A could not leave
+    // before the chain had moved, so none did, for good: the 3,200-shelf
+    // hall stood 1,000-2,000 s in 3 of 8 episodes (docs/model.md, "Traffic").
     --depth;
+    stack_.pop_back();
     std::vector<Forbid>& keep_off = keep_offs_[depth];
     keep_off.clear();
     if (pusher < na) {
-      keep_off.push_back({agents[pusher].at, kNoEdge, 0, W});
-      if (agents[pusher].left.valid()) keep_off.push_back({agents[pusher].left, kNoEdge, 0, W});
+      const auto keep_off_place = [&](NodeId n) {
+        keep_off.push_back({n, kNoEdge, 0, W});
+        for (NodeId x : m.conflicts->node_conflicts[n]) keep_off.push_back({x, kNoEdge, 0, W});
+      };
+      for (size_t s : stack_) {
+        keep_off_place(agents[s].at);
+        if (agents[s].left.valid()) keep_off.push_back({agents[s].left, kNoEdge, 0, W});
+      }
       if (!committed(i)) keep_off.push_back({agents[i].at, kNoEdge, std::max(1, needed - 2), W});
     }
     if (agents[i].make_way && !committed(i)) {

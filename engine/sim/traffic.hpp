@@ -175,6 +175,7 @@ class TrafficPlanner {
   // Per round, reused: the next closures, who plans first, who is planned,
   // the inheritance's stack, and each of its levels' way and constraints.
   std::vector<uint8_t> next_closed_node_, next_closed_edge_, promoted_, planned_, on_stack_;
+  std::vector<size_t> stack_;  // the inheritance's chain being planned, first pusher first
   std::vector<std::vector<WayStep>> ways_;
   std::vector<std::vector<Forbid>> keep_offs_;
   // A* memory, reused.

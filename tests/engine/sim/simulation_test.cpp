@@ -10,6 +10,7 @@
 
 #include "engine/layout/graph_io.hpp"
 #include "engine/policy/policy.hpp"
+#include "engine/scenario/synthetic_layout.hpp"
 #include "engine/sim/cargo.hpp"
 #include "support/test_files.hpp"
 
@@ -130,6 +131,46 @@ TEST(Simulation, TheJamHallDoesNotJam) {
     EXPECT_EQ(m.agv_contacts, 0) << "episode " << e;
     EXPECT_EQ(m.agv_static_contacts, 0) << "episode " << e;
   }
+}
+
+// The 3,200-shelf hall of `engine.hall_30_agvs_real_time` (30 AGVs, 6
+// responders) with 900 operations over 3,600 s. Its episode 0 of seed 101
+// stood for good from t = 1,400 s: a chain pushed by priority inheritance
+// (A pushes B pushes C pushes D) had D planned through a place touching A's,
+// which A could not leave before the chain moved. 115 operations were done by
+// t = 1,200 s and 30 more in the next 600 s, and the AGV being rescued stood
+// to the end; now 73 more, and no AGV with work stands long (the longest 69 s
+// at t = 1,500 s). Run to t = 1,800 s (6 s here).
+TEST(Simulation, TheBigHallDoesNotJam) {
+  SyntheticWarehouseDef d;
+  d.size_x = 150;
+  d.size_y = 100;
+  d.cols_per_block = 20;
+  d.row_pairs = 20;
+  d.levels = 4;
+  d.goods_per_level = 4;
+  d.fleet = 30;
+  d.responders = 6;
+  d.operations = 900;
+  d.incidents = 0;
+  Scenario s = parse_scenario(synthetic_warehouse_yaml(d), "hall.yaml");
+  s.operations.release = {0, 2880};
+  s.episode.duration = 3600;
+  Simulation sim(Model::make(std::move(s)));
+  sim.reset(episode_seed(101, 0, 0));
+  HeuristicPolicy idle(PolicyKind::idle);
+  int done_at_1200 = -1;
+  while (sim.state().time < 1800) {
+    sim.step(idle.act(sim));
+    if (done_at_1200 < 0 && sim.state().time >= 1200) done_at_1200 = sim.metrics().ops_done;
+  }
+  EXPECT_GE(sim.metrics().ops_done - done_at_1200, 50) << "done by t = 1,200 s: " << done_at_1200;
+  double longest = 0;
+  for (const Agv& a : sim.state().agvs)
+    if (a.task.valid()) longest = std::max(longest, a.stood);
+  EXPECT_LT(longest, 200.0);
+  EXPECT_EQ(sim.metrics().agv_contacts, 0);
+  EXPECT_EQ(sim.metrics().agv_static_contacts, 0);
 }
 
 TEST(Simulation, RespondersAtWorkNeverTouchAnAgv) {
