@@ -527,6 +527,13 @@ void place_agvs(const SimContext& c, SimState& st, PhysicsWorld& world) {
   }
 }
 
+// A station has at most kStationWork operations under way at once (on either
+// leg); the others wait to be dispatched. Without it, in the 3,200-shelf hall
+// the demand on two stations had 17 of 30 AGVs bound for them, those past
+// their queues stood in the aisles, and the flow stopped (docs/model.md,
+// "Work in progress per station").
+constexpr int kStationWork = 2 * kStationQueue;
+
 void dispatch_tasks(const SimContext& c, SimState& st, SimScratch& sc) {
   std::vector<TaskId>& ready = sc.ready;
   ready.clear();
@@ -534,7 +541,12 @@ void dispatch_tasks(const SimContext& c, SimState& st, SimScratch& sc) {
     if (st.tasks[i].status == TaskStatus::pending && st.tasks[i].release <= st.time) ready.push_back(static_cast<TaskId>(i));
   if (ready.empty()) return;
   std::stable_sort(ready.begin(), ready.end(), [&](TaskId a, TaskId b) { return st.tasks[a].deadline < st.tasks[b].deadline; });
+  std::vector<int>& under_way = sc.station_work;
+  under_way.assign(c.s.stations.size(), 0);
+  for (const Task& x : st.tasks)
+    if (x.status == TaskStatus::in_progress) ++under_way[static_cast<size_t>(x.station)];
   for (TaskId t : ready) {
+    if (under_way[static_cast<size_t>(st.tasks[t].station)] >= kStationWork) continue;
     std::vector<AgvId>& idle = sc.idle;
     idle.clear();
     for (size_t i = 0; i < st.agvs.size(); ++i) {
@@ -561,6 +573,7 @@ void dispatch_tasks(const SimContext& c, SimState& st, SimScratch& sc) {
       if (d[agv_node(st.agvs[a])] < d[agv_node(st.agvs[best])]) best = a;
     Task& task = st.tasks[t];
     task.agv = best;
+    ++under_way[static_cast<size_t>(task.station)];
     task.started = st.time;
     task.status = TaskStatus::in_progress;
     Agv& a = st.agvs[best];

@@ -26,6 +26,7 @@ struct SimScratch {
   std::vector<int> progress;
   IdVec<NodeId, uint8_t> on_way, seen;  // clearing the ways of parked AGVs
   IdVec<NodeId, uint8_t> idle_at;       // dispatch: where idle AGVs stand
+  std::vector<int> station_work;        // dispatch: operations under way per station
   std::vector<NodeId> queue;
   // Lane places touching a responder now: kResponderStands where one stands
   // (closed while it does), kResponderPasses where one drives by (this round only).

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 #include <set>
 
 #include "engine/layout/graph_io.hpp"
@@ -139,8 +140,8 @@ TEST(Simulation, TheJamHallDoesNotJam) {
 // (A pushes B pushes C pushes D) had D planned through a place touching A's,
 // which A could not leave before the chain moved. 115 operations were done by
 // t = 1,200 s and 30 more in the next 600 s, and the AGV being rescued stood
-// to the end; now 73 more, and no AGV with work stands long (the longest 69 s
-// at t = 1,500 s). Run to t = 1,800 s (6 s here).
+// to the end (873 s at t = 1,800 s); now 81 more, and no AGV with work has
+// stood 12 s at t = 1,200, 1,500 or 1,800 s. Run to t = 1,800 s (6 s here).
 TEST(Simulation, TheBigHallDoesNotJam) {
   SyntheticWarehouseDef d;
   d.size_x = 150;
@@ -171,6 +172,30 @@ TEST(Simulation, TheBigHallDoesNotJam) {
   EXPECT_LT(longest, 200.0);
   EXPECT_EQ(sim.metrics().agv_contacts, 0);
   EXPECT_EQ(sim.metrics().agv_static_contacts, 0);
+}
+
+// A station has at most 2 x 4 operations under way (operations.cpp,
+// kStationWork): layout A with 20 AGVs and 80 outbound operations released
+// at once, 40 for each of its two outbound stations.
+TEST(Simulation, AStationHasAtMostEightOperationsUnderWay) {
+  Scenario s = load_scenario(test::repo_path("scenarios/layout-a-3x6.yaml"));
+  s.fleet.count = 20;
+  s.operations.count = 80;
+  s.operations.inbound_share = 0;
+  s.operations.release = {0, 1};
+  s.incidents.count = 0;
+  Simulation sim(Model::make(std::move(s)));
+  sim.reset(episode_seed(42, 0, 0));
+  HeuristicPolicy idle(PolicyKind::idle);
+  int most = 0;
+  while (!sim.done()) {
+    sim.step(idle.act(sim));
+    std::map<int, int> under_way;
+    for (const Task& t : sim.state().tasks)
+      if (t.status == TaskStatus::in_progress) most = std::max(most, ++under_way[t.station]);
+  }
+  EXPECT_EQ(most, 8);
+  EXPECT_GT(sim.metrics().ops_done, 20);
 }
 
 TEST(Simulation, RespondersAtWorkNeverTouchAnAgv) {
