@@ -130,18 +130,7 @@ BENCHMARK(BM_TrafficGhosts)->Unit(benchmark::kMillisecond)->Iterations(4);
 // them (300 s episodes, as the issue measured), and the hall at work (30 AGVs,
 // 6 responders, 120 operations; 60 s episodes).
 ModelPtr hall(int goods_per_level, int fleet, int responders, int operations, double duration) {
-  SyntheticWarehouseDef d;
-  d.size_x = 150;
-  d.size_y = 100;
-  d.cols_per_block = 20;
-  d.row_pairs = 20;
-  d.levels = 4;
-  d.goods_per_level = goods_per_level;
-  d.fleet = fleet;
-  d.responders = responders;
-  d.operations = operations;
-  d.incidents = 0;
-  Scenario s = parse_scenario(synthetic_warehouse_yaml(d), "hall.yaml");
+  Scenario s = parse_scenario(synthetic_warehouse_yaml(big_hall(goods_per_level, fleet, responders, operations)), "hall.yaml");
   s.episode.duration = duration;
   s.operations.release = {0, 0.8 * duration};
   return Model::make(std::move(s));

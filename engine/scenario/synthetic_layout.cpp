@@ -44,4 +44,19 @@ std::string synthetic_warehouse_yaml(const SyntheticWarehouseDef& d) {
   return out;
 }
 
+SyntheticWarehouseDef big_hall(int goods_per_level, int fleet, int responders, int operations) {
+  SyntheticWarehouseDef d;
+  d.size_x = 150;
+  d.size_y = 100;
+  d.cols_per_block = 20;
+  d.row_pairs = 20;
+  d.levels = 4;
+  d.goods_per_level = goods_per_level;
+  d.fleet = fleet;
+  d.responders = responders;
+  d.operations = operations;
+  d.incidents = 0;
+  return d;
+}
+
 }  // namespace wire::engine

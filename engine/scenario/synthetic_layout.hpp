@@ -23,4 +23,8 @@ struct SyntheticWarehouseDef {
 // (3,000 with the defaults).
 std::string synthetic_warehouse_yaml(const SyntheticWarehouseDef& def = {});
 
+// Issue 15's 150 x 100 m hall of 3,200 shelves (4 levels), with no incidents:
+// the benchmarks' and the scale tests' hall.
+SyntheticWarehouseDef big_hall(int goods_per_level, int fleet, int responders, int operations);
+
 }  // namespace wire::engine

@@ -143,18 +143,7 @@ TEST(Simulation, TheJamHallDoesNotJam) {
 // to the end (873 s at t = 1,800 s); now 81 more, and no AGV with work has
 // stood 12 s at t = 1,200, 1,500 or 1,800 s. Run to t = 1,800 s (6 s here).
 TEST(Simulation, TheBigHallDoesNotJam) {
-  SyntheticWarehouseDef d;
-  d.size_x = 150;
-  d.size_y = 100;
-  d.cols_per_block = 20;
-  d.row_pairs = 20;
-  d.levels = 4;
-  d.goods_per_level = 4;
-  d.fleet = 30;
-  d.responders = 6;
-  d.operations = 900;
-  d.incidents = 0;
-  Scenario s = parse_scenario(synthetic_warehouse_yaml(d), "hall.yaml");
+  Scenario s = parse_scenario(synthetic_warehouse_yaml(big_hall(4, 30, 6, 900)), "hall.yaml");
   s.operations.release = {0, 2880};
   s.episode.duration = 3600;
   Simulation sim(Model::make(std::move(s)));
