@@ -814,7 +814,7 @@ void TrafficPlanner::plan(const TrafficMap& m, const std::vector<TrafficAgent>& 
     // pusher's place alone, the last of a chain (A pushes B pushes C pushes
     // D) planned its way through a place touching A's; A could not leave
     // before the chain had moved, so none did, for good: the 3,200-shelf
-    // hall stood 1,000-2,000 s in 3 of 8 episodes (docs/model.md, "Traffic").
+    // hall stood 900-2,000 s in 3 of 8 episodes (docs/model.md, "Traffic").
     --depth;
     stack_.pop_back();
     std::vector<Forbid>& keep_off = keep_offs_[depth];

@@ -140,8 +140,9 @@ TEST(Simulation, TheJamHallDoesNotJam) {
 // (A pushes B pushes C pushes D) had D planned through a place touching A's,
 // which A could not leave before the chain moved. 115 operations were done by
 // t = 1,200 s and 30 more in the next 600 s, and the AGV being rescued stood
-// to the end (873 s at t = 1,800 s); now 81 more, and no AGV with work has
-// stood 12 s at t = 1,200, 1,500 or 1,800 s. Run to t = 1,800 s (6 s here).
+// to the end (873 s at t = 1,800 s); now 81 more, and at t = 1,200, 1,500
+// and 1,800 s no AGV with work had stood more than 12 s. Run to t = 1,800 s
+// (6 s here).
 TEST(Simulation, TheBigHallDoesNotJam) {
   Scenario s = parse_scenario(synthetic_warehouse_yaml(big_hall(4, 30, 6, 900)), "hall.yaml");
   s.operations.release = {0, 2880};
