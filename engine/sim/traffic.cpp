@@ -145,6 +145,12 @@ bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& 
   const int t0 = std::min(a.arrive + a.busy, W);
   for (int t = 0; t <= t0; ++t)
     if (!free_at(m, a.at, t, id) || (a.left.valid() && t <= t_at && !free_at(m, a.left, t, id))) return false;
+  // Nor can a group search's constraint on the edge it is driving be kept:
+  // the plan came back the same, and the constraint tree grew one such
+  // child per node to its limit (Traffic.AConstraintOnTheEdgeAnAgvIsDrivingEndsTheRepair).
+  if (forbid_ && a.edge.valid())
+    for (const Forbid& f : *forbid_)
+      if (f.edge == a.edge && f.t0 <= t_at) return false;
   NodeId goal = a.goal.valid() ? a.goal : a.at;
   const std::vector<int>* h = &field(m, goal);
   if ((*h)[a.at.index()] >= kFar) {  // cut off from its goal: it waits where it is

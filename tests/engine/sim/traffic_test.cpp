@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -295,6 +296,36 @@ TEST(Traffic, PlansAreDeterministic) {
       EXPECT_EQ(a.planner.visits(i)[k].start, b.planner.visits(i)[k].start);
     }
   }
+}
+
+// Two AGVs each committed to the rest of an edge, into places that touch
+// (B drives 1 -> 2; A arrives at S, beside B's edge). A is planned after B
+// and finds no plan, so the two are searched as a group (repair): keeping
+// A off S cannot be planned, and keeping B off its edge cannot either. The
+// second used to come back as the same plan, so the constraint tree grew
+// one such child per node until its limit (128 searches for one AGV).
+TEST(Traffic, AConstraintOnTheEdgeAnAgvIsDrivingEndsTheRepair) {
+  Tiny t;
+  const std::vector<NodeId> c = t.corridor(4);
+  const NodeId side = t.add(1.5 * kSpacing, 1.0);  // 1.0 m from edge 1-2, under the clearance
+  const NodeId far = t.add(1.5 * kSpacing, 3.0);
+  const EdgeId in = t.link(far, side);
+  const EdgeId e12(1);
+  t.g.build_adjacency();
+  const ReservationConflicts rc = reservation_conflicts(t.g, kClearance);
+  ASSERT_NE(std::find(rc.edge_near_nodes[e12].begin(), rc.edge_near_nodes[e12].end(), side), rc.edge_near_nodes[e12].end());
+  const TrafficMap map = make_traffic_map(t.g, rc, nullptr, nullptr, kSpeed);
+  std::vector<TrafficAgent> agents(2);
+  agents[0].at = c[2], agents[0].left = c[1], agents[0].edge = e12, agents[0].arrive = 2, agents[0].goal = c[3];
+  agents[0].rank = 0;
+  agents[1].at = side, agents[1].left = far, agents[1].edge = in, agents[1].arrive = 1, agents[1].goal = side;
+  agents[1].rank = 1;
+  TrafficPlanner planner;
+  planner.plan(map, agents);
+  EXPECT_LT(planner.stats().searches, 16);
+  EXPECT_EQ(planner.stats().repairs, 0);
+  EXPECT_EQ(planner.stats().fallbacks, 1);  // A stands this round
+  EXPECT_EQ(planner.visits(1).size(), 1u);
 }
 
 // Where the plan has an agent at step t (its last visit begun by then).
