@@ -59,6 +59,7 @@ void Simulation::reset(uint64_t seed) {
   generate_tasks(ctx_, st_, task_rng);
   schedule_incidents(ctx_, st_, incident_rng);
   pair_close_.assign(st_.responders.size() * st_.agvs.size(), 0);
+  static_tests_.assign(st_.agvs.size(), StaticTest{});
   done_ = false;
   next_dispatch_ = next_fire_ = next_block_ = 0;
   last_loss_frac_ = 0;
@@ -209,8 +210,17 @@ void Simulation::count_distances(double dt) {
   // obstacles whose raster cells lie under its bounds (exact test on their
   // hulls). The turned footprint's bounds, not its circle's: beside a rack,
   // the circle's square takes in the rack's cells at every step.
+  // The solids never move: an AGV standing where it was last tested (parked,
+  // handling, waiting) has the same answer, and costs no cells.
   const Grid& g = ctx_.L.raster.grid;
-  for (const Agv& a : st_.agvs) {
+  for (size_t i = 0; i < na; ++i) {
+    const Agv& a = st_.agvs[i];
+    StaticTest& known = static_tests_[i];
+    if (known.pos.x == a.pos.x && known.pos.y == a.pos.y && known.yaw == a.yaw) {
+      if (known.hit) ++st_.counters.agv_static_contacts;
+      continue;
+    }
+    known = {a.pos, a.yaw, false};
     const double c = std::abs(std::cos(a.yaw)), s = std::abs(std::sin(a.yaw));
     const double rx = 0.5 * (c * fs.x + s * fs.y), ry = 0.5 * (s * fs.x + c * fs.y);
     int x0, y0, x1, y1;
@@ -224,6 +234,7 @@ void Simulation::count_distances(double dt) {
         last = o;
         if (rect_penetrates(a.pos, fs, a.yaw, ctx_.L.solids[static_cast<size_t>(o)].hull, 1e-3)) {
           ++st_.counters.agv_static_contacts;
+          known.hit = true;
           y = g.ny;  // one count per AGV and step
           break;
         }

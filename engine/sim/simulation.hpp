@@ -73,6 +73,14 @@ class Simulation {
   double next_dispatch_ = 0, next_fire_ = 0, next_block_ = 0;
   double last_loss_frac_ = 0;
   std::vector<uint8_t> pair_close_;  // responder x AGV pairs inside d
+  // Per AGV, where its footprint was last tested against the solids, and
+  // whether it cut one: an AGV that has not moved is not tested again.
+  struct StaticTest {
+    Vec2 pos{1e300, 1e300};
+    double yaw = 0;
+    bool hit = false;
+  };
+  std::vector<StaticTest> static_tests_;
   bool ghosts_ = false;
   SimScratch scratch_;               // the one scratch arena of this simulation
   bool trace_ = false;
