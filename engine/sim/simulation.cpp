@@ -221,6 +221,11 @@ void Simulation::count_distances(double dt) {
       continue;
     }
     known = {a.pos, a.yaw, false};
+    // Far from every solid (the raster's clearance, less the most its
+    // centre-to-centre measure and a cell's half diagonal can hide): no cell
+    // under the footprint is a solid's.
+    int cx, cy;
+    if (g.cell_of(a.pos, cx, cy) && ctx_.L.raster.clearance[g.index(cx, cy)] - g.cell - 1e-4 > 0.5 * reach) continue;
     const double c = std::abs(std::cos(a.yaw)), s = std::abs(std::sin(a.yaw));
     const double rx = 0.5 * (c * fs.x + s * fs.y), ry = 0.5 * (s * fs.x + c * fs.y);
     int x0, y0, x1, y1;

@@ -188,6 +188,30 @@ TEST(Simulation, AStationHasAtMostEightOperationsUnderWay) {
   EXPECT_GT(sim.metrics().ops_done, 20);
 }
 
+// The count of AGV-solid overlaps counts: an AGV stopped inside a shelf
+// (failed, so it stays there) is one every physics step, whether or not it
+// moved since the last (count_distances tests a standing AGV once), and one
+// out in an aisle is none.
+TEST(Simulation, AnAgvInsideAShelfIsCountedEveryStep) {
+  Simulation sim(Model::make(load_scenario(test::repo_path("scenarios/layout-a-3x6.yaml"))));
+  sim.reset(7);
+  const std::vector<Vec2>& hull = sim.context().L.solids.front().hull.points;
+  Vec2 inside{0, 0};
+  for (const Vec2& p : hull) inside = inside + (1.0 / static_cast<double>(hull.size())) * p;
+  Agv& a = sim.state_for_testing().agvs.front();
+  a.failed = true;
+  a.pos = inside;
+  HeuristicPolicy idle(PolicyKind::idle);
+  for (int k = 0; k < 3; ++k) sim.step(idle.act(sim));
+  EXPECT_EQ(sim.metrics().agv_static_contacts, 3 * sim.substeps());
+  a.pos = inside + Vec2{0.01, 0};  // moved: tested again
+  sim.step(idle.act(sim));
+  EXPECT_EQ(sim.metrics().agv_static_contacts, 4 * sim.substeps());
+  a.pos = sim.context().L.lanes.g.nodes[a.home].pos;  // back where it parks
+  sim.step(idle.act(sim));
+  EXPECT_EQ(sim.metrics().agv_static_contacts, 4 * sim.substeps());
+}
+
 TEST(Simulation, RespondersAtWorkNeverTouchAnAgv) {
   for (const char* file : {"layout-a-3x6.yaml", "layout-b-3x6.yaml", "layout-c-2x4.yaml"}) {
     const Scenario s = load_scenario(test::repo_path(std::string("scenarios/") + file));
