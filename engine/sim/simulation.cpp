@@ -60,6 +60,7 @@ void Simulation::reset(uint64_t seed) {
   schedule_incidents(ctx_, st_, incident_rng);
   pair_close_.assign(st_.responders.size() * st_.agvs.size(), 0);
   static_tests_.assign(st_.agvs.size(), StaticTest{});
+  nothing_blocked_ = false;
   done_ = false;
   next_dispatch_ = next_fire_ = next_block_ = 0;
   last_loss_frac_ = 0;
@@ -142,6 +143,10 @@ void mark_blocked(const OperationGraph& g, Vec2 p, double reach, IdVec<NodeId, u
 }  // namespace
 
 void Simulation::update_blocking() {
+  // No cargo on the floor now nor at the last update: nothing blocks, and
+  // nothing is to be walked (the hall's 20,000 lane places every 0.5 s).
+  if (st_.floor_cargo.empty() && nothing_blocked_) return;
+  nothing_blocked_ = st_.floor_cargo.empty();
   const Grid& g = ctx_.L.raster.grid;
   const auto signature = [&] {  // of what blocks AGVs: the fleet plans again when it changes
     uint64_t h = 0;

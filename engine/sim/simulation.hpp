@@ -81,6 +81,7 @@ class Simulation {
     bool hit = false;
   };
   std::vector<StaticTest> static_tests_;
+  bool nothing_blocked_ = false;  // the last blocking update found no cargo on the floor (all clear)
   bool ghosts_ = false;
   SimScratch scratch_;               // the one scratch arena of this simulation
   bool trace_ = false;
