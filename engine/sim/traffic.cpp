@@ -47,13 +47,13 @@ TrafficMap make_traffic_map(const OperationGraph& g, const ReservationConflicts&
   return m;
 }
 
-const std::vector<int>& TrafficPlanner::field(const TrafficMap& m, NodeId goal) {
+TrafficPlanner::Field& TrafficPlanner::field(const TrafficMap& m, NodeId goal) {
   // Looked up a few times per agent and round: by goal, not by a walk over the slots.
   const size_t nn = m.g->nodes.size();
   if (field_of_.size() != nn) field_of_.assign(nn, -1);
   const int32_t known = field_of_[goal.index()];
   if (known >= 0 && fields_[static_cast<size_t>(known)].goal == goal && fields_[static_cast<size_t>(known)].version == version_)
-    return fields_[static_cast<size_t>(known)].steps;
+    return fields_[static_cast<size_t>(known)];
 
   // Fields last while the closures do (a few dozen goals at most); a stale
   // one's memory is reused. Slots never move: references stay valid.
@@ -69,21 +69,32 @@ const std::vector<int>& TrafficPlanner::field(const TrafficMap& m, NodeId goal) 
   slot->goal = goal;
   slot->version = version_;
   field_of_[goal.index()] = static_cast<int32_t>(slot - fields_.data());
+  Field& f = *slot;
+  f.steps.assign(nn, kFar);
+  // Steps are small whole numbers: a ring of max_steps + 1 buckets orders the nodes.
+  f.ring.resize(static_cast<size_t>(m.max_steps) + 1);
+  for (auto& b : f.ring) b.clear();
+  f.next = 0;
+  f.waiting = 0;
+  if (closed_node_[goal.index()]) return f;
+  f.steps[goal.index()] = 0;
+  f.ring[0].push_back(goal.value());
+  f.waiting = 1;
+  return f;
+}
+
+// The buckets up to n's distance (or all, when it has no way to the goal):
+// the same Dijkstra as in one go, done as far as asked. A search asks about
+// the few hundred nodes round its AGV, not the hall's thousands.
+int TrafficPlanner::grow(const TrafficMap& m, Field& f, NodeId target) {
   const OperationGraph& g = *m.g;
-  std::vector<int>& d = slot->steps;
-  d.assign(g.nodes.size(), kFar);
-  if (closed_node_[goal.index()]) return d;
-  d[goal.index()] = 0;
-  // Dijkstra with a bucket per distance (Dial 1969): steps are small whole
-  // numbers, so a ring of max_steps + 1 buckets orders the nodes.
-  const size_t ring = static_cast<size_t>(m.max_steps) + 1;
-  if (field_buckets_.size() < ring) field_buckets_.resize(ring);
-  for (auto& b : field_buckets_) b.clear();
-  field_buckets_[0].push_back(goal.value());
-  size_t waiting = 1;
-  for (int dn = 0; waiting > 0; ++dn) {
-    std::vector<int32_t>& bucket = field_buckets_[static_cast<size_t>(dn) % ring];
-    waiting -= bucket.size();
+  const size_t ring = f.ring.size();
+  std::vector<int>& d = f.steps;
+  if (closed_node_[target.index()]) return kFar;  // never reached: no need to grow it all to know
+  while (f.waiting > 0 && d[target.index()] >= f.next) {
+    const int dn = f.next++;
+    std::vector<int32_t>& bucket = f.ring[static_cast<size_t>(dn) % ring];
+    f.waiting -= bucket.size();
     for (const int32_t n : bucket) {  // a bucket only grows by more than max_steps ahead of it: never itself
       if (d[static_cast<size_t>(n)] != dn) continue;
       for (auto l = g.links_begin(NodeId(n)); l != g.links_end(NodeId(n)); ++l) {
@@ -91,14 +102,14 @@ const std::vector<int>& TrafficPlanner::field(const TrafficMap& m, NodeId goal) 
         const int nd = dn + m.steps[l->edge];
         if (nd < d[l->node.index()]) {
           d[l->node.index()] = nd;
-          field_buckets_[static_cast<size_t>(nd) % ring].push_back(l->node.value());
-          ++waiting;
+          f.ring[static_cast<size_t>(nd) % ring].push_back(l->node.value());
+          ++f.waiting;
         }
       }
     }
     bucket.clear();
   }
-  return d;
+  return d[target.index()];
 }
 
 bool TrafficPlanner::free_at(const TrafficMap&, NodeId n, int t, int me) const {
@@ -152,13 +163,13 @@ bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& 
     for (const Forbid& f : *forbid_)
       if (f.edge == a.edge && f.t0 <= t_at) return false;
   NodeId goal = a.goal.valid() ? a.goal : a.at;
-  const std::vector<int>* h = &field(m, goal);
-  if ((*h)[a.at.index()] >= kFar) {  // cut off from its goal: it waits where it is
+  Field* h = &field(m, goal);
+  if (dist(m, *h, a.at) >= kFar) {  // cut off from its goal: it waits where it is
     goal = a.at;
     h = &field(m, goal);
-    if ((*h)[a.at.index()] >= kFar) h = nullptr;  // standing on a closed place itself
+    if (dist(m, *h, a.at) >= kFar) h = nullptr;  // standing on a closed place itself
   }
-  const auto hv = [&](NodeId n) { return h ? (*h)[n.index()] : 0; };
+  const auto hv = [&](NodeId n) { return h ? dist(m, *h, n) : 0; };
   // A state is (node, step), node-major: waiting is the next slot, and a
   // search's states cluster by place rather than spreading over the window.
   const size_t slots = static_cast<size_t>(W + 1), states = nn * slots;
@@ -220,7 +231,7 @@ bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& 
     // Waiting where others cross costs double.
     if (free_at(m, n, t + 1, id)) push(n, t + 1, o.g + (m.keep_clear(n) && n != goal ? 8 : 4), o.state);
     for (auto l = m.g->links_begin(n); l != m.g->links_end(n); ++l) {
-      if (h && (*h)[l->node.index()] >= kFar) continue;
+      if (h && dist(m, *h, l->node) >= kFar) continue;
       const int d = m.steps[l->edge];
       const int t1 = std::min(t + d, W);
       if (edge_free(m, n, l->node, l->edge, t, t1, id)) push(l->node, t1, o.g + 4 * d + 1, o.state);
@@ -491,15 +502,15 @@ void TrafficPlanner::plan_alone(const TrafficMap& m, const std::vector<TrafficAg
 void TrafficPlanner::way_of(const TrafficMap& m, const TrafficAgent& a, std::vector<WayStep>& way, int limit) {
   way.clear();
   if (!a.goal.valid()) return;
-  const std::vector<int>& h = field(m, a.goal);
+  Field& h = field(m, a.goal);
   NodeId cur = a.at;
   int steps = a.arrive + a.busy;
-  while (cur != a.goal && steps < limit && h[cur.index()] < kFar) {
+  while (cur != a.goal && steps < limit && dist(m, h, cur) < kFar) {
     NodeId best;
     EdgeId via;
     int cost = 0;
     for (auto l = m.g->links_begin(cur); l != m.g->links_end(cur); ++l)
-      if (m.drivable(l->edge, cur) && h[l->node.index()] + m.steps[l->edge] == h[cur.index()] &&
+      if (m.drivable(l->edge, cur) && dist(m, h, l->node) + m.steps[l->edge] == dist(m, h, cur) &&
           (!best.valid() || l->node < best)) {
         best = l->node;
         via = l->edge;
@@ -598,7 +609,7 @@ void TrafficPlanner::rescue(const TrafficMap& m, std::vector<TrafficAgent>& agen
   };
   // Its goal cut off (fallen cargo, a stopped AGV on the only way): no
   // one's making way would get it there.
-  const auto cut_off = [&](const TrafficAgent& a) { return !a.goal.valid() || field(m, a.goal)[a.at.index()] >= kFar; };
+  const auto cut_off = [&](const TrafficAgent& a) { return !a.goal.valid() || dist(m, field(m, a.goal), a.at) >= kFar; };
   if (rescued_ >= 0) {
     const TrafficAgent& a = agents[static_cast<size_t>(rescued_)];
     if (a.fixed || a.idle || a.goal != rescued_goal_ || (a.at == a.goal && a.arrive == 0) || cut_off(a)) end_rescue();

@@ -106,10 +106,16 @@ class TrafficPlanner {
   bool ghosts = false;
 
  private:
+  // Steps to `goal` from every node (Dijkstra with a bucket per distance,
+  // Dial 1969), found only as far out as was asked: a node's entry is final
+  // once the buckets up to it are done (`next` past it, or none waiting).
   struct Field {
     NodeId goal;
     uint64_t version = 0;
     std::vector<int> steps;
+    std::vector<std::vector<int32_t>> ring;  // the nodes waiting, by distance modulo its size
+    int next = 0;                            // the distance whose bucket is done next
+    size_t waiting = 0;                      // entries in the ring
   };
   static constexpr size_t kRepairGroup = 4;   // AGVs in one group search
   static constexpr size_t kRepairNodes = 128; // its constraint-tree nodes at most
@@ -137,7 +143,13 @@ class TrafficPlanner {
   bool search(const TrafficMap& m, size_t me, const TrafficAgent& a);
   bool free_at(const TrafficMap& m, NodeId n, int t, int me) const;
   bool edge_free(const TrafficMap& m, NodeId from, NodeId to, EdgeId e, int t0, int t1, int me) const;
-  const std::vector<int>& field(const TrafficMap& m, NodeId goal);
+  Field& field(const TrafficMap& m, NodeId goal);
+  // Steps from n to f's goal (kFar: no way), the field grown as far as that needs.
+  int dist(const TrafficMap& m, Field& f, NodeId n) {
+    const int d = f.steps[n.index()];
+    return f.waiting == 0 || d < f.next ? d : grow(m, f, n);
+  }
+  int grow(const TrafficMap& m, Field& f, NodeId n);
   void way_of(const TrafficMap& m, const TrafficAgent& a, std::vector<WayStep>& way, int limit);
   void rescue(const TrafficMap& m, std::vector<TrafficAgent>& agents);
   NodeId escape_from(const TrafficMap& m, const std::vector<TrafficAgent>& agents, size_t who, size_t pusher);
@@ -171,7 +183,6 @@ class TrafficPlanner {
   std::vector<Field> fields_;      // distance fields per goal, reused while closures last
   std::vector<int32_t> field_of_;  // per node: the slot of the last field made for it as a goal (-1: none)
   size_t next_field_ = 0;
-  std::vector<std::vector<int32_t>> field_buckets_;
   // Per round, reused: the next closures, who plans first, who is planned,
   // the inheritance's stack, and each of its levels' way and constraints.
   std::vector<uint8_t> next_closed_node_, next_closed_edge_, promoted_, planned_, on_stack_;
