@@ -35,20 +35,21 @@ struct TrainArgs {
 };
 
 // Draws curve.png from metrics.csv with tools/plot_curve.py (matplotlib);
-// a machine without them gets a warning, the run stays valid.
-void plot_curve(const std::string& dir) {
+// a machine without them gets a warning, the run stays valid. True when drawn.
+bool plot_curve(const std::string& dir) {
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   const auto script = exe.parent_path() / "plot_curve.py";
   if (ec || !std::filesystem::exists(script)) {
     std::fprintf(stderr, "wire train: warning: %s is missing; no curve.png\n", script.c_str());
-    return;
+    return false;
   }
   // Debian's python3 (with python3-matplotlib), not whatever python3 a PATH finds first.
   const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   const std::string cmd = python + " '" + script.string() + "' '" + dir + "/metrics.csv' '" + dir + "/curve.png'";
-  if (std::system(cmd.c_str()) != 0)
-    std::fprintf(stderr, "wire train: warning: could not draw curve.png (python3-matplotlib installed?)\n");
+  if (std::system(cmd.c_str()) == 0) return true;
+  std::fprintf(stderr, "wire train: warning: could not draw curve.png (python3-matplotlib installed?)\n");
+  return false;
 }
 
 int run_train(const TrainArgs& a) {
@@ -107,14 +108,14 @@ int run_train(const TrainArgs& a) {
     for (double l : trainer.cost_model_losses()) std::printf(" %.4g", l);
     std::printf("\n");
   }
-  plot_curve(a.out);
+  const bool drawn = plot_curve(a.out);
   if (!finished) {
     std::printf("wire train: interrupted after %d episodes; %s/last written (--resume continues)\n",
                 trainer.episodes_done(), a.out.c_str());
     return kInterrupted;
   }
-  std::printf("wire train: %d episodes done; %s/{metrics.csv,curve.png,best,last}\n", trainer.episodes_done(),
-              a.out.c_str());
+  std::printf("wire train: %d episodes done; %s/{metrics.csv,%sbest,last}\n", trainer.episodes_done(), a.out.c_str(),
+              drawn ? "curve.png," : "");
   return kOk;
 }
 
