@@ -303,7 +303,7 @@ TEST(Traffic, PlansAreDeterministic) {
 // and finds no plan, so the two are searched as a group (repair): keeping
 // A off S cannot be planned, and keeping B off its edge cannot either. The
 // second used to come back as the same plan, so the constraint tree grew
-// one such child per node until its limit (128 searches for one AGV).
+// one such child per node until its limit (259 searches in this round).
 TEST(Traffic, AConstraintOnTheEdgeAnAgvIsDrivingEndsTheRepair) {
   Tiny t;
   const std::vector<NodeId> c = t.corridor(4);
