@@ -505,12 +505,14 @@ void TrafficPlanner::way_of(const TrafficMap& m, const TrafficAgent& a, std::vec
   Field& h = field(m, a.goal);
   NodeId cur = a.at;
   int steps = a.arrive + a.busy;
-  while (cur != a.goal && steps < limit && dist(m, h, cur) < kFar) {
+  while (cur != a.goal && steps < limit) {
+    const int here = dist(m, h, cur);
+    if (here >= kFar) break;
     NodeId best;
     EdgeId via;
     int cost = 0;
     for (auto l = m.g->links_begin(cur); l != m.g->links_end(cur); ++l)
-      if (m.drivable(l->edge, cur) && dist(m, h, l->node) + m.steps[l->edge] == dist(m, h, cur) &&
+      if (m.drivable(l->edge, cur) && dist(m, h, l->node) + m.steps[l->edge] == here &&
           (!best.valid() || l->node < best)) {
         best = l->node;
         via = l->edge;
