@@ -33,6 +33,7 @@ EpisodeMetrics compute_metrics(const SimContext& c, const SimState& st) {
   m.ops_on_time = k.ops_on_time;
   m.ops_late = k.ops_late;
   m.ops_missed = k.ops_missed;
+  m.ops_open = k.ops_open;
   for (const Incident& inc : st.incidents)
     if (inc.state == IncidentState::open || inc.state == IncidentState::resolved || inc.state == IncidentState::failed)
       ++m.incidents;
@@ -69,6 +70,7 @@ std::vector<std::pair<std::string, double>> metric_list(const EpisodeMetrics& m)
           {"ops_on_time", m.ops_on_time},
           {"ops_late", m.ops_late},
           {"ops_missed", m.ops_missed},
+          {"ops_open", m.ops_open},
           {"incidents", m.incidents},
           {"incidents_resolved", m.incidents_resolved},
           {"incidents_failed", m.incidents_failed},

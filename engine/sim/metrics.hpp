@@ -22,6 +22,9 @@ struct EpisodeMetrics {
   double rate_unresolved = 0;  // incidents not handled over incidents (with impact); 0 when there were none
   double loss = 0;      // value of goods destroyed
   double ops_done = 0, ops_on_time = 0, ops_late = 0, ops_missed = 0;
+  // Of the missed, those whose deadline lies past the episode's end: the
+  // episode stopped before they were due (operations released late).
+  double ops_open = 0;
   double incidents = 0, incidents_resolved = 0, incidents_failed = 0, incidents_no_impact = 0, chain_fires = 0;
   double safe_distance_breaches = 0, safe_distance_seconds = 0;  // eq. 3.3
   double deadline_violations = 0;                                 // eq. 3.2

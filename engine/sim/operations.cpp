@@ -688,7 +688,9 @@ void judge_deadlines(const SimContext& c, SimState& st, bool final) {
   for (Task& t : st.tasks) {
     if (t.status == TaskStatus::done || t.status == TaskStatus::late_done) continue;
     if (!t.deadline_counted && (st.time >= t.deadline || final)) {
-      // Past t_d and not done: eq. 3.2 is violated and R_work is -r_w.
+      // Past t_d and not done: eq. 3.2 is violated and R_work is -r_w. At
+      // the end, undone work counts so too, due or not (ops_open says how
+      // much of it was not yet due).
       t.deadline_counted = true;
       ++st.counters.deadline_violations;
       st.pending.work -= c.s.reward.r_w;
@@ -696,6 +698,7 @@ void judge_deadlines(const SimContext& c, SimState& st, bool final) {
     if (final) {
       t.status = TaskStatus::missed;
       ++st.counters.ops_missed;
+      if (st.time < t.deadline) ++st.counters.ops_open;
     }
   }
 }

@@ -233,6 +233,7 @@ struct EpisodeCounters {
   double reward = 0;           // team reward so far (every responder gets it)
   double loss_value = 0;       // value of goods destroyed
   int ops_done = 0, ops_on_time = 0, ops_late = 0, ops_missed = 0;
+  int ops_open = 0;  // of the missed, those not yet due at the end (t_d past the episode)
   int incidents_drawn = 0, incidents_no_impact = 0, incidents_open = 0, incidents_resolved = 0, incidents_failed = 0;
   int chain_fires = 0;
   double safe_distance_seconds = 0;  // responder-device pairs closer than d, integrated

@@ -61,5 +61,26 @@ TEST(Metrics, NoIncidentsNoLoss) {
   EXPECT_DOUBLE_EQ(m.rate_unresolved, 0.0);
 }
 
+// An operation not done by the end is missed; it is open as well when its
+// deadline lies past the end: the episode stopped before it was due.
+TEST(Metrics, OperationsNotYetDueAtTheEndAreOpen) {
+  const auto with = [](const char* ops) {
+    return run(Model::make(test::parse(test::minimal_scenario(
+                   std::string("episode: {duration: 30}\nincidents: {count: 0}\noperations: ") + ops + "\n"))),
+               PolicyKind::idle);
+  };
+  // Released a second before the end, due long after it.
+  const EpisodeMetrics late_release = with("{count: 6, release: [29, 29], deadline_slack: [40, 40]}");
+  EXPECT_EQ(late_release.ops_done, 0);
+  EXPECT_EQ(late_release.ops_missed, 6);
+  EXPECT_EQ(late_release.ops_open, 6);
+  // Released at once with no time to spare: every deadline has passed by the end.
+  const EpisodeMetrics overdue = with("{count: 6, release: [0, 0], deadline_slack: [0.001, 0.001]}");
+  EXPECT_EQ(overdue.ops_on_time, 0);
+  EXPECT_GT(overdue.ops_missed, 0);
+  EXPECT_EQ(overdue.ops_open, 0);
+  EXPECT_EQ(overdue.ops_done + overdue.ops_missed, 6);
+}
+
 }  // namespace
 }  // namespace wire::engine
