@@ -170,6 +170,13 @@ bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& 
     if (dist(m, *h, a.at) >= kFar) h = nullptr;  // standing on a closed place itself
   }
   const auto hv = [&](NodeId n) { return h ? dist(m, *h, n) : 0; };
+  // A plan may not end standing where others cross (a junction, and what
+  // touches it): it would keep them waiting past the window. The rescued
+  // AGV's may: its way is being cleared. With the cost above the window it
+  // stood rather than move on to a junction, its rescue never ended, and the
+  // jam hall stood still (Traffic.TheRescuedAgvMovesOnToAJunction).
+  const int end_cost = static_cast<int32_t>(me) == rescued_ ? 0 : kKeepClear;
+  const auto ending = [&](NodeId n) { return m.keep_clear(n) ? end_cost : 0; };
   // A state is (node, step), node-major: waiting is the next slot, and a
   // search's states cluster by place rather than spreading over the window.
   const size_t slots = static_cast<size_t>(W + 1), states = nn * slots;
@@ -200,9 +207,7 @@ bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& 
     stamp_[s] = generation_;
     g_[s] = g;
     parent_[s] = from;
-    // A plan may not end standing where others cross (a junction, and
-    // what touches it): it would keep them waiting past the window.
-    const int f = g + 4 * (n == goal ? 0 : hv(n) + (t >= W && m.keep_clear(n) ? kKeepClear : 0));
+    const int f = g + 4 * (n == goal ? 0 : hv(n) + (t >= W ? ending(n) : 0));
     heap_.push_back({key(f, t, n), g, static_cast<int32_t>(s)});
     std::push_heap(heap_.begin(), heap_.end(), later);
   };
@@ -243,7 +248,7 @@ bool TrafficPlanner::search(const TrafficMap& m, size_t me, const TrafficAgent& 
     return false;
   }
   const NodeId last(static_cast<int32_t>(static_cast<size_t>(found) / slots));
-  last_cost_ = g_[static_cast<size_t>(found)] + 4 * (last == goal ? 0 : hv(last) + (m.keep_clear(last) ? kKeepClear : 0));
+  last_cost_ = g_[static_cast<size_t>(found)] + 4 * (last == goal ? 0 : hv(last) + ending(last));
   // The states back to the start, then visits: a new one at each move.
   trail_.clear();
   for (int32_t s = found; s >= 0; s = parent_[static_cast<size_t>(s)]) trail_.push_back(s);
@@ -602,6 +607,7 @@ void TrafficPlanner::rescue(const TrafficMap& m, std::vector<TrafficAgent>& agen
   const size_t na = agents.size(), nn = m.g->nodes.size();
   if (escape_.size() != na) {
     escape_.assign(na, kNoNode);
+    passed_over_.assign(na, 0);
     rescued_ = -1;
   }
   sent_.resize(na);
@@ -612,15 +618,37 @@ void TrafficPlanner::rescue(const TrafficMap& m, std::vector<TrafficAgent>& agen
   // Its goal cut off (fallen cargo, a stopped AGV on the only way): no
   // one's making way would get it there.
   const auto cut_off = [&](const TrafficAgent& a) { return !a.goal.valid() || dist(m, field(m, a.goal), a.at) >= kFar; };
+  // One that has moved since its rescue was given up may be rescued again.
+  for (size_t i = 0; i < na; ++i)
+    if (agents[i].stood < kRescueAfter) passed_over_[i] = 0;
   if (rescued_ >= 0) {
     const TrafficAgent& a = agents[static_cast<size_t>(rescued_)];
-    if (a.fixed || a.idle || a.goal != rescued_goal_ || (a.at == a.goal && a.arrive == 0) || cut_off(a)) end_rescue();
+    if (a.fixed || a.idle || a.goal != rescued_goal_ || (a.at == a.goal && a.arrive == 0) || cut_off(a)) {
+      end_rescue();
+    } else if (a.stood >= kRescueAfter + kRescueFor) {
+      // It has not moved since the rescue began: the rescue passes on to
+      // the next who has stood longest, rather than holding every other
+      // AGV's for good (the jam hall stood still from t = 40 s when the
+      // rescued AGV's plan would not move it: docs/model.md, "Why 25 steps jams it").
+      passed_over_[static_cast<size_t>(rescued_)] = 1;
+      ++stats_.abandoned;
+      end_rescue();
+    }
   }
   if (rescued_ < 0) {
-    for (size_t i = 0; i < na; ++i) {
-      const TrafficAgent& a = agents[i];
-      if (a.fixed || a.idle || a.stood < kRescueAfter || !a.goal.valid() || a.goal == a.at || cut_off(a)) continue;
-      if (rescued_ < 0 || a.rank < agents[static_cast<size_t>(rescued_)].rank) rescued_ = static_cast<int32_t>(i);
+    const auto pick = [&] {
+      for (size_t i = 0; i < na; ++i) {
+        const TrafficAgent& a = agents[i];
+        if (passed_over_[i] || a.fixed || a.idle || a.stood < kRescueAfter || !a.goal.valid() || a.goal == a.at || cut_off(a))
+          continue;
+        if (rescued_ < 0 || a.rank < agents[static_cast<size_t>(rescued_)].rank) rescued_ = static_cast<int32_t>(i);
+      }
+    };
+    pick();
+    // Every one standing passed over: round again from the most senior.
+    if (rescued_ < 0 && std::find(passed_over_.begin(), passed_over_.end(), 1) != passed_over_.end()) {
+      std::fill(passed_over_.begin(), passed_over_.end(), 0);
+      pick();
     }
     if (rescued_ < 0) return;
     rescued_goal_ = agents[static_cast<size_t>(rescued_)].goal;

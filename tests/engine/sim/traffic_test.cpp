@@ -58,6 +58,7 @@ struct Runner {
   TrafficPlanner planner;
   std::vector<Bot> bots;
   std::vector<uint8_t> closed_edges;
+  std::vector<uint8_t> passing_nodes;  // closed every round (a responder driving by), none: nowhere
   double min_gap = 1e9;
   double time = 0;
   std::vector<int> edges_driven_after_close;
@@ -96,7 +97,8 @@ struct Runner {
       a.stood = b.stood;
       agents.push_back(a);
     }
-    planner.plan(map, agents, nullptr, [&](EdgeId e) { return !closed_edges[e.index()]; });
+    planner.plan(map, agents, nullptr, [&](EdgeId e) { return !closed_edges[e.index()]; }, nullptr, nullptr,
+                 passing_nodes.empty() ? nullptr : &passing_nodes);
     for (Bot& b : bots) {
       b.progress = b.to != b.at ? -1 : 0;
       b.k = 0;
@@ -296,6 +298,61 @@ TEST(Traffic, PlansAreDeterministic) {
       EXPECT_EQ(a.planner.visits(i)[k].start, b.planner.visits(i)[k].start);
     }
   }
+}
+
+// A plan ending where ways meet pays TrafficPlanner::kKeepClear (20 steps).
+// With a window of 8 steps, an AGV before a junction it cannot cross within
+// the window gains less by moving than that and stands. Once it has stood
+// kRescueAfter it is rescued, and the rescued AGV's plan may end on the
+// junction: it used not to, so it stood on, the rescue never ended and no
+// other could begin (the jam hall stood still from t = 40 s with the
+// junction cost at 25 steps and the window at 24).
+TEST(Traffic, TheRescuedAgvMovesOnToAJunction) {
+  Tiny t;
+  const std::vector<NodeId> c = t.corridor(12);
+  t.g.build_adjacency();
+  std::vector<uint8_t> junctions(t.g.nodes.size(), 0);
+  for (int i = 1; i <= 6; ++i) junctions[c[i].index()] = 1;
+  Runner r(t);
+  r.map = make_traffic_map(t.g, r.rc, nullptr, &junctions, kSpeed, 0.5, 8);
+  ASSERT_FALSE(r.map.keep_clear(c[0]));
+  int clear_run = 0;  // keep-clear steps from c[0] on: more than the window
+  for (size_t i = 1; i < c.size() && r.map.keep_clear(c[i]); ++i) clear_run += 2;
+  ASSERT_GT(clear_run, r.map.window);
+  ASSERT_LT(r.map.window, TrafficPlanner::kKeepClear);
+  r.add(c[0], {c[11]});
+  ASSERT_TRUE(r.run(120)) << "still standing before the junction after 120 s; rescues " << r.planner.stats().rescues;
+  EXPECT_EQ(r.planner.stats().rescues, 1);
+  // It stood until the rescue, then drove the 16.5 m at 1.5 m/s.
+  EXPECT_GT(r.time, TrafficPlanner::kRescueAfter);
+  EXPECT_LT(r.time, TrafficPlanner::kRescueAfter + 16);
+}
+
+// A rescue whose AGV cannot move passes on. A, the more senior, waits
+// behind a place closed every round (a responder driving by: the distance
+// fields do not see it, so A is not cut off from its goal). B stands before a
+// run of junctions longer than the window, which only a rescue takes it
+// over. A's rescue used to last for good, and B stood for good too.
+TEST(Traffic, TheRescuePassesOnFromAnAgvThatCannotMove) {
+  Tiny t;
+  const std::vector<NodeId> a = t.corridor(5);
+  std::vector<NodeId> b;
+  for (int i = 0; i < 12; ++i) b.push_back(t.add(i * kSpacing, 10));
+  for (int i = 0; i + 1 < 12; ++i) t.link(b[i], b[i + 1]);
+  t.g.build_adjacency();
+  std::vector<uint8_t> junctions(t.g.nodes.size(), 0);
+  for (int i = 1; i <= 6; ++i) junctions[b[i].index()] = 1;
+  Runner r(t);
+  r.map = make_traffic_map(t.g, r.rc, nullptr, &junctions, kSpeed, 0.5, 8);
+  r.passing_nodes.assign(t.g.nodes.size(), 0);
+  r.passing_nodes[a[2].index()] = 1;
+  r.add(a[0], {a[4]});
+  r.add(b[0], {b[11]});
+  EXPECT_FALSE(r.run(120));
+  EXPECT_TRUE(r.bots[1].done()) << "B still standing; rescues " << r.planner.stats().rescues;
+  EXPECT_FALSE(r.bots[0].done());
+  EXPECT_EQ(r.bots[0].at, a[1]);  // short of the closed place
+  EXPECT_GE(r.planner.stats().abandoned, 1);
 }
 
 // Two AGVs each committed to the rest of an edge, into places that touch
