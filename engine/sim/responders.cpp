@@ -87,6 +87,52 @@ BodyId pickup_target(const SimContext& c, const SimState& st, const PhysicsWorld
   return best;
 }
 
+// Off a drop zone a responder puts down what it carries in a row straight
+// ahead of it, kPutDownGap apart. Side by side 0.4 m apart, as they were,
+// two 0.7 m boxes overlapped and Bullet shot them apart at up to 50 m/s,
+// off the floor: 1-8 % of training episodes ended in a physics blow-up
+// (docs/model.md, "Putting cargo down").
+constexpr double kPutDownGap = 0.05;     // m
+constexpr double kPutDownAgvRoom = 0.5;  // m a box put down keeps from every AGV
+
+void put_down_spots(const SimContext& c, const Responder& r, std::vector<Vec2>& at) {
+  at.clear();
+  double ahead = 0.5 * c.s.responders.size.x + kPutDownGap;
+  for (int type : r.carried_types) {
+    const double len = c.cargo_size[static_cast<size_t>(type)].x;
+    at.push_back(r.pos + rotate({ahead + 0.5 * len, 0}, r.yaw));
+    ahead += len + kPutDownGap;
+  }
+}
+
+// Free floor for every box there: on the floor, off the solids, clear of the
+// other responders and of the boxes already down, and kPutDownAgvRoom from
+// the AGVs (one driving by would push into a box put down against it).
+bool room_to_put_down(const SimContext& c, const SimState& st, const PhysicsWorld& world, const Responder& r) {
+  std::vector<Vec2> at;
+  put_down_spots(c, r, at);
+  const Vec2 fs{c.s.fleet.size.x, c.s.fleet.size.y}, rs{c.s.responders.size.x, c.s.responders.size.y};
+  for (size_t k = 0; k < at.size(); ++k) {
+    const Vec3 b3 = c.cargo_size[static_cast<size_t>(r.carried_types[k])];
+    const Vec2 b{b3.x, b3.y}, p = at[k];
+    const double cs = std::abs(std::cos(r.yaw)), sn = std::abs(std::sin(r.yaw));
+    const double rx = 0.5 * (cs * b.x + sn * b.y) + kPutDownGap, ry = 0.5 * (sn * b.x + cs * b.y) + kPutDownGap;
+    if (p.x - rx < 0 || p.y - ry < 0 || p.x + rx > c.s.floor.size.x || p.y + ry > c.s.floor.size.y) return false;
+    if (c.rect_hits_solid(p, {b.x + 2 * kPutDownGap, b.y + 2 * kPutDownGap}, r.yaw, 0)) return false;
+    for (const Agv& a : st.agvs)
+      if (rect_distance(p, b, r.yaw, a.pos, fs, a.yaw) < kPutDownAgvRoom) return false;
+    for (const Responder& o : st.responders)
+      if (&o != &r && rect_distance(p, b, r.yaw, o.pos, rs, o.yaw) < kPutDownGap) return false;
+    for (const auto& f : st.floor_cargo) {
+      if (!world.exists(f.body)) continue;
+      const BodyState fb = world.state(f.body);
+      const Vec3 f3 = c.cargo_size[static_cast<size_t>(f.type)];
+      if (rect_distance(p, b, r.yaw, {fb.pos.x, fb.pos.y}, {f3.x, f3.y}, fb.yaw()) < kPutDownGap) return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 void place_responders(const SimContext& c, SimState& st, PhysicsWorld& world) {
@@ -126,8 +172,8 @@ void action_options(const SimContext& c, const SimState& st, const PhysicsWorld&
   }
   o.respond = respond_target(c, st, r);
   if (r.carrying < c.s.responders.carry_capacity) o.pickup = pickup_target(c, st, world, r);
-  o.drop = r.carrying > 0;
   o.at_drop_zone = in_drop_zone(c, r.pos);
+  o.drop = r.carrying > 0 && (o.at_drop_zone || room_to_put_down(c, st, world, r));
 }
 
 void begin_decision(const SimContext& c, SimState& st, PhysicsWorld& world, const std::vector<ResponderAction>& actions,
@@ -171,14 +217,18 @@ void begin_decision(const SimContext& c, SimState& st, PhysicsWorld& world, cons
         }
         break;
       case ActionKind::drop:
-        if (!o.drop) {
+        if (!o.drop) {  // nothing carried, or no room here: it keeps what it carries
           a = {};
-        } else if (!o.at_drop_zone) {
+          break;
+        }
+        if (!o.at_drop_zone) {
           // Put down here: the boxes are back on the floor, where they may block again.
+          std::vector<Vec2> spots;
+          put_down_spots(c, r, spots);
           for (int k = 0; k < r.carrying; ++k) {
             const int type = r.carried_types[k];
             const Vec3 size = c.cargo_size[type];
-            const Vec2 at = r.pos + rotate({0.6, 0.4 * (k - 0.5 * (r.carrying - 1))}, r.yaw);
+            const Vec2 at = spots[static_cast<size_t>(k)];
             const BodyId b = world.add_dynamic_box(size, c.s.shelf_types[type].good_mass,
                                                    {at.x, at.y, 0.5 * size.z + 0.02}, r.yaw, false);
             st.floor_cargo.push_back({b, type});

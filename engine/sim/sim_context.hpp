@@ -107,6 +107,11 @@ struct SimContext {
     return L.agv_half_width + 0.5 * std::hypot(cargo_size[type].x, cargo_size[type].y);
   }
   EdgeId edge_between(NodeId a, NodeId b) const;
+  // Does a rectangle (centre, extent, yaw) overlap a shelf or obstacle by
+  // more than `depth`? Exact on the hulls of the solids whose raster cells
+  // lie under its bounds: the turned rectangle's bounds, not its circle's
+  // (beside a rack, the circle's square takes in the rack's cells).
+  bool rect_hits_solid(Vec2 p, Vec2 size, double yaw, double depth) const;
 };
 
 }  // namespace wire::engine

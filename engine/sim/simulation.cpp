@@ -211,11 +211,7 @@ void Simulation::count_distances(double dt) {
       st_.counters.min_agv_gap = std::min(st_.counters.min_agv_gap, -depth);
       if (depth > 1e-3) ++st_.counters.agv_contacts;
     }
-  // Nor AGVs and solids: each AGV's footprint against the shelves and
-  // obstacles whose raster cells lie under its bounds (exact test on their
-  // hulls). The turned footprint's bounds, not its circle's: beside a rack,
-  // the circle's square takes in the rack's cells at every step.
-  // The solids never move: an AGV standing where it was last tested (parked,
+  // Nor AGVs and solids (SimContext::rect_hits_solid). The solids never move: an AGV standing where it was last tested (parked,
   // handling, waiting) has the same answer, and costs no cells.
   const Grid& g = ctx_.L.raster.grid;
   for (size_t i = 0; i < na; ++i) {
@@ -231,24 +227,10 @@ void Simulation::count_distances(double dt) {
     // under the footprint is a solid's.
     int cx, cy;
     if (g.cell_of(a.pos, cx, cy) && ctx_.L.raster.clearance[g.index(cx, cy)] - g.cell - 1e-4 > 0.5 * reach) continue;
-    const double c = std::abs(std::cos(a.yaw)), s = std::abs(std::sin(a.yaw));
-    const double rx = 0.5 * (c * fs.x + s * fs.y), ry = 0.5 * (s * fs.x + c * fs.y);
-    int x0, y0, x1, y1;
-    g.cell_of({a.pos.x - rx, a.pos.y - ry}, x0, y0);
-    g.cell_of({a.pos.x + rx, a.pos.y + ry}, x1, y1);
-    int last = -1;
-    for (int y = std::max(y0, 0); y <= std::min(y1, g.ny - 1); ++y)
-      for (int x = std::max(x0, 0); x <= std::min(x1, g.nx - 1); ++x) {
-        const int32_t o = ctx_.L.raster.owner[g.index(x, y)];
-        if (o < 0 || o == last) continue;
-        last = o;
-        if (rect_penetrates(a.pos, fs, a.yaw, ctx_.L.solids[static_cast<size_t>(o)].hull, 1e-3)) {
-          ++st_.counters.agv_static_contacts;
-          known.hit = true;
-          y = g.ny;  // one count per AGV and step
-          break;
-        }
-      }
+    if (ctx_.rect_hits_solid(a.pos, fs, a.yaw, 1e-3)) {
+      ++st_.counters.agv_static_contacts;  // one count per AGV and step
+      known.hit = true;
+    }
   }
   // Nor do responders and AGVs (avoidance.hpp).
   const Vec2 rs{ctx_.s.responders.size.x, ctx_.s.responders.size.y};

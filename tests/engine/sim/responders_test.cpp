@@ -76,6 +76,30 @@ void stand_near(Simulation& sim, int r, Vec2 p) {
   me.speed = 0;
 }
 
+// Turns responder 0 where it stands, then stands it at the G' nodes
+// nearest, until a drop there would put its boxes down on free floor away
+// from any drop zone; false when none would.
+bool face_free_floor(Simulation& sim) {
+  SimState& st = sim.state_for_testing();
+  const SimContext& c = sim.context();
+  std::vector<NodeId> near;
+  for (size_t n = 0; n < c.L.gp.nodes.size(); ++n)
+    if (c.L.responder_reachable[NodeId(static_cast<int32_t>(n))]) near.push_back(NodeId(static_cast<int32_t>(n)));
+  const Vec2 from = st.responders[0].pos;
+  std::stable_sort(near.begin(), near.end(), [&](NodeId x, NodeId y) {
+    return distance(c.L.gp.nodes[x].pos, from) < distance(c.L.gp.nodes[y].pos, from);
+  });
+  for (NodeId n : near) {
+    stand_near(sim, 0, c.L.gp.nodes[n].pos);
+    for (double yaw : {0.0, 0.5 * M_PI, M_PI, -0.5 * M_PI}) {
+      st.responders[0].yaw = yaw;
+      const ActionOptions o = sim.options(ResponderId(0));
+      if (o.drop && !o.at_drop_zone) return true;
+    }
+  }
+  return false;
+}
+
 TEST(Responders, ADropOutsideADropZoneKeepsTheIncidentOpen) {
   const ModelPtr model = Model::make(test::parse(test::minimal_scenario(
       "fleet: {count: 2}\noperations: {count: 0}\n"
@@ -105,7 +129,7 @@ TEST(Responders, ADropOutsideADropZoneKeepsTheIncidentOpen) {
     sim.step(act);
     ASSERT_EQ(st.responders[0].carrying, 1);
     EXPECT_EQ(inc.state, IncidentState::open) << "carried, not yet delivered";
-    ASSERT_FALSE(sim.options(ResponderId(0)).at_drop_zone);
+    ASSERT_TRUE(face_free_floor(sim));
     act[0] = {ActionKind::drop, kNoNode};
     sim.step(act);
     EXPECT_EQ(inc.state, IncidentState::open) << "dropped where it is no safer";
@@ -119,6 +143,66 @@ TEST(Responders, ADropOutsideADropZoneKeepsTheIncidentOpen) {
   HeuristicPolicy greedy(PolicyKind::greedy);
   while (!sim.done() && inc.state == IncidentState::open) sim.step(greedy.act(sim));
   EXPECT_EQ(inc.state, IncidentState::resolved);
+}
+
+// Off a drop zone a responder puts its boxes down only on free floor: in a
+// row ahead of it, apart, off the shelves, away from the AGVs. There they
+// come to rest where they were put.
+TEST(Responders, CargoIsPutDownOnlyOnFreeFloorAndStaysThere) {
+  const ModelPtr model = Model::make(test::parse(test::minimal_scenario(
+      "fleet: {count: 2}\noperations: {count: 0}\nresponders: {count: 1, carry_capacity: 4}\nincidents: {count: 0}\n")));
+  Simulation sim(model);
+  sim.step({});
+  SimState& st = sim.state_for_testing();
+  const SimContext& c = sim.context();
+  std::vector<ResponderAction> act(1);
+  // Three boxes picked up before (from no incident).
+  const int carried = 3;
+  st.responders[0].carrying = carried;
+  st.responders[0].carried_types.assign(carried, 0);
+  st.responders[0].carried_from.assign(carried, kNone);
+  ASSERT_TRUE(face_free_floor(sim));
+  Responder& r = st.responders[0];
+  // Not against a shelf: its face 0.6 m ahead, the boxes would be in it.
+  {
+    const Responder keep = r;
+    const Shelf& sh = c.s.shelves.front();
+    r.pos = sh.pos + Vec2{0, -(0.5 * c.s.type_of(sh).size.y + 0.6)};
+    r.yaw = 0.5 * M_PI;
+    EXPECT_FALSE(sim.options(ResponderId(0)).drop) << "boxes into a shelf";
+    r = keep;
+  }
+  // Nor beside an AGV.
+  {
+    Agv& a = st.agvs[AgvId(0)];
+    const Vec2 keep = a.pos;
+    a.pos = r.pos + rotate({1.0, 0.3}, r.yaw);
+    EXPECT_FALSE(sim.options(ResponderId(0)).drop) << "boxes against an AGV";
+    a.pos = keep;
+  }
+  ASSERT_TRUE(sim.options(ResponderId(0)).drop);
+  const size_t before = st.floor_cargo.size();
+  act[0] = {ActionKind::drop, kNoNode};
+  sim.step(act);
+  ASSERT_EQ(st.floor_cargo.size(), before + static_cast<size_t>(carried));
+  EXPECT_EQ(st.responders[0].carrying, 0);
+  std::vector<BodyState> put;
+  for (size_t k = before; k < st.floor_cargo.size(); ++k) put.push_back(sim.world().state(st.floor_cargo[k].body));
+  // In a row, apart.
+  const Vec3 box = c.cargo_size[0];
+  for (size_t k = 0; k + 1 < put.size(); ++k)
+    EXPECT_GT(rect_distance({put[k].pos.x, put[k].pos.y}, {box.x, box.y}, put[k].yaw(), {put[k + 1].pos.x, put[k + 1].pos.y},
+                            {box.x, box.y}, put[k + 1].yaw()),
+              0.02)
+        << "boxes " << k << " and " << k + 1;
+  act[0] = {};
+  for (int i = 0; i < 4; ++i) sim.step(act);  // two seconds
+  for (size_t k = 0; k < put.size(); ++k) {
+    const BodyState now = sim.world().state(st.floor_cargo[before + k].body);
+    EXPECT_LT(distance(Vec2{now.pos.x, now.pos.y}, Vec2{put[k].pos.x, put[k].pos.y}), 0.05) << "box " << k << " moved";
+    EXPECT_GT(now.pos.z, 0.0) << "box " << k << " under the floor";
+    EXPECT_LT(std::hypot(now.lin_vel.x, now.lin_vel.y, now.lin_vel.z), 0.1) << "box " << k << " still moving";
+  }
 }
 
 // Stands responder 0 at a node from which a neighbour is shut (`closed`, or
