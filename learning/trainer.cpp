@@ -305,6 +305,10 @@ bool Trainer::run(const std::function<bool()>& stop, const std::function<void(co
     for (int e = 0; e < sh.envs; ++e) {
       if (!infos[e].done()) continue;
       ++ended;
+      // Environments out of step (a physics blow-up ends an episode early)
+      // can end more episodes in the last step than are left: those past the
+      // budget are not counted (a 400-episode run reported 401).
+      if (s.episodes_done >= spec_.episodes) continue;
       const auto m = env_.finished_metrics(e);
       std::ostringstream row;
       row.precision(9);

@@ -155,10 +155,23 @@ TEST(Trainer, EpisodesOutOfStepStillCheckpointAndResume) {
   Trainer t(env, spec);
   const int before = t.episodes_done();
   EXPECT_TRUE(t.run(nullptr, nullptr));
-  EXPECT_GE(t.episodes_done(), 40);
+  EXPECT_EQ(t.episodes_done(), 40);
   const std::string csv = test::slurp(a.path().string() + "/metrics.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), t.episodes_done() + 1);
   EXPECT_GT(t.episodes_done(), before);
+}
+
+// The budget is the episodes run, though two end in the step that passes
+// it: 7 are done by step 99 (three of 25 steps, four of 20), and both
+// environments end one at step 100. A budget of 8 used to report 9.
+TEST(Trainer, EpisodesPastTheBudgetAreNotCounted) {
+  test::ScratchDir a;
+  UnevenSpread env;
+  Trainer t(env, small_spec(a.path().string(), 8));
+  EXPECT_TRUE(t.run(nullptr, nullptr));
+  EXPECT_EQ(t.episodes_done(), 8);
+  const std::string csv = test::slurp(a.path().string() + "/metrics.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 9);  // the header and 8 rows
 }
 
 TEST(Trainer, SafeMaddpgPretrainsItsCostModelsIntervenesAndResumesBitForBit) {
