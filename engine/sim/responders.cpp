@@ -88,16 +88,18 @@ BodyId pickup_target(const SimContext& c, const SimState& st, const PhysicsWorld
 }
 
 // Off a drop zone a responder puts down what it carries in a row straight
-// ahead of it, kPutDownGap apart. Side by side 0.4 m apart, as they were,
-// two 0.7 m boxes overlapped and Bullet shot them apart at up to 50 m/s,
-// off the floor: 1-8 % of training episodes ended in a physics blow-up
+// ahead of it, kPutDownGap apart, beyond the circle its corners sweep when
+// it turns on the spot (a responder turns at once onto its next edge). Side
+// by side 0.4 m apart, as they were, two 0.7 m boxes overlapped, and just
+// ahead of it a turn swept into them: Bullet shot them off at up to 84 m/s,
+// off the floor, and 1-8 % of training episodes ended in a physics blow-up
 // (docs/model.md, "Putting cargo down").
 constexpr double kPutDownGap = 0.05;     // m
 constexpr double kPutDownAgvRoom = 0.5;  // m a box put down keeps from every AGV
 
 void put_down_spots(const SimContext& c, const Responder& r, std::vector<Vec2>& at) {
   at.clear();
-  double ahead = 0.5 * c.s.responders.size.x + kPutDownGap;
+  double ahead = c.responder_half_diagonal + kPutDownGap;
   for (int type : r.carried_types) {
     const double len = c.cargo_size[static_cast<size_t>(type)].x;
     at.push_back(r.pos + rotate({ahead + 0.5 * len, 0}, r.yaw));
@@ -105,13 +107,14 @@ void put_down_spots(const SimContext& c, const Responder& r, std::vector<Vec2>& 
   }
 }
 
-// Free floor for every box there: on the floor, off the solids, clear of the
-// other responders and of the boxes already down, and kPutDownAgvRoom from
-// the AGVs (one driving by would push into a box put down against it).
+// Free floor for every box there: on the floor, off the solids, outside the
+// circles the other responders sweep turning, clear of the boxes already
+// down, and kPutDownAgvRoom from the AGVs (one driving by would push into a
+// box put down against it).
 bool room_to_put_down(const SimContext& c, const SimState& st, const PhysicsWorld& world, const Responder& r) {
   std::vector<Vec2> at;
   put_down_spots(c, r, at);
-  const Vec2 fs{c.s.fleet.size.x, c.s.fleet.size.y}, rs{c.s.responders.size.x, c.s.responders.size.y};
+  const Vec2 fs{c.s.fleet.size.x, c.s.fleet.size.y};
   for (size_t k = 0; k < at.size(); ++k) {
     const Vec3 b3 = c.cargo_size[static_cast<size_t>(r.carried_types[k])];
     const Vec2 b{b3.x, b3.y}, p = at[k];
@@ -122,7 +125,7 @@ bool room_to_put_down(const SimContext& c, const SimState& st, const PhysicsWorl
     for (const Agv& a : st.agvs)
       if (rect_distance(p, b, r.yaw, a.pos, fs, a.yaw) < kPutDownAgvRoom) return false;
     for (const Responder& o : st.responders)
-      if (&o != &r && rect_distance(p, b, r.yaw, o.pos, rs, o.yaw) < kPutDownGap) return false;
+      if (&o != &r && rect_distance(p, b, r.yaw, o.pos, {}, 0) < c.responder_half_diagonal + kPutDownGap) return false;
     for (const auto& f : st.floor_cargo) {
       if (!world.exists(f.body)) continue;
       const BodyState fb = world.state(f.body);

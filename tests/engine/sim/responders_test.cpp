@@ -146,8 +146,8 @@ TEST(Responders, ADropOutsideADropZoneKeepsTheIncidentOpen) {
 }
 
 // Off a drop zone a responder puts its boxes down only on free floor: in a
-// row ahead of it, apart, off the shelves, away from the AGVs. There they
-// come to rest where they were put.
+// row ahead of it beyond what its corners sweep turning, apart, off the
+// shelves, away from the AGVs. There they come to rest where they were put.
 TEST(Responders, CargoIsPutDownOnlyOnFreeFloorAndStaysThere) {
   const ModelPtr model = Model::make(test::parse(test::minimal_scenario(
       "fleet: {count: 2}\noperations: {count: 0}\nresponders: {count: 1, carry_capacity: 4}\nincidents: {count: 0}\n")));
@@ -188,8 +188,10 @@ TEST(Responders, CargoIsPutDownOnlyOnFreeFloorAndStaysThere) {
   EXPECT_EQ(st.responders[0].carrying, 0);
   std::vector<BodyState> put;
   for (size_t k = before; k < st.floor_cargo.size(); ++k) put.push_back(sim.world().state(st.floor_cargo[k].body));
-  // In a row, apart.
+  // In a row, apart, and out of the responder's way when it turns on the spot.
   const Vec3 box = c.cargo_size[0];
+  for (const BodyState& b : put)
+    EXPECT_GT(rect_distance({b.pos.x, b.pos.y}, {box.x, box.y}, b.yaw(), st.responders[0].pos, {}, 0), c.responder_half_diagonal);
   for (size_t k = 0; k + 1 < put.size(); ++k)
     EXPECT_GT(rect_distance({put[k].pos.x, put[k].pos.y}, {box.x, box.y}, put[k].yaw(), {put[k + 1].pos.x, put[k + 1].pos.y},
                             {box.x, box.y}, put[k + 1].yaw()),
