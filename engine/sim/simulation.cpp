@@ -211,8 +211,9 @@ void Simulation::count_distances(double dt) {
       st_.counters.min_agv_gap = std::min(st_.counters.min_agv_gap, -depth);
       if (depth > 1e-3) ++st_.counters.agv_contacts;
     }
-  // Nor AGVs and solids (SimContext::rect_hits_solid). The solids never move: an AGV standing where it was last tested (parked,
-  // handling, waiting) has the same answer, and costs no cells.
+  // Nor AGVs and solids (SimContext::rect_hits_solid). The solids never
+  // move: an AGV standing where it was last tested (parked, handling,
+  // waiting) has the same answer, and costs no cells.
   const Grid& g = ctx_.L.raster.grid;
   for (size_t i = 0; i < na; ++i) {
     const Agv& a = st_.agvs[i];

@@ -623,9 +623,10 @@ void TrafficPlanner::rescue(const TrafficMap& m, std::vector<TrafficAgent>& agen
     if (agents[i].stood < kRescueAfter) passed_over_[i] = 0;
   if (rescued_ >= 0) {
     const TrafficAgent& a = agents[static_cast<size_t>(rescued_)];
+    if (a.stood < rescued_stood_) rescued_stood_ = 0;  // it moved: counted from its new stand
     if (a.fixed || a.idle || a.goal != rescued_goal_ || (a.at == a.goal && a.arrive == 0) || cut_off(a)) {
       end_rescue();
-    } else if (a.stood >= kRescueAfter + kRescueFor) {
+    } else if (a.stood >= rescued_stood_ + kRescueFor) {
       // It has not moved since the rescue began: the rescue passes on to
       // the next who has stood longest, rather than holding every other
       // AGV's for good (the jam hall stood still from t = 40 s when the
@@ -652,6 +653,7 @@ void TrafficPlanner::rescue(const TrafficMap& m, std::vector<TrafficAgent>& agen
     }
     if (rescued_ < 0) return;
     rescued_goal_ = agents[static_cast<size_t>(rescued_)].goal;
+    rescued_stood_ = agents[static_cast<size_t>(rescued_)].stood;
     ++stats_.rescues;
   }
   const auto mark = [&](std::vector<uint8_t>& v, NodeId n) {
@@ -721,6 +723,7 @@ void TrafficPlanner::rescue(const TrafficMap& m, std::vector<TrafficAgent>& agen
     end_rescue();
     rescued_ = static_cast<int32_t>(swap);
     rescued_goal_ = agents[swap].goal;
+    rescued_stood_ = agents[swap].stood;
     ++stats_.rescues;
   }
   for (size_t j = 0; j < na; ++j)

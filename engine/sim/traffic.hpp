@@ -76,7 +76,7 @@ struct TrafficStats {
   int64_t fallbacks = 0;    // AGVs left standing with no conflict-free plan
   int64_t rescues = 0;      // rescues begun (an AGV that stood too long seen to its goal)
   int64_t escapes = 0;      // AGVs sent off a rescued one's way (once a rescue each)
-  int64_t abandoned = 0;    // rescues given up: the rescued AGV stood kRescueFor more
+  int64_t abandoned = 0;    // rescues passed on: the rescued AGV stood kRescueFor without moving
   int64_t agents = 0;       // agents planned, over every round
   double seconds = 0;       // wall time in plan() (for benchmarks; results never read it)
 };
@@ -98,7 +98,7 @@ class TrafficPlanner {
   static constexpr int kYieldFrom = 6;  // steps (3 s): time to drive off
   static constexpr int kMakeWayBy = 4;  // steps (2 s): an AGV asked to make way is off its node by then
   static constexpr double kRescueAfter = 20;  // s an AGV with work stands before it is rescued
-  static constexpr double kRescueFor = 20;    // s more it may stand rescued before the rescue passes on
+  static constexpr double kRescueFor = 20;    // s it may stand still rescued before the rescue passes on
   static constexpr int kKeepClear = 20;       // steps: the cost of a plan ending where ways meet (not the rescued AGV's)
 
   const std::vector<Visit>& visits(size_t agent) const { return plans_[agent]; }
@@ -214,6 +214,7 @@ class TrafficPlanner {
   // rescued one's way (places touching it marked) and the escapes' search.
   int32_t rescued_ = -1;
   NodeId rescued_goal_;
+  double rescued_stood_ = 0;          // s it had stood when its rescue began (or when it last moved since)
   std::vector<uint8_t> passed_over_;  // per agent: its rescue was given up; not again until it has moved
   std::vector<NodeId> escape_;
   std::vector<TrafficAgent> round_;
