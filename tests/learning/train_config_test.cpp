@@ -27,6 +27,19 @@ TEST(TrainConfig, TheShippedWarehouseConfigLoads) {
   EXPECT_GT(c.explore_epsilon, 0);
 }
 
+// The Safe-MADDPG warehouse config is MADDPG's with the safe distance alone
+// constrained: the two must not drift apart.
+TEST(TrainConfig, TheShippedSafeConfigIsTheWarehouseConfigWithCostLimits) {
+  const TrainConfig plain = load_train_config(test::source_dir() + "/configs/maddpg-warehouse.yaml");
+  TrainConfig safe = load_train_config(test::source_dir() + "/configs/safe-maddpg-warehouse.yaml");
+  ASSERT_EQ(safe.cost_limits.size(), 3u);
+  EXPECT_EQ(safe.cost_limits[0], 0);
+  EXPECT_GE(safe.cost_limits[1], 1e6);
+  EXPECT_GE(safe.cost_limits[2], 1e6);
+  safe.cost_limits = plain.cost_limits;
+  EXPECT_EQ(to_yaml(safe), to_yaml(plain));
+}
+
 TEST(TrainConfig, BadKeysAndValuesAreLocatedErrors) {
   auto err = test::expect_input_error([] { parse_train_config("gamma: 0.9\nbatchsize: 3\n", "c.yaml"); });
   EXPECT_EQ(err.loc().line, 2);
