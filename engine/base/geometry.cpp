@@ -130,6 +130,11 @@ double rect_penetration(Vec2 c, Vec2 s, double yaw, const ConvexPolygon& b) {
   return std::min(min_overlap_on_edges(a, a, b.points), min_overlap_on_edges(b.points, a, b.points));
 }
 
+Vec2 rect_half_bounds(Vec2 s, double yaw) {
+  const double c = std::abs(std::cos(yaw)), n = std::abs(std::sin(yaw));
+  return {0.5 * (c * s.x + n * s.y), 0.5 * (n * s.x + c * s.y)};
+}
+
 bool rect_penetrates(Vec2 c, Vec2 s, double yaw, const ConvexPolygon& b, double depth) {
   if (b.points.size() < 3) return -1 > depth;
   const std::array<Vec2, 4> a = rect_corners(c, s, yaw);

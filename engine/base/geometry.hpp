@@ -91,6 +91,8 @@ double rect_penetration(Vec2 c, Vec2 s, double yaw, const ConvexPolygon& b);
 // says no (the rectangle's own first: a footprint beside a rack face is
 // told apart from it there, without projecting on every edge of its hull).
 bool rect_penetrates(Vec2 c, Vec2 s, double yaw, const ConvexPolygon& b, double depth);
+// Half the extent along x and y of a rectangle of extent s turned by yaw.
+Vec2 rect_half_bounds(Vec2 s, double yaw);
 
 // Distance from p to the segment ab.
 double point_segment_distance(Vec2 p, Vec2 a, Vec2 b);

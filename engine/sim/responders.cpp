@@ -118,9 +118,8 @@ bool room_to_put_down(const SimContext& c, const SimState& st, const PhysicsWorl
   for (size_t k = 0; k < at.size(); ++k) {
     const Vec3 b3 = c.cargo_size[static_cast<size_t>(r.carried_types[k])];
     const Vec2 b{b3.x, b3.y}, p = at[k];
-    const double cs = std::abs(std::cos(r.yaw)), sn = std::abs(std::sin(r.yaw));
-    const double rx = 0.5 * (cs * b.x + sn * b.y) + kPutDownGap, ry = 0.5 * (sn * b.x + cs * b.y) + kPutDownGap;
-    if (p.x - rx < 0 || p.y - ry < 0 || p.x + rx > c.s.floor.size.x || p.y + ry > c.s.floor.size.y) return false;
+    const Vec2 half = rect_half_bounds(b, r.yaw) + Vec2{kPutDownGap, kPutDownGap};
+    if (p.x - half.x < 0 || p.y - half.y < 0 || p.x + half.x > c.s.floor.size.x || p.y + half.y > c.s.floor.size.y) return false;
     if (c.rect_hits_solid(p, {b.x + 2 * kPutDownGap, b.y + 2 * kPutDownGap}, r.yaw, 0)) return false;
     for (const Agv& a : st.agvs)
       if (rect_distance(p, b, r.yaw, a.pos, fs, a.yaw) < kPutDownAgvRoom) return false;

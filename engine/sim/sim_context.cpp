@@ -175,11 +175,10 @@ EdgeId SimContext::lane_between(NodeId a, NodeId b) const { return between(L.lan
 
 bool SimContext::rect_hits_solid(Vec2 p, Vec2 size, double yaw, double depth) const {
   const Grid& g = L.raster.grid;
-  const double c = std::abs(std::cos(yaw)), s = std::abs(std::sin(yaw));
-  const double rx = 0.5 * (c * size.x + s * size.y), ry = 0.5 * (s * size.x + c * size.y);
+  const Vec2 half = rect_half_bounds(size, yaw);
   int x0, y0, x1, y1;
-  g.cell_of({p.x - rx, p.y - ry}, x0, y0);
-  g.cell_of({p.x + rx, p.y + ry}, x1, y1);
+  g.cell_of(p - half, x0, y0);
+  g.cell_of(p + half, x1, y1);
   int32_t last = -1;
   for (int y = std::max(y0, 0); y <= std::min(y1, g.ny - 1); ++y)
     for (int x = std::max(x0, 0); x <= std::min(x1, g.nx - 1); ++x) {

@@ -615,6 +615,12 @@ void TrafficPlanner::rescue(const TrafficMap& m, std::vector<TrafficAgent>& agen
     rescued_ = -1;
     std::fill(escape_.begin(), escape_.end(), kNoNode);
   };
+  const auto begin_rescue = [&](size_t i) {
+    rescued_ = static_cast<int32_t>(i);
+    rescued_goal_ = agents[i].goal;
+    rescued_stood_ = agents[i].stood;
+    ++stats_.rescues;
+  };
   // Its goal cut off (fallen cargo, a stopped AGV on the only way): no
   // one's making way would get it there.
   const auto cut_off = [&](const TrafficAgent& a) { return !a.goal.valid() || dist(m, field(m, a.goal), a.at) >= kFar; };
@@ -627,9 +633,9 @@ void TrafficPlanner::rescue(const TrafficMap& m, std::vector<TrafficAgent>& agen
     if (a.fixed || a.idle || a.goal != rescued_goal_ || (a.at == a.goal && a.arrive == 0) || cut_off(a)) {
       end_rescue();
     } else if (a.stood >= rescued_stood_ + kRescueFor) {
-      // It has not moved since the rescue began: the rescue passes on to
-      // the next who has stood longest, rather than holding every other
-      // AGV's for good (the jam hall stood still from t = 40 s when the
+      // It has stood kRescueFor in its rescue without moving: the rescue
+      // passes on to the next who has stood longest, rather than holding
+      // every other AGV's for good (the jam hall stood still from t = 40 s when the
       // rescued AGV's plan would not move it: docs/model.md, "Why 25 steps jams it").
       passed_over_[static_cast<size_t>(rescued_)] = 1;
       ++stats_.abandoned;
@@ -652,9 +658,7 @@ void TrafficPlanner::rescue(const TrafficMap& m, std::vector<TrafficAgent>& agen
       pick();
     }
     if (rescued_ < 0) return;
-    rescued_goal_ = agents[static_cast<size_t>(rescued_)].goal;
-    rescued_stood_ = agents[static_cast<size_t>(rescued_)].stood;
-    ++stats_.rescues;
+    begin_rescue(static_cast<size_t>(rescued_));
   }
   const auto mark = [&](std::vector<uint8_t>& v, NodeId n) {
     v[n.index()] = 1;
@@ -721,10 +725,7 @@ void TrafficPlanner::rescue(const TrafficMap& m, std::vector<TrafficAgent>& agen
     }
     if (swap == na || pass == 1) break;
     end_rescue();
-    rescued_ = static_cast<int32_t>(swap);
-    rescued_goal_ = agents[swap].goal;
-    rescued_stood_ = agents[swap].stood;
-    ++stats_.rescues;
+    begin_rescue(swap);
   }
   for (size_t j = 0; j < na; ++j)
     if (escape_[j].valid()) {
